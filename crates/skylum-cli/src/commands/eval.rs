@@ -1,0 +1,109 @@
+//! `skylum eval`: a model in the directions of a CSV file.
+
+use crate::cli_error::CliError;
+use crate::commands::{diagnostics_json, parse_model, warn};
+use crate::directions::read_directions;
+use crate::sun_args::SunArgs;
+use clap::ValueEnum;
+use skylum::field::SkyField;
+use std::fmt::Write as _;
+use std::io::Write;
+use std::path::PathBuf;
+
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// The model, as NAME[:key=value,...], e.g. preetham:T=2.4 (see `skylum models`).
+    #[arg(long, value_name = "SPEC")]
+    model: String,
+    #[command(flatten)]
+    sun: SunArgs,
+    /// CSV with a header naming zenith_deg and azimuth_deg; standard input when not given.
+    #[arg(long, value_name = "FILE")]
+    directions: Option<PathBuf>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Csv)]
+    format: Format,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum Format {
+    Csv,
+    Json,
+}
+
+/// The CSV header of `eval`'s output.
+pub const HEADER: &str = "zenith_deg,azimuth_deg,gamma_deg,luminance,relative,x,y";
+
+pub fn run(args: Args) -> Result<(), CliError> {
+    let model = parse_model(&args.model)?;
+    let sun = args.sun.sun()?;
+    let sky = model.sky(sun)?;
+    let input = match &args.directions {
+        Some(path) => {
+            let f = std::fs::File::open(path).map_err(|e| {
+                CliError::input(format!("--directions {}: cannot open: {e}", path.display()))
+            })?;
+            read_directions(std::io::BufReader::new(f), &path.display().to_string())?
+        }
+        None => read_directions(std::io::stdin().lock(), "<stdin>")?,
+    };
+    let field = SkyField::evaluate(&sky, input.iter().map(|d| d.direction).collect());
+    let gammas: Vec<f64> = input
+        .iter()
+        .map(|d| sun.gamma_to(&d.direction).0.to_degrees())
+        .collect();
+    let opt = |v: Option<f64>| v.map(|v| v.to_string()).unwrap_or_default();
+    let out = match args.format {
+        Format::Csv => {
+            let mut s = String::with_capacity(64 * (input.len() + 1));
+            s.push_str(HEADER);
+            s.push('\n');
+            for ((d, smp), g) in input.iter().zip(&field.samples).zip(&gammas) {
+                let _ = writeln!(
+                    s,
+                    "{},{},{},{},{},{},{}",
+                    d.zenith_deg,
+                    d.azimuth_deg,
+                    g,
+                    opt(smp.luminance),
+                    smp.relative,
+                    opt(smp.chromaticity.map(|c| c[0])),
+                    opt(smp.chromaticity.map(|c| c[1])),
+                );
+            }
+            s
+        }
+        Format::Json => {
+            let rows: Vec<_> = input
+                .iter()
+                .zip(&field.samples)
+                .zip(&gammas)
+                .map(|((d, smp), g)| {
+                    serde_json::json!({
+                        "zenith_deg": d.zenith_deg,
+                        "azimuth_deg": d.azimuth_deg,
+                        "gamma_deg": g,
+                        "luminance": smp.luminance,
+                        "relative": smp.relative,
+                        "x": smp.chromaticity.map(|c| c[0]),
+                        "y": smp.chromaticity.map(|c| c[1]),
+                    })
+                })
+                .collect();
+            let z = sky.zenith();
+            let v = serde_json::json!({
+                "model": model.spec(),
+                "sun_zenith_deg": args.sun.sun_zenith,
+                "sun_azimuth_deg": args.sun.sun_azimuth,
+                "zenith_luminance": z.luminance,
+                "samples": rows,
+                "diagnostics": diagnostics_json(&field.diagnostics),
+            });
+            serde_json::to_string_pretty(&v).expect("json") + "\n"
+        }
+    };
+    warn(&field.diagnostics);
+    std::io::stdout()
+        .write_all(out.as_bytes())
+        .map_err(|e| CliError::io("writing to standard output", e))
+}

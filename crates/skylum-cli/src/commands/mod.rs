@@ -1,0 +1,44 @@
+//! One module per subcommand.
+
+pub mod eval;
+pub mod models;
+pub mod zenith;
+
+use skylum::diagnostics::{Diagnostic, DiagnosticLog};
+
+/// Writes the findings as warnings on standard error.
+pub fn warn(log: &DiagnosticLog) {
+    for line in log.lines() {
+        eprintln!("skylum: warning: {line}");
+    }
+}
+
+/// A finding as JSON.
+pub fn diagnostic_json(d: &Diagnostic, count: usize) -> serde_json::Value {
+    let mut v = serde_json::json!({
+        "kind": d.kind.code(),
+        "model": d.model,
+        "message": d.message,
+        "count": count,
+    });
+    if let Some(dir) = &d.direction {
+        v["zenith_deg"] = dir.zenith().to_degrees().into();
+        v["azimuth_deg"] = dir.azimuth().to_degrees().into();
+    }
+    v
+}
+
+/// All findings of a log as a JSON array.
+pub fn diagnostics_json(log: &DiagnosticLog) -> serde_json::Value {
+    log.entries()
+        .iter()
+        .map(|(d, n)| diagnostic_json(d, *n))
+        .collect::<Vec<_>>()
+        .into()
+}
+
+/// A model option: `--model SPEC`, parsed and validated.
+pub fn parse_model(spec: &str) -> Result<skylum::models::Model, crate::cli_error::CliError> {
+    skylum::models::Model::parse(spec)
+        .map_err(|e| crate::cli_error::CliError::input(format!("--model {spec}: {e}")))
+}

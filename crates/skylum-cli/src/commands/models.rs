@@ -1,0 +1,77 @@
+//! `skylum models`: every model with its parameters.
+
+use crate::cli_error::CliError;
+use clap::ValueEnum;
+use skylum::models::catalogue;
+use std::io::Write;
+
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    format: Format,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum Format {
+    Text,
+    Json,
+}
+
+pub fn run(args: Args) -> Result<(), CliError> {
+    let mut out = String::new();
+    match args.format {
+        Format::Text => {
+            for m in catalogue() {
+                out.push_str(&format!("{}\n  {}\n", m.name, m.summary));
+                out.push_str(&format!("  source: {}\n", m.source));
+                out.push_str(&format!(
+                    "  colour: {}\n  example: {}\n  parameters:\n",
+                    if m.colour {
+                        "yes (x, y)"
+                    } else {
+                        "no (luminance only)"
+                    },
+                    m.example
+                ));
+                for p in m.params {
+                    out.push_str(&format!(
+                        "    {:<14} unit: {:<8} default: {:<10} valid: {}\n      {}\n",
+                        p.key,
+                        if p.unit.is_empty() { "-" } else { p.unit },
+                        p.default.unwrap_or("(required)"),
+                        p.valid,
+                        p.description
+                    ));
+                }
+                for n in m.notes {
+                    out.push_str(&format!("  note: {n}\n"));
+                }
+                out.push('\n');
+            }
+        }
+        Format::Json => {
+            let v: Vec<_> = catalogue()
+                .iter()
+                .map(|m| {
+                    serde_json::json!({
+                        "name": m.name,
+                        "summary": m.summary,
+                        "source": m.source,
+                        "colour": m.colour,
+                        "example": m.example,
+                        "parameters": m.params.iter().map(|p| serde_json::json!({
+                            "key": p.key, "unit": p.unit, "default": p.default,
+                            "valid": p.valid, "description": p.description,
+                        })).collect::<Vec<_>>(),
+                        "notes": m.notes,
+                    })
+                })
+                .collect();
+            out = serde_json::to_string_pretty(&v).expect("json") + "\n";
+        }
+    }
+    std::io::stdout()
+        .write_all(out.as_bytes())
+        .map_err(|e| CliError::io("writing to standard output", e))
+}

@@ -1,0 +1,52 @@
+//! `skylum`: the command line over the skylum library.
+//!
+//! Every command is a thin layer: it parses arguments, calls the library, and writes what the
+//! library returns. Input that makes no sense ends with exit status 2 and one message that names
+//! the parameter (or file and line) and what is valid; diagnostics are warnings on standard error
+//! and the data still comes out.
+
+mod cli_error;
+mod commands;
+mod directions;
+mod sun_args;
+
+use clap::{Parser, Subcommand};
+use cli_error::CliError;
+use std::process::ExitCode;
+
+/// Analytic skylight models, and how far to trust them.
+#[derive(Parser, Debug)]
+#[command(name = "skylum", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// List every model with its parameters, units, defaults and valid ranges.
+    Models(commands::models::Args),
+    /// Zenith luminance (cd/m^2) and chromaticity of a model, with its diagnostics.
+    Zenith(commands::zenith::Args),
+    /// Evaluate a model in the directions of a CSV file (zenith_deg,azimuth_deg).
+    Eval(commands::eval::Args),
+}
+
+fn run(cli: Cli) -> Result<(), CliError> {
+    match cli.command {
+        Command::Models(a) => commands::models::run(a),
+        Command::Zenith(a) => commands::zenith::run(a),
+        Command::Eval(a) => commands::eval::run(a),
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("skylum: error: {e}");
+            ExitCode::from(e.status())
+        }
+    }
+}

@@ -1,0 +1,284 @@
+//! Integration tests: run the `skylum` binary.
+
+use std::io::Write;
+use std::process::{Command, Output, Stdio};
+
+fn skylum(args: &[&str], stdin: Option<&str>) -> Output {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_skylum"))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("run skylum");
+    {
+        let mut si = child.stdin.take().unwrap();
+        if let Some(s) = stdin {
+            si.write_all(s.as_bytes()).unwrap();
+        }
+    }
+    child.wait_with_output().unwrap()
+}
+
+fn text(b: &[u8]) -> String {
+    String::from_utf8_lossy(b).into_owned()
+}
+
+/// Asserts exit status 2, one error message containing every `needle`, and no panic.
+fn assert_bad(out: &Output, needles: &[&str]) {
+    let err = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "stderr: {err}");
+    assert!(
+        !err.contains("panicked") && !err.contains("RUST_BACKTRACE"),
+        "{err}"
+    );
+    for n in needles {
+        assert!(err.contains(n), "missing '{n}' in: {err}");
+    }
+}
+
+const DIRS: &str = "zenith_deg,azimuth_deg\n0,0\n45,180\n60,0\n";
+
+fn tmp(name: &str, contents: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("skylum-cli-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join(name);
+    std::fs::write(&p, contents).unwrap();
+    p
+}
+
+#[test]
+fn eval_on_a_file_and_on_stdin_agree() {
+    let p = tmp("dirs.csv", DIRS);
+    let a = skylum(
+        &[
+            "eval",
+            "--model",
+            "preetham:T=2.4",
+            "--sun-zenith",
+            "30",
+            "--directions",
+            p.to_str().unwrap(),
+        ],
+        None,
+    );
+    let b = skylum(
+        &["eval", "--model", "preetham:T=2.4", "--sun-zenith", "30"],
+        Some(DIRS),
+    );
+    assert!(a.status.success(), "{}", text(&a.stderr));
+    assert_eq!(a.stdout, b.stdout);
+    let out = text(&a.stdout);
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(
+        lines[0],
+        "zenith_deg,azimuth_deg,gamma_deg,luminance,relative,x,y"
+    );
+    assert_eq!(lines.len(), 4);
+    // The zenith row: gamma = sun zenith, relative = 1, luminance = Yz from eqs. (1)-(2).
+    let z: Vec<f64> = lines[1].split(',').map(|v| v.parse().unwrap()).collect();
+    assert!((z[2] - 30.0).abs() < 1e-9);
+    assert!((z[4] - 1.0).abs() < 1e-12);
+    let t: f64 = 2.4;
+    let chi = (4.0 / 9.0 - t / 120.0) * (std::f64::consts::PI - 2.0 * 30f64.to_radians());
+    let yz = ((4.0453 * t - 4.9710) * chi.tan() - 0.2155 * t + 2.4192) * 1000.0;
+    assert!((z[3] - yz).abs() < 1e-6 * yz, "{} vs {yz}", z[3]);
+    // Toward the sun at 60 deg zenith vs opposite: brighter near the sun.
+    let row = |i: usize| -> Vec<f64> { lines[i].split(',').map(|v| v.parse().unwrap()).collect() };
+    assert!(row(3)[3] > row(2)[3]);
+    assert!((row(2)[2] - 75.0).abs() < 1e-9, "gamma opposite the sun");
+    assert!(
+        text(&a.stderr).is_empty(),
+        "no warnings inside the fit: {}",
+        text(&a.stderr)
+    );
+}
+
+#[test]
+fn eval_json_holds_the_same_numbers() {
+    let csv = skylum(
+        &[
+            "eval",
+            "--model",
+            "preetham-cie:T=3",
+            "--sun-zenith",
+            "50",
+            "--sun-azimuth",
+            "120",
+        ],
+        Some(DIRS),
+    );
+    let json = skylum(
+        &[
+            "eval",
+            "--model",
+            "preetham-cie:T=3",
+            "--sun-zenith",
+            "50",
+            "--sun-azimuth",
+            "120",
+            "--format",
+            "json",
+        ],
+        Some(DIRS),
+    );
+    assert!(json.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&json.stdout).unwrap();
+    assert_eq!(v["model"], "preetham-cie:T=3");
+    let samples = v["samples"].as_array().unwrap();
+    assert_eq!(samples.len(), 3);
+    let csv_text = text(&csv.stdout);
+    for (row, s) in csv_text.lines().skip(1).zip(samples) {
+        let f: Vec<f64> = row.split(',').map(|x| x.parse().unwrap()).collect();
+        assert_eq!(f[3], s["luminance"].as_f64().unwrap());
+        assert_eq!(f[4], s["relative"].as_f64().unwrap());
+        assert_eq!(f[6], s["y"].as_f64().unwrap());
+    }
+}
+
+#[test]
+fn diagnostics_are_warnings_and_the_data_still_comes_out() {
+    let out = skylum(
+        &["eval", "--model", "preetham:T=12", "--sun-zenith", "90"],
+        Some(DIRS),
+    );
+    assert!(out.status.success());
+    let err = text(&out.stderr);
+    assert!(err.contains("warning"), "{err}");
+    assert!(err.contains("non-positive-zenith-luminance"), "{err}");
+    assert!(err.contains("haze"), "{err}");
+    assert_eq!(text(&out.stdout).lines().count(), 4);
+    let z = skylum(
+        &["zenith", "--model", "preetham:T=12", "--sun-zenith", "90"],
+        None,
+    );
+    assert!(z.status.success());
+    assert!(text(&z.stdout).contains("-166.8"), "{}", text(&z.stdout));
+}
+
+#[test]
+fn zenith_reports_luminance_and_chromaticity() {
+    let out = skylum(
+        &[
+            "zenith",
+            "--model",
+            "preetham:T=2",
+            "--sun-zenith",
+            "30",
+            "--format",
+            "json",
+        ],
+        None,
+    );
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    // models.md section 3: T = 2, theta_s = 30 -> 5.886743 kcd/m^2, x 0.251421, y 0.255924.
+    assert!((v["luminance"].as_f64().unwrap() - 5886.743).abs() < 1e-3);
+    assert!((v["x"].as_f64().unwrap() - 0.251421).abs() < 1e-6);
+    assert!((v["y"].as_f64().unwrap() - 0.255924).abs() < 1e-6);
+    assert_eq!(v["diagnostics"].as_array().unwrap().len(), 0);
+}
+
+#[test]
+fn models_lists_every_model_with_parameters() {
+    let out = skylum(&["models"], None);
+    assert!(out.status.success());
+    let s = text(&out.stdout);
+    for n in [
+        "preetham",
+        "preetham-cie",
+        "T ",
+        "coefficients",
+        "paper | code",
+        ">= 1",
+    ] {
+        assert!(s.contains(n), "missing {n}");
+    }
+    let j = skylum(&["models", "--format", "json"], None);
+    let v: serde_json::Value = serde_json::from_slice(&j.stdout).unwrap();
+    assert!(v.as_array().unwrap().len() >= 2);
+}
+
+#[test]
+fn bad_models_and_parameters() {
+    let z = |model: &str, sz: &str| skylum(&["zenith", "--model", model, "--sun-zenith", sz], None);
+    assert_bad(
+        &z("nosuch:T=2", "30"),
+        &["unknown model 'nosuch'", "preetham"],
+    );
+    assert_bad(
+        &z("preetham:T=2,Q=1", "30"),
+        &["no parameter 'Q'", "T, coefficients"],
+    );
+    assert_bad(&z("preetham", "30"), &["needs parameter 'T'"]);
+    assert_bad(&z("preetham:T=0.9", "30"), &["preetham:T", ">= 1"]);
+    assert_bad(&z("preetham:T=NaN", "30"), &["preetham:T", ">= 1"]);
+    assert_bad(&z("preetham:T=inf", "30"), &["preetham:T"]);
+    assert_bad(&z("preetham:T=abc", "30"), &["preetham:T", "a number"]);
+    assert_bad(
+        &z("preetham:T=2,coefficients=old", "30"),
+        &["coefficients", "paper, code"],
+    );
+    assert_bad(&z("preetham:T=2", "91"), &["sun zenith", "0..=90"]);
+    assert_bad(&z("preetham:T=2", "-1"), &["sun zenith", "0..=90"]);
+    assert_bad(&z("preetham:T=2", "nan"), &["sun zenith"]);
+    assert_bad(
+        &skylum(&["zenith", "--model", "preetham:T=2"], None),
+        &["--sun-zenith"],
+    );
+}
+
+#[test]
+fn bad_csv_names_file_and_line() {
+    let p = tmp(
+        "bad.csv",
+        "zenith_deg,azimuth_deg\n10,0\n95,0\nx,1\n20,nan\n",
+    );
+    let out = skylum(
+        &[
+            "eval",
+            "--model",
+            "preetham:T=2",
+            "--sun-zenith",
+            "30",
+            "--directions",
+            p.to_str().unwrap(),
+        ],
+        None,
+    );
+    let f = p.display().to_string();
+    assert_bad(
+        &out,
+        &[
+            &format!("{f}:3"),
+            "view zenith",
+            &format!("{f}:4"),
+            &format!("{f}:5"),
+            "3 bad rows",
+        ],
+    );
+    assert!(out.stdout.is_empty(), "nothing written on bad input");
+    let out = skylum(
+        &["eval", "--model", "preetham:T=2", "--sun-zenith", "30"],
+        Some("zen,az\n1,2\n"),
+    );
+    assert_bad(&out, &["<stdin>:1", "zenith_deg", "azimuth_deg"]);
+    let out = skylum(
+        &["eval", "--model", "preetham:T=2", "--sun-zenith", "30"],
+        Some("zenith_deg,azimuth_deg\n1\n"),
+    );
+    assert_bad(&out, &["<stdin>:2"]);
+    let out = skylum(
+        &[
+            "eval",
+            "--model",
+            "preetham:T=2",
+            "--sun-zenith",
+            "30",
+            "--directions",
+            "/nonexistent/d.csv",
+        ],
+        None,
+    );
+    assert_bad(&out, &["/nonexistent/d.csv", "cannot open"]);
+}

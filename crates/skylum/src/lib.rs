@@ -1,0 +1,55 @@
+//! # skylum: analytic skylight models, and how far to trust them
+//!
+//! skylum computes analytic sky luminance models and verifies them against each other, against
+//! the CIE standard general skies and against measured skies, following and extending
+//! G. Zotti, A. Wilkie, W. Purgathofer, *A Critical Review of the Preetham Skylight Model*,
+//! WSCG 2007.
+//!
+//! This crate is the science: pure functions and plain data, no files, no printing.
+//!
+//! - [`angles`]: sky directions, the sun, and the review's angles `theta`, `phi`, `gamma`;
+//! - [`perez`]: the Perez function family, eq. (4) and the CIE 2003 form eq. (5);
+//! - [`models`]: the models ([`models::preetham`], ...) behind one interface, built from specs
+//!   such as `preetham:T=2.4`;
+//! - [`diagnostics`]: where a model leaves its valid domain, as data;
+//! - [`field`]: a sky evaluated over many directions.
+//!
+//! ## Example
+//!
+//! ```
+//! use skylum::angles::{SkyDirection, Sun};
+//! use skylum::models::Model;
+//!
+//! let model = Model::parse("preetham:T=2.4")?;
+//! let sky = model.sky(Sun::from_degrees(60.0, 0.0)?)?;
+//!
+//! // Zenith luminance in cd/m^2 (Preetham et al. 1999, A.2; the review's eqs. (1)-(2)).
+//! let zenith = sky.zenith();
+//! println!("Yz = {:.1} cd/m^2", zenith.luminance.unwrap());
+//!
+//! // A direction opposite the sun, 45 degrees from the zenith.
+//! let s = sky.sample(&SkyDirection::from_degrees(45.0, 180.0)?);
+//! println!("L = {:.1} cd/m^2 = {:.3} Lz, xy = {:?}", s.luminance.unwrap(), s.relative, s.chromaticity);
+//! assert!(s.relative > 0.0 && s.relative < 1.5);
+//!
+//! // Outside the fitted turbidities the model still computes, and says so.
+//! let haze = Model::parse("preetham:T=12")?.sky(Sun::from_degrees(89.0, 0.0)?)?;
+//! for d in haze.diagnostics() {
+//!     println!("warning: {d}");
+//! }
+//! assert!(!haze.diagnostics().is_empty());
+//! # Ok::<(), skylum::Error>(())
+//! ```
+
+#![warn(missing_docs)]
+
+pub mod angles;
+pub mod diagnostics;
+pub mod error;
+pub mod field;
+pub mod models;
+pub mod perez;
+pub mod sample;
+pub mod spec;
+
+pub use error::Error;
