@@ -12,7 +12,8 @@
 //! - [`models`]: the models ([`models::preetham`], ...) behind one interface, built from specs
 //!   such as `preetham:T=2.4`;
 //! - [`diagnostics`]: where a model leaves its valid domain, as data;
-//! - [`field`]: a sky evaluated over many directions.
+//! - [`field`]: a sky evaluated over many directions;
+//! - [`integrate`]: integrals over the hemisphere (illuminance from luminance).
 //!
 //! ## Example
 //!
@@ -47,6 +48,7 @@ pub mod angles;
 pub mod diagnostics;
 pub mod error;
 pub mod field;
+pub mod integrate;
 pub mod models;
 pub mod perez;
 pub mod sample;

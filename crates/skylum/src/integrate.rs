@@ -1,0 +1,92 @@
+//! Integrals over the sky hemisphere.
+//!
+//! The one shared quadrature of skylum: the cosine-weighted integral that turns a luminance
+//! distribution into horizontal illuminance, `E = int L(omega) cos Z d omega` (the standard
+//! definition; e.g. CIE S 011/E:2003, where `Dv = Lz int (L/Lz) cos Z d omega`).
+//!
+//! With `u = cos Z`, `d omega = du d alpha`, so `int f cos Z d omega = int_0^1 int_0^2pi f u
+//! d alpha du`. skylum integrates `u` by composite Gauss-Legendre and the azimuth by the
+//! trapezoidal rule (spectrally accurate for periodic integrands), with the azimuth grid aligned
+//! on a given meridian (the sun's) so that the circumsolar peak sits on a grid line.
+
+use std::f64::consts::TAU;
+
+/// Nodes and weights of 8-point Gauss-Legendre on `[-1, 1]` (Abramowitz & Stegun, table 25.4).
+const GL8: [(f64, f64); 4] = [
+    (0.183_434_642_495_649_8, 0.362_683_783_378_362_0),
+    (0.525_532_409_916_329_0, 0.313_706_645_877_887_3),
+    (0.796_666_477_413_626_7, 0.222_381_034_453_374_5),
+    (0.960_289_856_497_536_3, 0.101_228_536_290_376_3),
+];
+
+/// Resolution of a hemispherical quadrature.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Quadrature {
+    /// Panels in `u = cos Z`, each with 8 Gauss-Legendre nodes.
+    pub zenith_panels: usize,
+    /// Trapezoid steps in azimuth over the full circle.
+    pub azimuth_steps: usize,
+}
+
+impl Default for Quadrature {
+    /// 24 x 8 nodes in `cos Z`, 360 steps in azimuth: the CIE skies to better than 1e-5 relative.
+    fn default() -> Self {
+        Self {
+            zenith_panels: 24,
+            azimuth_steps: 360,
+        }
+    }
+}
+
+impl Quadrature {
+    /// `int f(Z, alpha) cos Z d omega` over the upper hemisphere; `f` takes the zenith angle and
+    /// the azimuth in radians. The azimuth grid starts at `azimuth0` (put the sun there).
+    pub fn cos_weighted(&self, azimuth0: f64, mut f: impl FnMut(f64, f64) -> f64) -> f64 {
+        let n = self.zenith_panels.max(1);
+        let m = self.azimuth_steps.max(4);
+        let h = 1.0 / n as f64;
+        let da = TAU / m as f64;
+        let mut total = 0.0;
+        for p in 0..n {
+            let mid = (p as f64 + 0.5) * h;
+            for &(x, w) in &GL8 {
+                for s in [-x, x] {
+                    let u = mid + 0.5 * h * s;
+                    let z = u.clamp(0.0, 1.0).acos();
+                    let mut ring = 0.0;
+                    for k in 0..m {
+                        ring += f(z, azimuth0 + k as f64 * da);
+                    }
+                    total += 0.5 * h * w * u * ring * da;
+                }
+            }
+        }
+        total
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    #[test]
+    fn uniform_sky_gives_pi() {
+        let v = Quadrature::default().cos_weighted(0.0, |_, _| 1.0);
+        assert!((v - PI).abs() < 1e-13, "{v}");
+    }
+
+    #[test]
+    fn moon_spencer_gives_seven_pi_over_nine() {
+        // (1 + 2 cos Z) / 3 integrates to 7 pi / 9 (CIE traditional overcast sky).
+        let v = Quadrature::default().cos_weighted(0.3, |z, _| (1.0 + 2.0 * z.cos()) / 3.0);
+        assert!((v - 7.0 * PI / 9.0).abs() < 1e-13, "{v}");
+    }
+
+    #[test]
+    fn azimuthal_dependence_integrates_exactly() {
+        // int (1 + sin Z cos a) cos Z dw = pi (the cos a term vanishes).
+        let v = Quadrature::default().cos_weighted(0.0, |z, a| 1.0 + z.sin() * a.cos());
+        assert!((v - PI).abs() < 1e-12, "{v}");
+    }
+}
