@@ -30,6 +30,8 @@ enum Command {
     Zenith(commands::zenith::Args),
     /// Evaluate a model in the directions of a CSV file (zenith_deg,azimuth_deg).
     Eval(commands::eval::Args),
+    /// The table of the 16 CIE 2003 standard general skies: groups, coefficients, descriptions.
+    CieTypes(commands::cie_types::Args),
 }
 
 fn run(cli: Cli) -> Result<(), CliError> {
@@ -37,6 +39,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
         Command::Models(a) => commands::models::run(a),
         Command::Zenith(a) => commands::zenith::run(a),
         Command::Eval(a) => commands::eval::run(a),
+        Command::CieTypes(a) => commands::cie_types::run(a),
     }
 }
 

@@ -282,3 +282,91 @@ fn bad_csv_names_file_and_line() {
     );
     assert_bad(&out, &["/nonexistent/d.csv", "cannot open"]);
 }
+
+#[test]
+fn cie_relative_only_leaves_luminance_empty() {
+    let out = skylum(
+        &["eval", "--model", "cie:type=12", "--sun-zenith", "30"],
+        Some("zenith_deg,azimuth_deg\n45,180\n"),
+    );
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let s = text(&out.stdout);
+    let row: Vec<&str> = s.lines().nth(1).unwrap().split(',').collect();
+    assert_eq!(row[3], "");
+    assert!((row[4].parse::<f64>().unwrap() - 0.45445243068520).abs() < 1e-12);
+    assert_eq!((row[5], row[6]), ("", ""));
+}
+
+#[test]
+fn cie_absolute_from_lz_dv_and_tv() {
+    let lum = |spec: &str| -> f64 {
+        let out = skylum(
+            &[
+                "zenith",
+                "--model",
+                spec,
+                "--sun-zenith",
+                "45",
+                "--format",
+                "json",
+            ],
+            None,
+        );
+        assert!(out.status.success(), "{spec}: {}", text(&out.stderr));
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        v["luminance"].as_f64().unwrap()
+    };
+    assert_eq!(lum("cie:type=12,Lz=5000"), 5000.0);
+    // Type 16: Dv = (7 pi / 9) Lz.
+    let lz = lum("cie:type=16,Dv=20000");
+    assert!(
+        (lz - 20000.0 * 9.0 / (7.0 * std::f64::consts::PI)).abs() < 1e-6,
+        "{lz}"
+    );
+    // models.md worked example: type 12, altitude 45, Tv = 3 -> 3.60 kcd/m^2.
+    assert!((lum("cie:type=12,Tv=3") - 3600.0).abs() < 5.0);
+    let kd = lum("cie:type=12,Dv=17470,zenith=kd");
+    assert!((kd - 3600.0).abs() < 10.0, "{kd}");
+}
+
+#[test]
+fn cie_types_table() {
+    let out = skylum(&["cie-types"], None);
+    assert!(out.status.success());
+    let s = text(&out.stdout);
+    assert!(s.contains("V-4") && s.contains("CIE Standard Clear Sky, low luminance turbidity"));
+    assert!(s.contains("Moon & Spencer"));
+    assert!(s.contains("not sourced"));
+    let j = skylum(&["cie-types", "--format", "json"], None);
+    let v: serde_json::Value = serde_json::from_slice(&j.stdout).unwrap();
+    assert_eq!(v.as_array().unwrap().len(), 16);
+    assert_eq!(v[11]["kittler_darula"]["A1"], 1.036);
+}
+
+#[test]
+fn cie_bad_input() {
+    let z = |model: &str| skylum(&["zenith", "--model", model, "--sun-zenith", "30"], None);
+    assert_bad(&z("cie:type=0"), &["cie:type", "1..=16"]);
+    assert_bad(&z("cie:type=17"), &["cie:type", "1..=16"]);
+    assert_bad(&z("cie:type=2.5"), &["cie:type", "integer"]);
+    assert_bad(&z("cie"), &["needs parameter 'type'"]);
+    assert_bad(
+        &z("cie:type=12,Lz=5000,Dv=20000"),
+        &["Lz and Dv", "at most one"],
+    );
+    assert_bad(&z("cie:type=12,Dv=-5"), &["cie:Dv", "> 0"]);
+    assert_bad(&z("cie:type=12,Lz=0"), &["cie:Lz", "> 0"]);
+    assert_bad(&z("cie:type=3,Tv=3"), &["Tv", "11, 12 and 13"]);
+    assert_bad(&z("cie:type=16,DvEv=0.2"), &["type 16"]);
+    assert_bad(&z("cie:type=12,zenith=kd"), &["zenith=", "Dv="]);
+}
+
+#[test]
+fn cie_kittler_darula_out_of_range_is_a_warning() {
+    let out = skylum(
+        &["zenith", "--model", "cie:type=12,Tv=3", "--sun-zenith", "5"],
+        None,
+    );
+    assert!(out.status.success());
+    assert!(text(&out.stderr).contains("formula-outside-range"));
+}

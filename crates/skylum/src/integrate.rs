@@ -4,14 +4,17 @@
 //! distribution into horizontal illuminance, `E = int L(omega) cos Z d omega` (the standard
 //! definition; e.g. CIE S 011/E:2003, where `Dv = Lz int (L/Lz) cos Z d omega`).
 //!
-//! With `u = cos Z`, `d omega = du d alpha`, so `int f cos Z d omega = int_0^1 int_0^2pi f u
-//! d alpha du`. skylum integrates `u` by composite Gauss-Legendre and the azimuth by the
+//! With `d omega = sin Z dZ d alpha`, `int f cos Z d omega = int_0^pi/2 int_0^2pi f cos Z sin Z
+//! d alpha dZ`. skylum integrates `Z` by composite Gauss-Legendre and the azimuth by the
 //! trapezoidal rule (spectrally accurate for periodic integrands), with the azimuth grid aligned
-//! on a given meridian (the sun's) so that the circumsolar peak sits on a grid line.
+//! on a given meridian (the sun's) so that the circumsolar peak sits on a grid line. `Z` rather
+//! than `cos Z` is the variable because the indicatrix `exp(d chi)` of a sun at the zenith is smooth
+//! in `Z` but has a square-root singularity in `cos Z`.
 
 use std::f64::consts::TAU;
 
 /// Nodes and weights of 8-point Gauss-Legendre on `[-1, 1]` (Abramowitz & Stegun, table 25.4).
+#[allow(clippy::excessive_precision)] // the table's digits, as published
 const GL8: [(f64, f64); 4] = [
     (0.183_434_642_495_649_8, 0.362_683_783_378_362_0),
     (0.525_532_409_916_329_0, 0.313_706_645_877_887_3),
@@ -22,14 +25,14 @@ const GL8: [(f64, f64); 4] = [
 /// Resolution of a hemispherical quadrature.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Quadrature {
-    /// Panels in `u = cos Z`, each with 8 Gauss-Legendre nodes.
+    /// Panels in the zenith angle `Z`, each with 8 Gauss-Legendre nodes.
     pub zenith_panels: usize,
     /// Trapezoid steps in azimuth over the full circle.
     pub azimuth_steps: usize,
 }
 
 impl Default for Quadrature {
-    /// 24 x 8 nodes in `cos Z`, 360 steps in azimuth: the CIE skies to better than 1e-5 relative.
+    /// 24 x 8 nodes in `Z`, 360 steps in azimuth: the CIE skies to better than 1e-5 relative.
     fn default() -> Self {
         Self {
             zenith_panels: 24,
@@ -44,20 +47,20 @@ impl Quadrature {
     pub fn cos_weighted(&self, azimuth0: f64, mut f: impl FnMut(f64, f64) -> f64) -> f64 {
         let n = self.zenith_panels.max(1);
         let m = self.azimuth_steps.max(4);
-        let h = 1.0 / n as f64;
+        let h = std::f64::consts::FRAC_PI_2 / n as f64;
         let da = TAU / m as f64;
         let mut total = 0.0;
         for p in 0..n {
             let mid = (p as f64 + 0.5) * h;
             for &(x, w) in &GL8 {
                 for s in [-x, x] {
-                    let u = mid + 0.5 * h * s;
-                    let z = u.clamp(0.0, 1.0).acos();
+                    let z = mid + 0.5 * h * s;
+                    let (sz, cz) = z.sin_cos();
                     let mut ring = 0.0;
                     for k in 0..m {
                         ring += f(z, azimuth0 + k as f64 * da);
                     }
-                    total += 0.5 * h * w * u * ring * da;
+                    total += 0.5 * h * w * cz * sz * ring * da;
                 }
             }
         }

@@ -74,3 +74,54 @@ fn preetham_cie_differs_from_preetham_but_agrees_at_the_zenith() {
     assert!((a.sample(&d).relative - b.sample(&d).relative).abs() > 1e-3);
     assert_eq!(a.zenith_luminance(), b.zenith_luminance());
 }
+
+mod cie {
+    use proptest::prelude::*;
+    use skylum::angles::{SkyDirection, Sun};
+    use skylum::models::cie::{Cie, ZenithSource};
+
+    fn sky(t: u8, sz: f64, sa: f64) -> skylum::models::cie::CieSky {
+        Cie::new(t, ZenithSource::Relative, 133.8)
+            .unwrap()
+            .at(Sun::from_degrees(sz, sa).unwrap())
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(256))]
+
+        #[test]
+        fn one_at_the_zenith(t in 1u8..=16, sz in 0.0f64..=90.0, sa in 0.0f64..360.0) {
+            let r = sky(t, sz, sa).sample(&SkyDirection::ZENITH).relative;
+            prop_assert!((r - 1.0).abs() < 1e-12, "type {t}: {r}");
+        }
+
+        #[test]
+        fn symmetric_about_the_solar_meridian(
+            t in 1u8..=16, sz in 0.0f64..=90.0, sa in 0.0f64..360.0,
+            vz in 0.0f64..=90.0, dphi in 0.0f64..=180.0,
+        ) {
+            let s = sky(t, sz, sa);
+            let l = s.sample(&SkyDirection::from_degrees(vz, sa + dphi).unwrap()).relative;
+            let r = s.sample(&SkyDirection::from_degrees(vz, sa - dphi).unwrap()).relative;
+            prop_assert!((l - r).abs() <= 1e-9 * l.abs().max(1e-12), "type {t}: {l} vs {r}");
+        }
+
+        #[test]
+        fn azimuthally_uniform_types(
+            ti in 0usize..4, sz in 0.0f64..=90.0, vz in 0.0f64..=90.0,
+            a in 0.0f64..360.0, b in 0.0f64..360.0,
+        ) {
+            let t = [1u8, 3, 5, 16][ti];
+            let s = sky(t, sz, 0.0);
+            let x = s.sample(&SkyDirection::from_degrees(vz, a).unwrap()).relative;
+            let y = s.sample(&SkyDirection::from_degrees(vz, b).unwrap()).relative;
+            prop_assert!((x - y).abs() <= 1e-12 * x.abs(), "type {t}: {x} vs {y}");
+        }
+
+        #[test]
+        fn positive_everywhere(t in 1u8..=16, sz in 0.0f64..=90.0, vz in 0.0f64..=90.0, a in 0.0f64..360.0) {
+            let r = sky(t, sz, 0.0).sample(&SkyDirection::from_degrees(vz, a).unwrap()).relative;
+            prop_assert!(r > 0.0 && r.is_finite());
+        }
+    }
+}

@@ -1,5 +1,6 @@
 //! One module per subcommand.
 
+pub mod cie_types;
 pub mod eval;
 pub mod models;
 pub mod zenith;

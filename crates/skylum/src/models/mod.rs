@@ -8,6 +8,7 @@
 //! Dispatch over models is an `enum`, matched once per call; bulk evaluation
 //! ([`crate::field`]) matches once per batch so that inner loops see one concrete model.
 
+pub mod cie;
 pub mod preetham;
 
 use crate::angles::{SkyDirection, Sun};
@@ -76,6 +77,74 @@ const PREETHAM_NOTES: &[&str] = &[
     "sun zenith 0..=90 deg; view zenith 0..=90 deg",
 ];
 
+const CIE_PARAMS: &[ParamInfo] = &[
+    ParamInfo {
+        key: "type",
+        unit: "",
+        default: None,
+        valid: "integer 1..=16",
+        description: "ISO 15469:2004 / CIE S 011/E:2003 sky type (see `skylum cie-types`); \
+                      16 is the traditional overcast sky of Moon & Spencer, eq. (6)",
+    },
+    ParamInfo {
+        key: "Lz",
+        unit: "cd/m^2",
+        default: None,
+        valid: "> 0",
+        description: "zenith luminance, given directly",
+    },
+    ParamInfo {
+        key: "Dv",
+        unit: "lx",
+        default: None,
+        valid: "> 0",
+        description: "diffuse horizontal illuminance; Lz = Dv / int (L/Lz) cos Z dw (exact \
+                      integral, default) or by Kittler-Darula eq. 12 with zenith=kd",
+    },
+    ParamInfo {
+        key: "zenith",
+        unit: "",
+        default: Some("integral"),
+        valid: "integral | kd (only with Dv)",
+        description: "how Dv becomes Lz: the exact integral of the ISO distribution, or \
+                      Kittler & Darula eq. 12 with Ev = solar_constant sin(altitude) (eq. 11)",
+    },
+    ParamInfo {
+        key: "DvEv",
+        unit: "",
+        default: None,
+        valid: "> 0",
+        description: "ratio Dv/Ev of diffuse to extraterrestrial horizontal illuminance; \
+                      Lz by Kittler & Darula eq. 12 (types 1..15)",
+    },
+    ParamInfo {
+        key: "Tv",
+        unit: "",
+        default: None,
+        valid: "> 0; types 11, 12, 13 only",
+        description: "luminous turbidity; Lz by Kittler & Darula eq. 13 (A1, A2 published for \
+                      types 11-13 only)",
+    },
+    ParamInfo {
+        key: "solar_constant",
+        unit: "klx",
+        default: Some("133.8"),
+        valid: "> 0",
+        description: "luminous solar constant of eq. 11: 133.8 (CIE 85, used by Kittler & \
+                      Darula; default), 133.334 (Darula, Kittler & Gueymard 2005), 127.5 (IES, \
+                      Radiance gendaylit)",
+    },
+];
+
+const CIE_NOTES: &[&str] = &[
+    "relative only (luminance empty in eval) unless one of Lz, Dv, DvEv, Tv is given; at most one",
+    "Kittler-Darula B, C, D, E per type: types 11-13 quoted from eSim 2002 table 2, B of types 1 \
+     and 5 quoted; the other values are NOT SOURCED from a reachable primary table, only \
+     cross-checked against the exact integral (within 0-4 %); see `skylum cie-types`",
+    "diagnostics: Kittler-Darula formulas at sun zenith below 10 deg; non-positive zenith luminance",
+    "horizon: the gradation at Z = 90 deg is its limit 1, as the standard prescribes",
+];
+
 /// Every model skylum knows.
 pub fn catalogue() -> &'static [ModelInfo] {
     &[
@@ -100,6 +169,17 @@ pub fn catalogue() -> &'static [ModelInfo] {
             params: PREETHAM_PARAMS,
             notes: PREETHAM_NOTES,
         },
+        ModelInfo {
+            name: "cie",
+            summary: "the 16 CIE 2003 standard general skies, with absolute zenith luminance \
+                      from Lz, Dv, or Kittler & Darula",
+            source: "ISO 15469:2004 / CIE S 011/E:2003; R. Kittler, S. Darula, eSim 2002 (zenith \
+                     luminance); Zotti et al. 2007 eqs. (5), (6)",
+            colour: false,
+            example: "cie:type=12,Dv=20000",
+            params: CIE_PARAMS,
+            notes: CIE_NOTES,
+        },
     ]
 }
 
@@ -113,6 +193,8 @@ pub fn names() -> Vec<&'static str> {
 pub enum Model {
     /// Preetham et al. 1999, in either Perez form.
     Preetham(preetham::Preetham),
+    /// A CIE 2003 standard general sky.
+    Cie(cie::Cie),
 }
 
 impl Model {
@@ -145,6 +227,7 @@ impl Model {
             "preetham-cie" => {
                 Model::Preetham(preetham::Preetham::from_params(&mut p, PerezForm::Cie2003)?)
             }
+            "cie" => Model::Cie(cie::Cie::from_params(&mut p)?),
             other => unreachable!("catalogue lists '{other}' without a constructor"),
         };
         p.finish()?;
@@ -155,6 +238,7 @@ impl Model {
     pub fn name(&self) -> &'static str {
         match self {
             Model::Preetham(m) => m.name(),
+            Model::Cie(_) => "cie",
         }
     }
 
@@ -162,6 +246,7 @@ impl Model {
     pub fn spec(&self) -> String {
         match self {
             Model::Preetham(m) => m.spec(),
+            Model::Cie(m) => m.spec(),
         }
     }
 
@@ -178,15 +263,22 @@ impl Model {
     pub fn sky(&self, sun: Sun) -> Result<Sky, Error> {
         Ok(match self {
             Model::Preetham(m) => Sky::Preetham(m.at(sun)),
+            Model::Cie(m) => Sky::Cie(m.at(sun)),
         })
     }
 }
 
 /// A model with the sun fixed: ready to evaluate in any direction.
+///
+/// Built once per sun and evaluated millions of times, so its variants are stored inline
+/// (no boxing) even where their sizes differ.
 #[derive(Debug, Clone, PartialEq)]
+#[allow(clippy::large_enum_variant)]
 pub enum Sky {
     /// A Preetham sky.
     Preetham(preetham::PreethamSky),
+    /// A CIE sky.
+    Cie(cie::CieSky),
 }
 
 impl Sky {
@@ -194,6 +286,7 @@ impl Sky {
     pub fn name(&self) -> &'static str {
         match self {
             Sky::Preetham(s) => s.model().name(),
+            Sky::Cie(_) => "cie",
         }
     }
 
@@ -201,6 +294,7 @@ impl Sky {
     pub fn sun(&self) -> Sun {
         match self {
             Sky::Preetham(s) => s.sun(),
+            Sky::Cie(s) => s.sun(),
         }
     }
 
@@ -209,6 +303,7 @@ impl Sky {
     pub fn sample(&self, dir: &SkyDirection) -> SkySample {
         match self {
             Sky::Preetham(s) => s.sample(dir),
+            Sky::Cie(s) => s.sample(dir),
         }
     }
 
@@ -221,6 +316,7 @@ impl Sky {
     pub fn diagnostics(&self) -> Vec<Diagnostic> {
         match self {
             Sky::Preetham(s) => s.diagnostics(),
+            Sky::Cie(s) => s.diagnostics(),
         }
     }
 

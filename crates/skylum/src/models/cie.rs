@@ -1,0 +1,837 @@
+//! The CIE 2003 standard general skies: ISO 15469:2004 / CIE S 011/E:2003.
+//!
+//! Fifteen relative luminance distributions built from six gradation groups (`a`, `b`) and six
+//! indicatrix groups (`c`, `d`, `e`) in the CIE form of the Perez function (Zotti et al. 2007,
+//! eq. (5)):
+//!
+//! `L / Lz = f(chi) phi(Z) / (f(Zs) phi(0))`, with `phi(Z) = 1 + a exp(b / cos Z)` (and
+//! `phi(90 deg) = 1`) and `f(chi) = 1 + c [exp(d chi) - exp(d pi/2)] + e cos^2 chi`,
+//!
+//! plus type 16, the traditional overcast sky of Moon & Spencer (1942), the review's eq. (6):
+//! `L / Lz = (1 + 2 cos Z) / 3`.
+//!
+//! The standard gives no absolute luminance. skylum takes the zenith luminance from one of
+//! ([`ZenithSource`]):
+//! - `Lz` given in cd/m^2;
+//! - `Dv`, the diffuse horizontal illuminance (lx), through the exact hemispherical integral
+//!   `Lz = Dv / int (L/Lz) cos Z d omega` (computed once per sky, by [`crate::integrate`]), or
+//!   through Kittler & Darula's eq. 12 with `Ev = solar constant x sin(gamma_s)` (eq. 11);
+//! - `DvEv`, the ratio `Dv / Ev`, through Kittler & Darula's eq. 12;
+//! - `Tv`, the luminous turbidity, through Kittler & Darula's eq. 13 (types 11-13 only, the
+//!   types whose `A1`, `A2` are published).
+//!
+//! Sources: groups and types from colour-science `colour/phenomena/sky/cie2003.py` and
+//! Frudawski/LightingToolbox `cietable` (identical); Kittler & Darula, *CIE General Sky Standard
+//! Defining Luminance Distributions*, eSim 2002 (as quoted in `references/models.md` section 1).
+
+use crate::angles::{SkyDirection, Sun};
+use crate::diagnostics::{Diagnostic, DiagnosticKind};
+use crate::error::{Error, Range};
+use crate::integrate::Quadrature;
+use crate::perez::{PerezCoefficients, PerezForm, PerezFunction};
+use crate::sample::SkySample;
+use crate::spec::SpecParams;
+
+/// A gradation group of ISO 15469: `(a, b)` of `phi(Z) = 1 + a exp(b / cos Z)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GradationGroup {
+    /// Roman numeral, I..VI.
+    pub name: &'static str,
+    /// `a`.
+    pub a: f64,
+    /// `b`.
+    pub b: f64,
+}
+
+/// An indicatrix group of ISO 15469: `(c, d, e)` of
+/// `f(chi) = 1 + c [exp(d chi) - exp(d pi/2)] + e cos^2 chi`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IndicatrixGroup {
+    /// Number, 1..6.
+    pub name: &'static str,
+    /// `c`.
+    pub c: f64,
+    /// `d`.
+    pub d: f64,
+    /// `e`.
+    pub e: f64,
+}
+
+/// The six gradation groups (ISO 15469:2004 table 1).
+pub const GRADATION_GROUPS: [GradationGroup; 6] = [
+    GradationGroup {
+        name: "I",
+        a: 4.0,
+        b: -0.70,
+    },
+    GradationGroup {
+        name: "II",
+        a: 1.1,
+        b: -0.80,
+    },
+    GradationGroup {
+        name: "III",
+        a: 0.0,
+        b: -1.0,
+    },
+    GradationGroup {
+        name: "IV",
+        a: -1.0,
+        b: -0.55,
+    },
+    GradationGroup {
+        name: "V",
+        a: -1.0,
+        b: -0.32,
+    },
+    GradationGroup {
+        name: "VI",
+        a: -1.0,
+        b: -0.15,
+    },
+];
+
+/// The six indicatrix groups (ISO 15469:2004 table 2).
+pub const INDICATRIX_GROUPS: [IndicatrixGroup; 6] = [
+    IndicatrixGroup {
+        name: "1",
+        c: 0.0,
+        d: -1.0,
+        e: 0.0,
+    },
+    IndicatrixGroup {
+        name: "2",
+        c: 2.0,
+        d: -1.5,
+        e: 0.15,
+    },
+    IndicatrixGroup {
+        name: "3",
+        c: 5.0,
+        d: -2.5,
+        e: 0.30,
+    },
+    IndicatrixGroup {
+        name: "4",
+        c: 10.0,
+        d: -3.0,
+        e: 0.45,
+    },
+    IndicatrixGroup {
+        name: "5",
+        c: 16.0,
+        d: -3.0,
+        e: 0.30,
+    },
+    IndicatrixGroup {
+        name: "6",
+        c: 24.0,
+        d: -2.8,
+        e: 0.15,
+    },
+];
+
+/// Kittler & Darula's eq. 12 coefficients `B, C, D, E` for one type, and eq. 13's `A1, A2`
+/// where published, with how each value is sourced.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KittlerDarula {
+    /// `B`.
+    pub b: f64,
+    /// `C`.
+    pub c: f64,
+    /// `D`.
+    pub d: f64,
+    /// `E`.
+    pub e: f64,
+    /// `(A1, A2)` of eq. 13, where published.
+    pub a1_a2: Option<(f64, f64)>,
+    /// How the values are sourced (models.md section 1 status tags).
+    pub status: &'static str,
+}
+
+/// One of the 16 CIE standard general skies.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CieType {
+    /// 1..16.
+    pub number: u8,
+    /// Index into [`GRADATION_GROUPS`] and [`INDICATRIX_GROUPS`]; `None` for type 16.
+    pub groups: Option<(usize, usize)>,
+    /// The standard's description (Zotti et al. 2007, table 1).
+    pub description: &'static str,
+    /// Kittler & Darula's zenith luminance coefficients (types 1..15).
+    pub kittler_darula: Option<KittlerDarula>,
+}
+
+const fn kd(b: f64, c: f64, d: f64, e: f64, status: &'static str) -> Option<KittlerDarula> {
+    Some(KittlerDarula {
+        b,
+        c,
+        d,
+        e,
+        a1_a2: None,
+        status,
+    })
+}
+
+const fn kd_tv(
+    b: f64,
+    c: f64,
+    d: f64,
+    e: f64,
+    a1: f64,
+    a2: f64,
+    status: &'static str,
+) -> Option<KittlerDarula> {
+    Some(KittlerDarula {
+        b,
+        c,
+        d,
+        e,
+        a1_a2: Some((a1, a2)),
+        status,
+    })
+}
+
+const UNSOURCED: &str = "not sourced: no primary table reachable; B..E cross-checked against \
+                         the integral of the ISO distribution (models.md section 1, [R])";
+
+/// All 16 types (ISO 15469:2004 table 3; Kittler & Darula eSim 2002 table 2 for B..E, A1, A2).
+pub const CIE_TYPES: [CieType; 16] = [
+    CieType { number: 1, groups: Some((0, 0)), description: "CIE Standard Overcast Sky, steep luminance gradation towards zenith, azimuthal uniformity", kittler_darula: kd(54.63, 1.00, 0.00, 0.00, "B quoted from eSim 2002 [S]; C, D, E not sourced, exact against the integral [R]") },
+    CieType { number: 2, groups: Some((0, 1)), description: "Overcast, with steep luminance gradation and slight brightening towards the sun", kittler_darula: kd(12.35, 3.68, 0.59, 50.47, UNSOURCED) },
+    CieType { number: 3, groups: Some((1, 0)), description: "Overcast, moderately graded with azimuthal uniformity", kittler_darula: kd(48.30, 1.00, 0.00, 0.00, UNSOURCED) },
+    CieType { number: 4, groups: Some((1, 1)), description: "Overcast, moderately graded and slight brightening towards the sun", kittler_darula: kd(12.23, 3.57, 0.57, 44.27, UNSOURCED) },
+    CieType { number: 5, groups: Some((2, 0)), description: "Sky of uniform luminance", kittler_darula: kd(42.59, 1.00, 0.00, 0.00, "B = 42.6 quoted from eSim 2002 [S]; 42.59 = 133.8/pi; C, D, E exact [R]") },
+    CieType { number: 6, groups: Some((2, 1)), description: "Partly cloudy sky, no gradation towards zenith, slight brightening towards the sun", kittler_darula: kd(11.84, 3.53, 0.55, 38.78, UNSOURCED) },
+    CieType { number: 7, groups: Some((2, 2)), description: "Partly cloudy sky, no gradation towards zenith, brighter circumsolar region", kittler_darula: kd(21.72, 4.52, 0.64, 34.56, UNSOURCED) },
+    CieType { number: 8, groups: Some((2, 3)), description: "Partly cloudy sky, no gradation towards zenith, distinct solar corona", kittler_darula: kd(29.35, 4.94, 0.70, 30.41, UNSOURCED) },
+    CieType { number: 9, groups: Some((3, 1)), description: "Partly cloudy, with the obscured sun", kittler_darula: kd(10.34, 3.45, 0.50, 27.47, UNSOURCED) },
+    CieType { number: 10, groups: Some((3, 2)), description: "Partly cloudy, with brighter circumsolar region", kittler_darula: kd(18.41, 4.27, 0.63, 24.04, UNSOURCED) },
+    CieType { number: 11, groups: Some((3, 3)), description: "White-blue sky with distinct solar corona", kittler_darula: kd_tv(24.41, 4.60, 0.72, 20.76, 1.440, -0.750, "quoted from eSim 2002 table 2 [S]") },
+    CieType { number: 12, groups: Some((4, 3)), description: "CIE Standard Clear Sky, low luminance turbidity", kittler_darula: kd_tv(23.00, 4.43, 0.74, 18.52, 1.036, 0.710, "quoted from eSim 2002 table 2 [S]") },
+    CieType { number: 13, groups: Some((4, 4)), description: "CIE Standard Clear Sky, polluted atmosphere", kittler_darula: kd_tv(27.45, 4.61, 0.76, 16.59, 1.244, -0.840, "quoted from eSim 2002 table 2 [S]") },
+    CieType { number: 14, groups: Some((5, 4)), description: "Cloudless turbid sky with broad solar corona", kittler_darula: kd(25.54, 4.40, 0.79, 14.56, UNSOURCED) },
+    CieType { number: 15, groups: Some((5, 5)), description: "White-blue turbid sky with broad solar corona", kittler_darula: kd(28.08, 4.13, 0.79, 13.00, UNSOURCED) },
+    CieType { number: 16, groups: None, description: "CIE Traditional Overcast Sky (Moon & Spencer 1942)", kittler_darula: None },
+];
+
+impl CieType {
+    /// Type `n` (1..16).
+    pub fn get(n: u8) -> Result<&'static CieType, Error> {
+        CIE_TYPES
+            .iter()
+            .find(|t| t.number == n)
+            .ok_or_else(|| Error::out_of_range("cie:type", n as f64, TYPE_RANGE))
+    }
+
+    /// The gradation group, if the type has one (types 1..15).
+    pub fn gradation(&self) -> Option<&'static GradationGroup> {
+        self.groups.map(|(g, _)| &GRADATION_GROUPS[g])
+    }
+
+    /// The indicatrix group, if the type has one (types 1..15).
+    pub fn indicatrix(&self) -> Option<&'static IndicatrixGroup> {
+        self.groups.map(|(_, i)| &INDICATRIX_GROUPS[i])
+    }
+
+    /// The groups as written in the standard, e.g. `V-4`; `-` for type 16.
+    pub fn group_label(&self) -> String {
+        match (self.gradation(), self.indicatrix()) {
+            (Some(g), Some(i)) => format!("{}-{}", g.name, i.name),
+            _ => "-".into(),
+        }
+    }
+
+    /// The Perez coefficients `a..e` of the type (types 1..15).
+    pub fn perez(&self) -> Option<PerezCoefficients> {
+        let (g, i) = (self.gradation()?, self.indicatrix()?);
+        Some(PerezCoefficients {
+            a: g.a,
+            b: g.b,
+            c: i.c,
+            d: i.d,
+            e: i.e,
+        })
+    }
+}
+
+/// Valid sky types.
+pub const TYPE_RANGE: Range = Range::closed(1.0, 16.0, "");
+
+/// The luminous solar constant, klx: sources disagree (models.md section 1).
+pub mod solar_constant {
+    /// 133.8 klx: used in Kittler & Darula's eSim 2002 equations, credited to CIE 85 (default).
+    pub const CIE85_KLX: f64 = 133.8;
+    /// 133.334 klx: Darula, Kittler & Gueymard, Solar Energy 79 (2005) 559-565.
+    pub const DARULA_2005_KLX: f64 = 133.334;
+    /// 127.5 klx: Radiance gendaylit (IES value).
+    pub const IES_KLX: f64 = 127.5;
+}
+
+/// Kittler & Darula's zenith formulas are stated for sun zenith angles `10 deg <~ theta_s < 90 deg`
+/// (Zotti et al. 2007, section 4, after Darula & Kittler eSim 2002). For a sun nearer the zenith
+/// they are extrapolated (and `cos^D` of the solar altitude makes them grow without bound), which
+/// skylum reports as a diagnostic.
+pub const KD_MIN_SUN_ZENITH_DEG: f64 = 10.0;
+
+/// Where the absolute zenith luminance comes from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ZenithSource {
+    /// None: the sky is relative only.
+    Relative,
+    /// Given, cd/m^2.
+    Luminance(f64),
+    /// Diffuse horizontal illuminance (lx) through the exact hemispherical integral.
+    DiffuseIntegral(f64),
+    /// Diffuse horizontal illuminance (lx) through Kittler & Darula eq. 12, with
+    /// `Ev = solar constant x sin(gamma_s)` (eq. 11).
+    DiffuseKittlerDarula(f64),
+    /// `Dv / Ev` through Kittler & Darula eq. 12.
+    DiffuseRatio(f64),
+    /// Luminous turbidity through Kittler & Darula eq. 13.
+    Turbidity(f64),
+}
+
+/// A CIE standard general sky with its zenith luminance source.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Cie {
+    sky_type: &'static CieType,
+    zenith: ZenithSource,
+    solar_constant_klx: f64,
+}
+
+impl Cie {
+    /// Type `number` (1..16) with a zenith source, and the luminous solar constant in klx used by
+    /// eq. 11 ([`solar_constant::CIE85_KLX`] by default).
+    ///
+    /// ```
+    /// use skylum::models::cie::{Cie, ZenithSource};
+    /// let c = Cie::new(12, ZenithSource::Relative, 133.8).unwrap();
+    /// assert_eq!(c.spec(), "cie:type=12");
+    /// assert!(Cie::new(17, ZenithSource::Relative, 133.8).is_err());
+    /// assert!(Cie::new(1, ZenithSource::Turbidity(3.0), 133.8).is_err()); // no A1, A2 for type 1
+    /// ```
+    pub fn new(number: u8, zenith: ZenithSource, solar_constant_klx: f64) -> Result<Self, Error> {
+        let sky_type = CieType::get(number)?;
+        let positive = |name: &str, v: f64| {
+            if Range::above(0.0, "").contains(v) {
+                Ok(())
+            } else {
+                Err(Error::out_of_range(
+                    format!("cie:{name}"),
+                    v,
+                    Range::above(0.0, ""),
+                ))
+            }
+        };
+        match zenith {
+            ZenithSource::Relative => {}
+            ZenithSource::Luminance(v) => positive("Lz", v)?,
+            ZenithSource::DiffuseIntegral(v) | ZenithSource::DiffuseKittlerDarula(v) => {
+                positive("Dv", v)?
+            }
+            ZenithSource::DiffuseRatio(v) => positive("DvEv", v)?,
+            ZenithSource::Turbidity(v) => positive("Tv", v)?,
+        }
+        positive("solar_constant", solar_constant_klx)?;
+        let kd_needed = matches!(
+            zenith,
+            ZenithSource::DiffuseKittlerDarula(_)
+                | ZenithSource::DiffuseRatio(_)
+                | ZenithSource::Turbidity(_)
+        );
+        if kd_needed && sky_type.kittler_darula.is_none() {
+            return Err(Error::Conflict {
+                model: "cie",
+                message: "type 16 has no Kittler-Darula zenith formula: give Lz= or Dv= \
+                          (through the integral)"
+                    .into(),
+            });
+        }
+        if matches!(zenith, ZenithSource::Turbidity(_))
+            && sky_type.kittler_darula.and_then(|k| k.a1_a2).is_none()
+        {
+            return Err(Error::Conflict {
+                model: "cie",
+                message: format!(
+                    "Tv= (Kittler & Darula eq. 13) needs A1, A2, published only for types 11, 12 \
+                     and 13, not type {number}: give Lz=, Dv= or DvEv= instead"
+                ),
+            });
+        }
+        Ok(Self {
+            sky_type,
+            zenith,
+            solar_constant_klx,
+        })
+    }
+
+    /// Reads `type`, one zenith source and the options from a spec.
+    pub(crate) fn from_params(p: &mut SpecParams) -> Result<Self, Error> {
+        let t = p.required_number("type", &TYPE_RANGE)?;
+        if t.fract() != 0.0 {
+            return Err(Error::Invalid {
+                parameter: "cie:type".into(),
+                value: t.to_string(),
+                expected: "an integer 1..=16".into(),
+            });
+        }
+        let sources: Vec<&str> = ["Lz", "Dv", "DvEv", "Tv"]
+            .into_iter()
+            .filter(|k| p.has(k))
+            .collect();
+        if sources.len() > 1 {
+            return Err(Error::Conflict {
+                model: "cie",
+                message: format!(
+                    "{} each set the zenith luminance: give at most one of Lz, Dv, DvEv, Tv",
+                    sources.join(" and ")
+                ),
+            });
+        }
+        let any = Range::finite("");
+        let lz = p.number("Lz", &any)?;
+        let dv = p.number("Dv", &any)?;
+        let ratio = p.number("DvEv", &any)?;
+        let tv = p.number("Tv", &any)?;
+        let method = p.choice("zenith", &["integral", "kd"])?;
+        let sc = p
+            .number("solar_constant", &any)?
+            .unwrap_or(solar_constant::CIE85_KLX);
+        if method.is_some() && dv.is_none() {
+            return Err(Error::Conflict {
+                model: "cie",
+                message: "zenith= chooses how Dv= becomes a zenith luminance: give Dv= with it"
+                    .into(),
+            });
+        }
+        let zenith = match (lz, dv, ratio, tv) {
+            (Some(v), ..) => ZenithSource::Luminance(v),
+            (_, Some(v), ..) if method == Some("kd") => ZenithSource::DiffuseKittlerDarula(v),
+            (_, Some(v), ..) => ZenithSource::DiffuseIntegral(v),
+            (_, _, Some(v), _) => ZenithSource::DiffuseRatio(v),
+            (_, _, _, Some(v)) => ZenithSource::Turbidity(v),
+            _ => ZenithSource::Relative,
+        };
+        Self::new(t as u8, zenith, sc)
+    }
+
+    /// The sky type.
+    pub fn sky_type(&self) -> &'static CieType {
+        self.sky_type
+    }
+
+    /// The zenith luminance source.
+    pub fn zenith_source(&self) -> ZenithSource {
+        self.zenith
+    }
+
+    /// The canonical spec, e.g. `cie:type=12,Dv=20000`.
+    pub fn spec(&self) -> String {
+        let mut s = format!("cie:type={}", self.sky_type.number);
+        match self.zenith {
+            ZenithSource::Relative => {}
+            ZenithSource::Luminance(v) => s.push_str(&format!(",Lz={v}")),
+            ZenithSource::DiffuseIntegral(v) => s.push_str(&format!(",Dv={v}")),
+            ZenithSource::DiffuseKittlerDarula(v) => s.push_str(&format!(",Dv={v},zenith=kd")),
+            ZenithSource::DiffuseRatio(v) => s.push_str(&format!(",DvEv={v}")),
+            ZenithSource::Turbidity(v) => s.push_str(&format!(",Tv={v}")),
+        }
+        if self.solar_constant_klx != solar_constant::CIE85_KLX {
+            s.push_str(&format!(",solar_constant={}", self.solar_constant_klx));
+        }
+        s
+    }
+
+    /// The sky for one sun.
+    pub fn at(&self, sun: Sun) -> CieSky {
+        let perez = self
+            .sky_type
+            .perez()
+            .map(|k| PerezFunction::new(k, PerezForm::Cie2003));
+        let norm = perez.map(|f| f.at_zenith(sun.zenith())).unwrap_or(1.0);
+        let mut sky = CieSky {
+            model: self.clone(),
+            sun,
+            perez,
+            norm,
+            zenith_luminance: None,
+            relative_integral: None,
+        };
+        let integral = || sky.relative_illuminance_integral(&Quadrature::default());
+        let lz = match self.zenith {
+            ZenithSource::Relative => None,
+            ZenithSource::Luminance(v) => Some(v),
+            ZenithSource::DiffuseIntegral(dv) => {
+                let i = integral();
+                sky.relative_integral = Some(i);
+                Some(dv / i)
+            }
+            ZenithSource::DiffuseKittlerDarula(dv) => {
+                let ev = self.solar_constant_klx * 1000.0 * sun.altitude().sin();
+                self.kd_eq12(sun, dv / ev)
+            }
+            ZenithSource::DiffuseRatio(r) => self.kd_eq12(sun, r),
+            ZenithSource::Turbidity(tv) => self.kd_eq13(sun, tv),
+        };
+        sky.zenith_luminance = lz;
+        sky
+    }
+
+    /// Kittler & Darula eq. 12: `Lvz = (Dv/Ev) [B sin^C gs / cos^D gs + E sin gs]` kcd/m^2, in
+    /// cd/m^2 (`gs` the solar altitude).
+    fn kd_eq12(&self, sun: Sun, ratio: f64) -> Option<f64> {
+        let k = self.sky_type.kittler_darula?;
+        let (s, c) = sun.altitude().sin_cos();
+        Some(ratio * (k.b * s.powf(k.c) / c.powf(k.d) + k.e * s) * 1000.0)
+    }
+
+    /// Kittler & Darula eq. 13: `Lvz = (A1 Tv + A2) sin gs + 0.7 (Tv + 1) sin^C gs / cos^D gs
+    /// + 0.04 Tv` kcd/m^2, in cd/m^2.
+    fn kd_eq13(&self, sun: Sun, tv: f64) -> Option<f64> {
+        let k = self.sky_type.kittler_darula?;
+        let (a1, a2) = k.a1_a2?;
+        let (s, c) = sun.altitude().sin_cos();
+        Some(
+            ((a1 * tv + a2) * s + 0.7 * (tv + 1.0) * s.powf(k.c) / c.powf(k.d) + 0.04 * tv)
+                * 1000.0,
+        )
+    }
+
+    /// `Lvz / Dv` of eq. 12 with `Ev = solar constant x sin gamma_s`, sr^-1, for a sun: what the
+    /// Kittler-Darula fit says the exact integral is.
+    pub fn kittler_darula_lz_per_dv(&self, sun: Sun) -> Option<f64> {
+        let ev = self.solar_constant_klx * 1000.0 * sun.altitude().sin();
+        self.kd_eq12(sun, 1.0 / ev)
+    }
+}
+
+/// A CIE sky for one sun.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CieSky {
+    model: Cie,
+    sun: Sun,
+    perez: Option<PerezFunction>,
+    norm: f64,
+    zenith_luminance: Option<f64>,
+    relative_integral: Option<f64>,
+}
+
+impl CieSky {
+    /// The model.
+    pub fn model(&self) -> &Cie {
+        &self.model
+    }
+
+    /// The sun.
+    pub fn sun(&self) -> Sun {
+        self.sun
+    }
+
+    /// The zenith luminance in cd/m^2, if the sky is absolute.
+    pub fn zenith_luminance(&self) -> Option<f64> {
+        self.zenith_luminance
+    }
+
+    /// `L / Lz` from the view zenith angle `Z`, the angle to the sun `chi` and `cos chi`.
+    #[inline]
+    pub fn relative_angles(&self, zenith: f64, chi: f64, cos_chi: f64) -> f64 {
+        match &self.perez {
+            Some(f) => f.gradation(zenith.cos()) * f.indicatrix(chi, cos_chi) / self.norm,
+            // Type 16, eq. (6): (1 + 2 cos Z) / 3 = (1 + 2 sin(elevation)) / 3.
+            None => (1.0 + 2.0 * zenith.cos()) / 3.0,
+        }
+    }
+
+    /// The sky in one direction.
+    #[inline]
+    pub fn sample(&self, dir: &SkyDirection) -> SkySample {
+        let (chi, cos_chi) = self.sun.gamma_to(dir);
+        let rel = self.relative_angles(dir.zenith(), chi, cos_chi);
+        SkySample {
+            luminance: self.zenith_luminance.map(|l| l * rel),
+            relative: rel,
+            chromaticity: None,
+        }
+    }
+
+    /// `int (L/Lz) cos Z d omega` over the hemisphere, sr: the ratio `Dv / Lz`.
+    ///
+    /// Cached when the sky was built from `Dv`; otherwise computed with `q`.
+    pub fn relative_illuminance_integral(&self, q: &Quadrature) -> f64 {
+        if let Some(i) = self.relative_integral {
+            return i;
+        }
+        let sun_vec = self.sun;
+        q.cos_weighted(self.sun.azimuth(), |z, a| {
+            let d = SkyDirection::new(z, a).expect("quadrature nodes lie on the hemisphere");
+            let (chi, c) = sun_vec.gamma_to(&d);
+            self.relative_angles(z, chi, c)
+        })
+    }
+
+    /// Where this sky leaves the stated domain of its zenith formula, or has a non-positive
+    /// zenith luminance.
+    pub fn diagnostics(&self) -> Vec<Diagnostic> {
+        let mut out = Vec::new();
+        let kd_used = matches!(
+            self.model.zenith,
+            ZenithSource::DiffuseKittlerDarula(_)
+                | ZenithSource::DiffuseRatio(_)
+                | ZenithSource::Turbidity(_)
+        );
+        let sz = self.sun.zenith().to_degrees();
+        if kd_used && sz < KD_MIN_SUN_ZENITH_DEG {
+            out.push(Diagnostic {
+                kind: DiagnosticKind::FormulaOutsideRange,
+                model: "cie",
+                message: format!(
+                    "Kittler-Darula zenith luminance at sun zenith {sz:.3} deg: the formulas are \
+                     stated for sun zenith angles from about {KD_MIN_SUN_ZENITH_DEG} deg to 90 deg \
+                     (Darula & Kittler, eSim 2002); cos^D of the sun altitude makes them grow \
+                     without bound towards a zenith sun"
+                ),
+                direction: None,
+            });
+        }
+        if let Some(lz) = self.zenith_luminance {
+            if !(lz > 0.0 && lz.is_finite()) {
+                out.push(Diagnostic {
+                    kind: DiagnosticKind::NonPositiveZenithLuminance,
+                    model: "cie",
+                    message: format!(
+                        "zenith luminance Lz = {lz} cd/m^2 at sun zenith {sz:.3} deg from {}",
+                        self.model.spec()
+                    ),
+                    direction: None,
+                });
+            }
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    fn rel(t: u8, sz: f64, vz: f64, va: f64, sa: f64) -> f64 {
+        Cie::new(t, ZenithSource::Relative, 133.8)
+            .unwrap()
+            .at(Sun::from_degrees(sz, sa).unwrap())
+            .sample(&SkyDirection::from_degrees(vz, va).unwrap())
+            .relative
+    }
+
+    #[test]
+    fn published_vectors_colour_science() {
+        // colour-science test_cie2003.py: sun Zs = 30, alpha_s = 0; view Z = 45, alpha = 180.
+        assert!((rel(1, 30.0, 45.0, 180.0, 0.0) - 0.83258464279644).abs() < 1e-12);
+        assert!((rel(12, 30.0, 45.0, 180.0, 0.0) - 0.45445243068520).abs() < 1e-12);
+        assert!((rel(1, 30.0, 0.0, 0.0, 0.0) - 1.0).abs() < 1e-15);
+        for (z, a) in [(10.0, 20.0), (80.0, 300.0), (90.0, 90.0)] {
+            assert!((rel(5, 30.0, z, a, 0.0) - 1.0).abs() < 1e-15);
+        }
+    }
+
+    #[test]
+    fn further_vectors_of_models_md_for_all_15_types() {
+        let a = [
+            0.8325846428,
+            0.4997014405,
+            0.9067017224,
+            0.5441850996,
+            1.0,
+            0.6001809484,
+            0.4485942339,
+            0.3419067502,
+            0.7669379924,
+            0.5732337257,
+            0.4369036993,
+            0.4544524307,
+            0.3593669238,
+            0.3710115815,
+            0.2869259884,
+        ];
+        let b = [
+            0.6651577006,
+            0.6651577006,
+            0.8178527486,
+            0.8178527486,
+            1.0,
+            1.0,
+            1.0,
+            1.0,
+            1.5769498104,
+            1.5769498104,
+            1.5769498104,
+            1.7261490371,
+            1.7261490371,
+            1.8607079764,
+            1.8607079764,
+        ];
+        let c = [
+            0.3586383085,
+            0.2916145289,
+            0.6765746602,
+            0.5501336475,
+            1.0,
+            0.8131159499,
+            0.7651007297,
+            0.7081078223,
+            1.8410832747,
+            1.7323656696,
+            1.6033204963,
+            2.1762316861,
+            1.9793545994,
+            2.6745888491,
+            2.2241947270,
+        ];
+        for t in 1..=15u8 {
+            let i = (t - 1) as usize;
+            let (ga, gb, gc) = (
+                rel(t, 30.0, 45.0, 180.0, 0.0),
+                rel(t, 30.0, 60.0, 0.0, 0.0),
+                rel(t, 60.0, 80.0, 90.0, 0.0),
+            );
+            assert!((ga - a[i]).abs() < 1e-9, "type {t}: {ga} vs {}", a[i]);
+            assert!((gb - b[i]).abs() < 1e-9, "type {t}: {gb} vs {}", b[i]);
+            assert!((gc - c[i]).abs() < 1e-9, "type {t}: {gc} vs {}", c[i]);
+        }
+    }
+
+    #[test]
+    fn type_16_is_moon_spencer() {
+        assert!((rel(16, 40.0, 60.0, 10.0, 0.0) - (1.0 + 2.0 * 0.5) / 3.0).abs() < 1e-15);
+        assert!((rel(16, 40.0, 90.0, 10.0, 0.0) - 1.0 / 3.0).abs() < 1e-15);
+    }
+
+    fn integral(t: u8, sz: f64) -> f64 {
+        Cie::new(t, ZenithSource::Relative, 133.8)
+            .unwrap()
+            .at(Sun::from_degrees(sz, 0.0).unwrap())
+            .relative_illuminance_integral(&Quadrature::default())
+    }
+
+    #[test]
+    fn integral_of_uniform_and_traditional_overcast() {
+        assert!((1.0 / integral(5, 30.0) - 1.0 / PI).abs() < 1e-13);
+        assert!((integral(16, 30.0) - 7.0 * PI / 9.0).abs() < 1e-13);
+    }
+
+    #[test]
+    #[allow(clippy::approx_constant)] // the table's printed digits
+    fn lz_per_dv_table_of_models_md() {
+        // models.md section 1: exact Lvz/Dv [1/sr] at solar altitudes 10, 30, 50, 70 deg.
+        let table: [[f64; 4]; 15] = [
+            [0.4082, 0.4082, 0.4082, 0.4082],
+            [0.3733, 0.3911, 0.4387, 0.5363],
+            [0.3610, 0.3610, 0.3610, 0.3610],
+            [0.3275, 0.3460, 0.3930, 0.4853],
+            [0.3183, 0.3183, 0.3183, 0.3183],
+            [0.2868, 0.3051, 0.3503, 0.4366],
+            [0.2557, 0.2722, 0.3429, 0.5224],
+            [0.2271, 0.2425, 0.3321, 0.5928],
+            [0.2032, 0.2196, 0.2586, 0.3292],
+            [0.1778, 0.1944, 0.2564, 0.4056],
+            [0.1550, 0.1719, 0.2513, 0.4722],
+            [0.1383, 0.1564, 0.2336, 0.4449],
+            [0.1237, 0.1430, 0.2333, 0.4936],
+            [0.1088, 0.1297, 0.2175, 0.4672],
+            [0.0941, 0.1232, 0.2259, 0.5041],
+        ];
+        for (i, row) in table.iter().enumerate() {
+            for (j, alt) in [10.0, 30.0, 50.0, 70.0].iter().enumerate() {
+                let got = 1.0 / integral(i as u8 + 1, 90.0 - alt);
+                let rel_err = (got - row[j]).abs() / row[j];
+                assert!(
+                    rel_err < 1e-3,
+                    "type {} alt {alt}: {got} vs {}",
+                    i + 1,
+                    row[j]
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn quadrature_is_converged() {
+        for t in [2u8, 8, 12, 15] {
+            for sz in [0.0, 20.0, 60.0, 89.0] {
+                let fine = Quadrature {
+                    zenith_panels: 64,
+                    azimuth_steps: 1440,
+                };
+                let sky = Cie::new(t, ZenithSource::Relative, 133.8)
+                    .unwrap()
+                    .at(Sun::from_degrees(sz, 0.0).unwrap());
+                let a = sky.relative_illuminance_integral(&Quadrature::default());
+                let b = sky.relative_illuminance_integral(&fine);
+                assert!((a - b).abs() / b < 1e-5, "type {t} sz {sz}: {a} vs {b}");
+            }
+        }
+    }
+
+    #[test]
+    fn kittler_darula_eq12_agrees_with_the_integral_within_a_few_percent() {
+        for t in 1..=15u8 {
+            let m = Cie::new(t, ZenithSource::Relative, 133.8).unwrap();
+            for alt in [10.0, 30.0, 50.0, 70.0] {
+                let sun = Sun::from_degrees(90.0 - alt, 0.0).unwrap();
+                let kd = m.kittler_darula_lz_per_dv(sun).unwrap();
+                let exact = 1.0 / integral(t, 90.0 - alt);
+                let e = (kd - exact) / exact;
+                assert!(
+                    e.abs() < 0.05,
+                    "type {t} alt {alt}: eq. 12 {kd} vs integral {exact}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn dv_through_the_integral_reproduces_dv() {
+        let m = Cie::new(12, ZenithSource::DiffuseIntegral(20000.0), 133.8).unwrap();
+        let sky = m.at(Sun::from_degrees(35.0, 100.0).unwrap());
+        let lz = sky.zenith_luminance().unwrap();
+        let dv = lz * sky.relative_illuminance_integral(&Quadrature::default());
+        assert!((dv - 20000.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn worked_example_type_12_tv_3_at_45_deg() {
+        // models.md section 1: eq. 13 at Tv = 3, altitude 45 deg gives Lvz = 3.60 kcd/m^2, and
+        // eq. 12 then Dv = 17.47 klx.
+        let sun = Sun::from_degrees(45.0, 0.0).unwrap();
+        let lz = Cie::new(12, ZenithSource::Turbidity(3.0), 133.8)
+            .unwrap()
+            .at(sun)
+            .zenith_luminance()
+            .unwrap();
+        assert!((lz - 3600.0).abs() < 5.0, "{lz}");
+        let per_dv = Cie::new(12, ZenithSource::Relative, 133.8)
+            .unwrap()
+            .kittler_darula_lz_per_dv(sun)
+            .unwrap();
+        assert!((lz / per_dv - 17470.0).abs() < 20.0, "{}", lz / per_dv);
+    }
+
+    #[test]
+    fn kd_outside_its_range_is_reported() {
+        let sky = Cie::new(12, ZenithSource::Turbidity(3.0), 133.8)
+            .unwrap()
+            .at(Sun::from_degrees(5.0, 0.0).unwrap());
+        assert!(sky
+            .diagnostics()
+            .iter()
+            .any(|d| d.kind == DiagnosticKind::FormulaOutsideRange));
+        let sky = Cie::new(12, ZenithSource::DiffuseRatio(0.1), 133.8)
+            .unwrap()
+            .at(Sun::from_degrees(90.0, 0.0).unwrap());
+        assert!(sky
+            .diagnostics()
+            .iter()
+            .any(|d| d.kind == DiagnosticKind::NonPositiveZenithLuminance));
+    }
+}
