@@ -45,6 +45,7 @@
 #![warn(missing_docs)]
 
 pub mod angles;
+pub mod colour;
 pub mod diagnostics;
 pub mod error;
 pub mod field;
