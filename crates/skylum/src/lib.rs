@@ -54,5 +54,7 @@ pub mod models;
 pub mod perez;
 pub mod sample;
 pub mod spec;
+pub mod spectrum;
+pub mod sunlight;
 
 pub use error::Error;
