@@ -13,7 +13,8 @@
 //!   such as `preetham:T=2.4`;
 //! - [`diagnostics`]: where a model leaves its valid domain, as data;
 //! - [`field`]: a sky evaluated over many directions;
-//! - [`integrate`]: integrals over the hemisphere (illuminance from luminance).
+//! - [`integrate`]: integrals over the hemisphere (illuminance from luminance);
+//! - [`projection`]: image plane <-> hemisphere (stereographic, equidistant, equisolid, equirectangular).
 //!
 //! ## Example
 //!
@@ -51,6 +52,7 @@ pub mod field;
 pub mod integrate;
 pub mod models;
 pub mod perez;
+pub mod projection;
 pub mod sample;
 pub mod spec;
 
