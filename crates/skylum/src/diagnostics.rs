@@ -140,6 +140,10 @@ impl DiagnosticLog {
 
     /// Adds a finding; repeated kinds from the same model are counted, not stored.
     pub fn push(&mut self, d: Diagnostic) {
+        self.push_counted(d, 1);
+    }
+
+    fn push_counted(&mut self, d: Diagnostic, count: usize) {
         let same = |(e, _): &&mut (Diagnostic, usize)| {
             e.kind == d.kind
                 && e.model == d.model
@@ -147,9 +151,9 @@ impl DiagnosticLog {
                 && (d.direction.is_some() || e.message == d.message)
         };
         if let Some((_, n)) = self.entries.iter_mut().find(same) {
-            *n += 1;
+            *n += count;
         } else {
-            self.entries.push((d, 1));
+            self.entries.push((d, count));
         }
     }
 
@@ -157,6 +161,13 @@ impl DiagnosticLog {
     pub fn extend(&mut self, ds: impl IntoIterator<Item = Diagnostic>) {
         for d in ds {
             self.push(d);
+        }
+    }
+
+    /// Adds every finding of another log, with its counts.
+    pub fn merge(&mut self, other: DiagnosticLog) {
+        for (d, n) in other.entries {
+            self.push_counted(d, n);
         }
     }
 

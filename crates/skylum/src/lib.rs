@@ -13,6 +13,7 @@
 //!   such as `preetham:T=2.4`;
 //! - [`diagnostics`]: where a model leaves its valid domain, as data;
 //! - [`field`]: a sky evaluated over many directions;
+//! - [`grid`]: the directions of an image's pixels in a projection, and a sky evaluated on them;
 //! - [`integrate`]: integrals over the hemisphere (illuminance from luminance);
 //! - [`projection`]: image plane <-> hemisphere (stereographic, equidistant, equisolid, equirectangular).
 //!
@@ -49,6 +50,7 @@ pub mod angles;
 pub mod diagnostics;
 pub mod error;
 pub mod field;
+pub mod grid;
 pub mod integrate;
 pub mod models;
 pub mod perez;
