@@ -30,6 +30,8 @@ enum Command {
     Zenith(commands::zenith::Args),
     /// Evaluate a model in the directions of a CSV file (zenith_deg,azimuth_deg).
     Eval(commands::eval::Args),
+    /// Draw one sky, or two in a split circle, as a false-colour PNG.
+    Map(commands::map::Args),
     /// The table of the 16 CIE 2003 standard general skies: groups, coefficients, descriptions.
     CieTypes(commands::cie_types::Args),
 }
@@ -40,6 +42,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
         Command::Zenith(a) => commands::zenith::run(a),
         Command::Eval(a) => commands::eval::run(a),
         Command::CieTypes(a) => commands::cie_types::run(a),
+        Command::Map(a) => commands::map::run(a),
     }
 }
 

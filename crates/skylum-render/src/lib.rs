@@ -1,4 +1,15 @@
 //! # skylum-render: pixels and plots for skylum
 //!
 //! Colour scales, image files and charts over the fields that the `skylum` crate computes.
-//! A picture never recomputes science: it draws a [`skylum::field::SkyField`].
+//! A picture never recomputes science: it draws a [`skylum::grid::GridField`] or the numbers a
+//! figure was given.
+//!
+//! - [`scale`]: the review's logarithmic decade scale, and a diverging scale for ratios;
+//! - [`canvas`]: an RGB picture with text in the bundled font (Noto Sans), written as PNG;
+//! - [`skymap`]: sky maps, split circles and colour bars;
+//! - [`plot`]: line plots as SVG and PNG.
+
+pub mod canvas;
+pub mod plot;
+pub mod scale;
+pub mod skymap;

@@ -1,0 +1,145 @@
+//! `skylum map`: one sky, or two in a split circle, as a false-colour PNG.
+
+use crate::cli_error::CliError;
+use crate::commands::{parse_model, warn};
+use crate::sun_args::SunArgs;
+use skylum::grid::PixelGrid;
+use skylum::projection::{Orientation, Projection};
+use skylum_render::scale::DecadeScale;
+use skylum_render::skymap::{self, Quantity};
+use std::path::PathBuf;
+
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// The model, as NAME[:key=value,...] (see `skylum models`).
+    #[arg(long, value_name = "SPEC")]
+    model: String,
+    #[command(flatten)]
+    sun: SunArgs,
+    /// Draw luminance relative to the zenith (% of zenith) rather than cd/m^2.
+    #[arg(long)]
+    relative: bool,
+    /// Projection: stereographic (the review's), equidistant, equisolid, equirect.
+    #[arg(long, value_name = "P", default_value = "stereographic")]
+    projection: String,
+    /// Orientation: sun-right (the review's: sun on the right horizon) or north-up (looking up,
+    /// east on the left).
+    #[arg(long, value_name = "O", default_value = "sun-right")]
+    orientation: String,
+    /// Size of the map in pixels (the disc's diameter).
+    #[arg(long, value_name = "PX", default_value_t = 512)]
+    size: usize,
+    /// A second model for the lower half of a split circle (the upper half shows --model).
+    #[arg(long, value_name = "SPEC")]
+    lower: Option<String>,
+    /// The output PNG.
+    #[arg(short = 'o', long = "output", value_name = "FILE.png")]
+    output: PathBuf,
+}
+
+/// Largest map size accepted, pixels.
+pub const MAX_SIZE: usize = 8192;
+
+/// Parses a projection name, with an error naming the valid ones.
+pub fn parse_projection(name: &str) -> Result<Projection, CliError> {
+    Projection::from_name(name).ok_or_else(|| {
+        CliError::input(format!(
+            "--projection {name}: unknown projection; valid: {}",
+            Projection::ALL
+                .iter()
+                .map(|(_, n)| *n)
+                .collect::<Vec<_>>()
+                .join(", ")
+        ))
+    })
+}
+
+/// Checks a map size.
+pub fn check_size(size: usize) -> Result<(), CliError> {
+    if size == 0 || size > MAX_SIZE {
+        return Err(CliError::input(format!(
+            "--size {size}: expected 1..={MAX_SIZE} pixels"
+        )));
+    }
+    Ok(())
+}
+
+pub fn run(args: Args) -> Result<(), CliError> {
+    let projection = parse_projection(&args.projection)?;
+    check_size(args.size)?;
+    let sun = args.sun.sun()?;
+    let orientation = match args.orientation.as_str() {
+        "sun-right" => Orientation::sun_right(sun.azimuth()),
+        "north-up" => Orientation::LOOKING_UP_NORTH_UP,
+        o => {
+            return Err(CliError::input(format!(
+                "--orientation {o}: expected sun-right or north-up"
+            )))
+        }
+    };
+    if args
+        .output
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(|e| e.to_ascii_lowercase())
+        != Some("png".into())
+    {
+        return Err(CliError::input(format!(
+            "-o {}: the map is written as PNG; give a file name ending in .png",
+            args.output.display()
+        )));
+    }
+    let quantity = if args.relative {
+        Quantity::RelativePercent
+    } else {
+        Quantity::Luminance
+    };
+    let upper_model = parse_model(&args.model)?;
+    let lower_model = args.lower.as_deref().map(parse_model).transpose()?;
+    let grid = PixelGrid::sky_map(projection, orientation, args.size);
+    let mut fields = Vec::new();
+    for m in std::iter::once(&upper_model).chain(lower_model.as_ref()) {
+        let sky = m.sky(sun)?;
+        if quantity == Quantity::Luminance && sky.zenith().luminance.is_none() {
+            return Err(CliError::input(format!(
+                "--model {}: this sky is relative only (no zenith luminance); draw it with \
+                 --relative, or give the model an absolute scale (e.g. Lz= or Dv= for cie)",
+                m.spec()
+            )));
+        }
+        fields.push(skymap::evaluate(&sky, grid));
+    }
+    for f in &fields {
+        warn(&f.diagnostics);
+    }
+    let values = fields
+        .iter()
+        .flat_map(|f| f.samples.iter().flatten().filter_map(|s| quantity.of(s)));
+    let scale = DecadeScale::fitting(values, (0, 1));
+    let title = match &lower_model {
+        None => format!(
+            "{}  sun zenith {} deg",
+            upper_model.spec(),
+            args.sun.sun_zenith
+        ),
+        Some(l) => format!(
+            "upper: {}  lower: {}  sun zenith {} deg",
+            upper_model.spec(),
+            l.spec(),
+            args.sun.sun_zenith
+        ),
+    };
+    let (canvas, counts) = skymap::sky_map(&fields[0], fields.get(1), quantity, &scale, &title);
+    canvas
+        .save_png(&args.output)
+        .map_err(|e| CliError::input(e.to_string()))?;
+    eprintln!(
+        "skylum: wrote {} ({}x{} px; {} projection; {})",
+        args.output.display(),
+        canvas.width,
+        canvas.height,
+        projection.name(),
+        counts.caption()
+    );
+    Ok(())
+}

@@ -1,0 +1,342 @@
+//! Sky maps in the review's style: false-colour discs, split circles, colour bars.
+
+use crate::canvas::{Align, Canvas};
+use crate::scale::{Classified, DecadeScale};
+use rayon::prelude::*;
+use skylum::diagnostics::DiagnosticLog;
+use skylum::grid::{GridField, PixelGrid};
+use skylum::models::Sky;
+use skylum::sample::SkySample;
+
+/// What a map shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Quantity {
+    /// Luminance in percent of the zenith luminance.
+    RelativePercent,
+    /// Luminance in cd/m^2.
+    Luminance,
+}
+
+impl Quantity {
+    /// The value a sample has for this quantity (`None` for absolute luminance of a
+    /// relative-only sky).
+    pub fn of(&self, s: &SkySample) -> Option<f64> {
+        match self {
+            Quantity::RelativePercent => Some(100.0 * s.relative),
+            Quantity::Luminance => s.luminance,
+        }
+    }
+
+    /// The unit, for labels.
+    pub fn unit(&self) -> &'static str {
+        match self {
+            Quantity::RelativePercent => "% of zenith",
+            Quantity::Luminance => "cd/m^2",
+        }
+    }
+
+    /// A label for the value `10^k`.
+    pub fn decade_label(&self, k: i32) -> String {
+        let v = 10f64.powi(k);
+        let num = if k >= 0 {
+            format!("{v:.0}")
+        } else {
+            format!("{v}")
+        };
+        match self {
+            Quantity::RelativePercent => format!("{num}%"),
+            Quantity::Luminance => num,
+        }
+    }
+}
+
+/// Evaluates `sky` on `grid` with the rows in parallel (rayon), then assembles the field.
+pub fn evaluate(sky: &Sky, grid: PixelGrid) -> GridField {
+    let rows: Vec<_> = (0..grid.height)
+        .into_par_iter()
+        .map(|j| {
+            let mut row = vec![None; grid.width];
+            let mut log = DiagnosticLog::new();
+            grid.evaluate_row(sky, j, &mut row, &mut log);
+            (row, log)
+        })
+        .collect();
+    GridField::from_rows(sky, grid, rows)
+}
+
+/// Counts of what could not be shown as a colour of the scale.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct MapCounts {
+    /// Pixels showing sky.
+    pub sky: usize,
+    /// Negative, zero or non-finite values (drawn red).
+    pub invalid: usize,
+    /// Values below the scale (drawn black).
+    pub below: usize,
+    /// Values above the scale (drawn at its top colour).
+    pub above: usize,
+}
+
+impl MapCounts {
+    /// Adds another count.
+    pub fn add(&mut self, o: MapCounts) {
+        self.sky += o.sky;
+        self.invalid += o.invalid;
+        self.below += o.below;
+        self.above += o.above;
+    }
+
+    /// A sentence for a caption, e.g. "12 of 31,000 sky pixels negative or invalid (red)".
+    pub fn caption(&self) -> String {
+        let mut parts = vec![format!(
+            "{} of {} sky pixels negative or invalid (red)",
+            self.invalid, self.sky
+        )];
+        if self.below > 0 {
+            parts.push(format!("{} below the scale (black)", self.below));
+        }
+        if self.above > 0 {
+            parts.push(format!("{} above the scale (top colour)", self.above));
+        }
+        parts.join("; ")
+    }
+}
+
+/// Which rows of a field a drawing takes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Half {
+    /// All rows.
+    Full,
+    /// Rows above the centre line (and the centre row of an odd height).
+    Upper,
+    /// Rows below the centre line.
+    Lower,
+}
+
+/// Background outside the sky.
+pub const BACKGROUND: [u8; 3] = [255, 255, 255];
+/// Outline of the horizon.
+pub const OUTLINE: [u8; 3] = [90, 90, 90];
+
+/// Draws a field's pixels (of `half` of its rows) on `canvas` with their top left at `(x0, y0)`.
+/// A relative-only sky drawn as [`Quantity::Luminance`] counts as invalid everywhere: callers
+/// should refuse that before drawing.
+pub fn draw_field(
+    canvas: &mut Canvas,
+    x0: i64,
+    y0: i64,
+    field: &GridField,
+    quantity: Quantity,
+    scale: &DecadeScale,
+    half: Half,
+) -> MapCounts {
+    let g = &field.grid;
+    let mid = g.height.div_ceil(2);
+    let rows = match half {
+        Half::Full => 0..g.height,
+        Half::Upper => 0..mid,
+        Half::Lower => mid..g.height,
+    };
+    let mut counts = MapCounts::default();
+    for j in rows {
+        for i in 0..g.width {
+            let Some(s) = field.at(i, j) else { continue };
+            counts.sky += 1;
+            let c = match quantity.of(s) {
+                Some(v) => scale.classify(v),
+                None => Classified::Invalid,
+            };
+            match c {
+                Classified::Invalid => counts.invalid += 1,
+                Classified::Below => counts.below += 1,
+                Classified::Above(_) => counts.above += 1,
+                Classified::Inside(_) => {}
+            }
+            canvas.set(x0 + i as i64, y0 + j as i64, c.rgb());
+        }
+    }
+    if g.projection.is_disc() {
+        let r = g.width as f64 / 2.0;
+        canvas.stroke_circle(x0 as f64 + r, y0 as f64 + r, r, OUTLINE);
+        if half != Half::Full {
+            for i in 0..g.width as i64 {
+                canvas.set(x0 + i, y0 + mid as i64, OUTLINE);
+            }
+        }
+    }
+    counts
+}
+
+/// One sky map (or a split circle: `upper` above the centre line, `lower` below) on its own
+/// canvas with a colour bar. Both fields must share a grid.
+pub fn sky_map(
+    upper: &GridField,
+    lower: Option<&GridField>,
+    quantity: Quantity,
+    scale: &DecadeScale,
+    title: &str,
+) -> (Canvas, MapCounts) {
+    let g = upper.grid;
+    let bar_w = 110;
+    let title_h = if title.is_empty() { 8 } else { 30 };
+    let mut c = Canvas::new(g.width + bar_w + 16, g.height + title_h + 8, BACKGROUND);
+    if !title.is_empty() {
+        c.text(title, 8, 6, 16.0, Align::Left, [0, 0, 0]);
+    }
+    let mut counts = MapCounts::default();
+    match lower {
+        None => counts.add(draw_field(
+            &mut c,
+            8,
+            title_h as i64,
+            upper,
+            quantity,
+            scale,
+            Half::Full,
+        )),
+        Some(l) => {
+            counts.add(draw_field(
+                &mut c,
+                8,
+                title_h as i64,
+                upper,
+                quantity,
+                scale,
+                Half::Upper,
+            ));
+            counts.add(draw_field(
+                &mut c,
+                8,
+                title_h as i64,
+                l,
+                quantity,
+                scale,
+                Half::Lower,
+            ));
+        }
+    }
+    let bar_h = (g.height as i64 - 56).clamp(60, 600);
+    colour_bar(
+        &mut c,
+        g.width as i64 + 20,
+        title_h as i64 + 10,
+        22,
+        bar_h,
+        scale,
+        quantity,
+    );
+    (c, counts)
+}
+
+/// A vertical colour bar with a label at every decade, lowest at the bottom.
+pub fn colour_bar(
+    c: &mut Canvas,
+    x: i64,
+    y: i64,
+    w: i64,
+    h: i64,
+    scale: &DecadeScale,
+    quantity: Quantity,
+) {
+    let n = scale.decades() as i64;
+    for yy in 0..h {
+        // Fraction up the bar, 0 at the bottom.
+        let t = 1.0 - (yy as f64 + 0.5) / h as f64;
+        let e = scale.lo as f64 + t * n as f64;
+        let k = e.floor() as i32;
+        let col = scale.colour_at(k.min(scale.hi - 1), (e - k as f64) as f32);
+        for xx in 0..w {
+            c.set(x + xx, y + yy, col);
+        }
+    }
+    c.stroke_rect(x - 1, y - 1, w + 2, h + 2, OUTLINE);
+    for d in 0..=n {
+        let yy = y + h - (d * h) / n;
+        for xx in 0..6 {
+            c.set(x + w + xx, yy, [0, 0, 0]);
+        }
+        c.text(
+            &quantity.decade_label(scale.lo + d as i32),
+            x + w + 8,
+            yy - 7,
+            12.0,
+            Align::Left,
+            [0, 0, 0],
+        );
+    }
+    c.text(quantity.unit(), x, y + h + 6, 12.0, Align::Left, [0, 0, 0]);
+    // The invalid colour, labelled.
+    c.fill_rect(x, y + h + 24, w, 10, crate::scale::INVALID);
+    c.text(
+        "< 0 / invalid",
+        x + w + 8,
+        y + h + 21,
+        12.0,
+        Align::Left,
+        [0, 0, 0],
+    );
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use skylum::angles::Sun;
+    use skylum::models::Model;
+    use skylum::projection::{Orientation, Projection};
+
+    #[test]
+    fn the_suns_pixel_is_where_the_projection_says() {
+        // CIE type 12 peaks at the sun: the brightest pixel must sit on the sun's projected spot.
+        let sun = Sun::from_degrees(50.0, 200.0).unwrap();
+        let sky = Model::parse("cie:type=12,Lz=5000")
+            .unwrap()
+            .sky(sun)
+            .unwrap();
+        let grid = PixelGrid::sky_map(
+            Projection::Stereographic,
+            Orientation::sun_right(sun.azimuth()),
+            201,
+        );
+        let f = evaluate(&sky, grid);
+        let (mut best, mut at) = (0.0, (0, 0));
+        for j in 0..grid.height {
+            for i in 0..grid.width {
+                if let Some(s) = f.at(i, j) {
+                    if s.luminance.unwrap() > best {
+                        best = s.luminance.unwrap();
+                        at = (i, j);
+                    }
+                }
+            }
+        }
+        let (px, py) = grid.pixel_of(sun.zenith(), sun.azimuth()).unwrap();
+        assert!(
+            (at.0 as f64 + 0.5 - px).abs() <= 1.0 && (at.1 as f64 + 0.5 - py).abs() <= 1.0,
+            "brightest pixel {at:?}, sun at ({px}, {py})"
+        );
+        // With the sun on the right: same row as the centre, right of it.
+        assert!((py - 100.5).abs() < 1e-9 && px > 100.5);
+        // The drawn map shows the sun's pixel in the top hue of the scale.
+        let scale = DecadeScale::fitting(
+            f.samples.iter().flatten().filter_map(|s| s.luminance),
+            (0, 1),
+        );
+        let (c, counts) = sky_map(&f, None, Quantity::Luminance, &scale, "");
+        assert_eq!(counts.invalid, 0);
+        assert_eq!(c.get(8 + at.0, 8 + at.1), scale.rgb(best));
+    }
+
+    #[test]
+    fn negative_values_are_counted_and_red() {
+        let sun = Sun::from_degrees(60.0, 0.0).unwrap();
+        let sky = Model::parse("preetham:T=1.5").unwrap().sky(sun).unwrap();
+        let grid = PixelGrid::sky_map(Projection::Stereographic, Orientation::sun_right(0.0), 64);
+        let f = evaluate(&sky, grid);
+        let scale = DecadeScale::new(0, 3);
+        let (_, counts) = sky_map(&f, None, Quantity::RelativePercent, &scale, "t");
+        assert!(counts.invalid > 0);
+        assert!(counts.caption().contains("negative or invalid"));
+        let serial = GridField::evaluate(&sky, grid);
+        assert_eq!(serial.samples, f.samples);
+    }
+}
