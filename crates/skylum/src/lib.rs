@@ -13,7 +13,9 @@
 //!   such as `preetham:T=2.4`;
 //! - [`diagnostics`]: where a model leaves its valid domain, as data;
 //! - [`field`]: a sky evaluated over many directions;
-//! - [`integrate`]: integrals over the hemisphere (illuminance from luminance).
+//! - [`grid`]: the directions of an image's pixels in a projection, and a sky evaluated on them;
+//! - [`integrate`]: integrals over the hemisphere (illuminance from luminance);
+//! - [`projection`]: image plane <-> hemisphere (stereographic, equidistant, equisolid, equirectangular).
 //!
 //! ## Example
 //!
@@ -49,9 +51,11 @@ pub mod colour;
 pub mod diagnostics;
 pub mod error;
 pub mod field;
+pub mod grid;
 pub mod integrate;
 pub mod models;
 pub mod perez;
+pub mod projection;
 pub mod sample;
 pub mod spec;
 pub mod spectrum;
