@@ -50,3 +50,768 @@ impl SkyField {
         }
     }
 }
+
+// ---------------------------------------------------------------------------------------------
+// Bulk evaluation at full speed.
+// ---------------------------------------------------------------------------------------------
+
+/// A grid of directions in rows of one view zenith angle: row `r` looks at zenith angle
+/// `zeniths[r]`, column `c` at azimuth `azimuths[c]` (an equirectangular map, a zenith/azimuth
+/// scan). What depends only on the zenith angle (the gradation of every Perez channel) is
+/// computed once per row; the azimuth's sine and cosine once per column.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ZenithRows {
+    zeniths: Vec<f64>,
+    azimuths: Vec<f64>,
+}
+
+impl ZenithRows {
+    /// Rows at `zeniths` (radians, each in `0..=pi/2`) by columns at `azimuths` (radians, any
+    /// finite value, reduced to `0..2pi` as [`SkyDirection`] does).
+    pub fn new(zeniths: Vec<f64>, azimuths: Vec<f64>) -> Result<Self, crate::Error> {
+        for &z in &zeniths {
+            SkyDirection::new(z, 0.0)?;
+        }
+        let azimuths = azimuths
+            .into_iter()
+            .map(|a| SkyDirection::new(0.0, a).map(|d| d.azimuth()))
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(Self { zeniths, azimuths })
+    }
+
+    /// Row zenith angles, radians.
+    pub fn zeniths(&self) -> &[f64] {
+        &self.zeniths
+    }
+
+    /// Column azimuths, radians in `0..2pi`.
+    pub fn azimuths(&self) -> &[f64] {
+        &self.azimuths
+    }
+
+    /// Number of columns.
+    pub fn width(&self) -> usize {
+        self.azimuths.len()
+    }
+
+    /// Number of rows.
+    pub fn height(&self) -> usize {
+        self.zeniths.len()
+    }
+
+    /// Number of directions, `width x height`.
+    pub fn len(&self) -> usize {
+        self.width() * self.height()
+    }
+
+    /// Whether the grid has no direction.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The direction of row `r`, column `c`.
+    pub fn direction(&self, r: usize, c: usize) -> SkyDirection {
+        SkyDirection::new(self.zeniths[r], self.azimuths[c]).expect("validated on construction")
+    }
+}
+
+/// One direction's value in bulk output: plain numbers, `NaN` where the sky has no such value.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct BulkSample {
+    /// `L / Lz`.
+    pub relative: f64,
+    /// Luminance in cd/m^2; `NaN` for a sky without absolute luminance.
+    pub luminance: f64,
+    /// Chromaticity `x`; `NaN` for a luminance-only model.
+    pub x: f64,
+    /// Chromaticity `y`; `NaN` for a luminance-only model.
+    pub y: f64,
+}
+
+impl BulkSample {
+    /// As a [`SkySample`] (`NaN` becomes `None`).
+    pub fn to_sample(&self) -> SkySample {
+        SkySample {
+            luminance: (!self.luminance.is_nan()).then_some(self.luminance),
+            relative: self.relative,
+            chromaticity: (!self.x.is_nan()).then_some([self.x, self.y]),
+        }
+    }
+
+    /// From a [`SkySample`] (`None` becomes `NaN`).
+    pub fn from_sample(s: &SkySample) -> Self {
+        Self {
+            relative: s.relative,
+            luminance: s.luminance.unwrap_or(f64::NAN),
+            x: s.chromaticity.map_or(f64::NAN, |c| c[0]),
+            y: s.chromaticity.map_or(f64::NAN, |c| c[1]),
+        }
+    }
+}
+
+/// Evaluates `sky` on every direction of `rows` into `out` (row after row, `rows.len()` values),
+/// at full speed: rows in parallel on every core (with the default cargo feature `parallel`),
+/// the zenith-angle work once per row, nothing allocated per sample, and the model matched once
+/// per call so that the inner loop is one concrete model's arithmetic.
+///
+/// The values equal [`Sky::sample`] in the same directions to rounding (the tests hold them to
+/// 1e-12 relative): the same formulas, in the same order up to the association of products.
+///
+/// # Panics
+///
+/// If `out.len() != rows.len()`.
+///
+/// ```
+/// use skylum::{angles::{SkyDirection, Sun}, field::{evaluate_rows, BulkSample, ZenithRows}};
+/// use skylum::models::Model;
+/// let sky = Model::parse("preetham:T=3")?.sky(Sun::from_degrees(40.0, 0.0)?)?;
+/// let rows = ZenithRows::new(vec![0.3, 1.2], vec![0.0, 1.0, 2.0])?;
+/// let mut out = vec![BulkSample::default(); rows.len()];
+/// evaluate_rows(&sky, &rows, &mut out);
+/// let plain = sky.sample(&rows.direction(1, 2));
+/// assert!((out[5].luminance / plain.luminance.unwrap() - 1.0).abs() < 1e-12);
+/// # Ok::<(), skylum::Error>(())
+/// ```
+pub fn evaluate_rows(sky: &Sky, rows: &ZenithRows, out: &mut [BulkSample]) {
+    assert_eq!(
+        out.len(),
+        rows.len(),
+        "evaluate_rows: output has {} places for {} directions",
+        out.len(),
+        rows.len()
+    );
+    match sky {
+        Sky::Preetham(s) => run_rows(&kernel::Preetham::new(s), rows, out),
+        Sky::Cie(s) => match kernel::CiePerez::new(s) {
+            Some(k) => run_rows(&k, rows, out),
+            None => run_rows(&kernel::CieOvercast::new(s), rows, out),
+        },
+    }
+}
+
+/// Evaluates `sky` in every direction of `dirs` into `out`, in parallel chunks (feature
+/// `parallel`), with the model matched once per call. Each direction has its own zenith angle,
+/// so the gradation is computed per direction; use [`evaluate_rows`] where directions come in
+/// rows. Same values as [`Sky::sample`] to rounding.
+///
+/// # Panics
+///
+/// If `out.len() != dirs.len()`.
+pub fn evaluate_directions(sky: &Sky, dirs: &[SkyDirection], out: &mut [BulkSample]) {
+    assert_eq!(
+        out.len(),
+        dirs.len(),
+        "evaluate_directions: output has {} places for {} directions",
+        out.len(),
+        dirs.len()
+    );
+    match sky {
+        Sky::Preetham(s) => run_directions(&kernel::Preetham::new(s), dirs, out),
+        Sky::Cie(s) => match kernel::CiePerez::new(s) {
+            Some(k) => run_directions(&k, dirs, out),
+            None => run_directions(&kernel::CieOvercast::new(s), dirs, out),
+        },
+    }
+}
+
+/// The findings of [`SkyField::evaluate`] for bulk output: the sky's own, and the per-direction
+/// check ([`check_sample`]) of every value (a separate pass, outside the fast loop).
+pub fn bulk_diagnostics(sky: &Sky, rows: &ZenithRows, out: &[BulkSample]) -> DiagnosticLog {
+    let mut log = DiagnosticLog::new();
+    log.extend(sky.diagnostics());
+    let name = sky.name();
+    let w = rows.width();
+    for (k, b) in out.iter().enumerate() {
+        let bad = !(b.relative >= 0.0 && b.relative.is_finite())
+            || b.luminance < 0.0
+            || b.luminance.is_infinite()
+            || b.x < 0.0
+            || b.y < 0.0
+            || b.x + b.y > 1.0
+            || b.x.is_infinite()
+            || b.y.is_infinite();
+        if bad {
+            let d = rows.direction(k / w, k % w);
+            log.extend(check_sample(name, &d, &b.to_sample()));
+        }
+    }
+    log
+}
+
+/// What a model does per row and per direction, for the monomorphic loops.
+trait Kernel: Sync {
+    /// Per-row state: what depends only on `cos theta`.
+    type Row: Copy;
+    /// The sun's unit vector.
+    fn sun_vector(&self) -> [f64; 3];
+    /// The per-row state for a view zenith angle's cosine.
+    fn row(&self, cos_theta: f64) -> Self::Row;
+    /// The value for a row state and the angle to the sun.
+    fn eval(&self, row: &Self::Row, gamma: f64, cos_gamma: f64) -> BulkSample;
+}
+
+/// `gamma` and `cos gamma` between unit vectors `v` and `s`, branch-free and exact to a few
+/// units in the last place everywhere (near the sun and opposite it too):
+/// `gamma = 2 atan(|v - s| / |v + s|)` (the half-angle form; W. Kahan, "Mathematics written in
+/// sand", 1983), `cos gamma = (|v + s|^2 - |v - s|^2) / 4`, with [`fastmath::atan_ratio`].
+#[inline(always)]
+fn gamma_between(v: &[f64; 3], s: &[f64; 3]) -> (f64, f64) {
+    let (d0, d1, d2) = (v[0] - s[0], v[1] - s[1], v[2] - s[2]);
+    let (e0, e1, e2) = (v[0] + s[0], v[1] + s[1], v[2] + s[2]);
+    let dd = d0 * d0 + d1 * d1 + d2 * d2;
+    let ee = e0 * e0 + e1 * e1 + e2 * e2;
+    let g = 2.0 * fastmath::atan_ratio(dd.sqrt(), ee.sqrt());
+    (g, 0.25 * (ee - dd))
+}
+
+/// Branch-free `exp` and `atan` in plain arithmetic, so that the inner loops vectorise (a call
+/// into the system's libm does not). Both are accurate to a few units in the last place; the
+/// tests hold them to 1e-15 relative (exp) and 1e-15 absolute (atan) against the standard library.
+#[allow(clippy::excessive_precision)] // the published digits
+pub(crate) mod fastmath {
+    use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, LOG2_E};
+
+    /// `1/n!`, `n = 0..=12`.
+    const INV_FACT: [f64; 13] = {
+        let mut out = [1.0; 13];
+        let mut n = 1;
+        while n < 13 {
+            out[n] = out[n - 1] / n as f64;
+            n += 1;
+        }
+        out
+    };
+
+    /// `e^x` for `x` in `-700..=700` (clamped there): `x = k ln 2 + r`, `|r| <= ln 2 / 2`, with
+    /// `ln 2` split in two (Cody & Waite 1980; the split of fdlibm `e_exp.c`), `e^r` by its Taylor
+    /// polynomial of degree 12 (truncation below 1.6e-16 relative), and `2^k` built in the
+    /// exponent bits. `k` is rounded with the 1.5 x 2^52 shift, so no float-to-int conversion
+    /// is needed.
+    #[inline(always)]
+    pub(crate) fn exp(x: f64) -> f64 {
+        const SHIFT: f64 = 6_755_399_441_055_744.0; // 1.5 * 2^52
+        const LN2_HI: f64 = 6.931_471_803_691_238_164_90e-1;
+        const LN2_LO: f64 = 1.908_214_929_270_587_700_02e-10;
+        let x = x.clamp(-700.0, 700.0);
+        let t = x * LOG2_E + SHIFT;
+        let kf = t - SHIFT;
+        let k = (t.to_bits() as i64).wrapping_sub(SHIFT.to_bits() as i64);
+        let r = (x - kf * LN2_HI) - kf * LN2_LO;
+        let mut p = INV_FACT[12];
+        let mut n = 12;
+        while n > 0 {
+            n -= 1;
+            p = p * r + INV_FACT[n];
+        }
+        p * f64::from_bits(((k + 1023) as u64) << 52)
+    }
+
+    /// `atan(num / den)` for `num, den >= 0` (not both zero), in `0..=pi/2`: the Cephes
+    /// `atan.c` reduction (to `|x| <= 0.66` through `tan(3 pi/8)` and `pi/4`) and its rational
+    /// approximation `x + x z P(z) / Q(z)`, `z = x^2` (S. L. Moshier, Cephes Math Library 2.8,
+    /// 2000; the same coefficients as Go's `math/atan.go`), with selects in place of branches.
+    #[inline(always)]
+    pub(crate) fn atan_ratio(num: f64, den: f64) -> f64 {
+        const TAN_3PI_8: f64 = 2.414_213_562_373_095_048_80;
+        const MOREBITS: f64 = 6.123_233_995_736_765_886_130e-17; // pi/2 - FRAC_PI_2
+        const P: [f64; 5] = [
+            -8.750_608_600_031_904_122_785e-1,
+            -1.615_753_718_733_365_076_637e1,
+            -7.500_855_792_314_704_667_340e1,
+            -1.228_866_684_490_136_173_410e2,
+            -6.485_021_904_942_025_371_773e1,
+        ];
+        const Q: [f64; 5] = [
+            2.485_846_490_142_306_297_962e1,
+            1.650_270_098_316_988_542_046e2,
+            4.328_810_604_912_902_668_951e2,
+            4.853_903_996_359_136_964_868e2,
+            1.945_506_571_482_613_964_425e2,
+        ];
+        let big = num > TAN_3PI_8 * den;
+        let mid = num > 0.66 * den;
+        let (n, d, base, more) = if big {
+            (-den, num, FRAC_PI_2, MOREBITS)
+        } else if mid {
+            (num - den, num + den, FRAC_PI_4, 0.5 * MOREBITS)
+        } else {
+            (num, den, 0.0, 0.0)
+        };
+        let x = n / d;
+        let z = x * x;
+        let p = (((P[0] * z + P[1]) * z + P[2]) * z + P[3]) * z + P[4];
+        let q = ((((z + Q[0]) * z + Q[1]) * z + Q[2]) * z + Q[3]) * z + Q[4];
+        base + (x * (z * p / q) + x + more)
+    }
+
+    #[cfg(test)]
+    mod tests {
+        use super::*;
+
+        #[test]
+        fn exp_matches_the_standard_library() {
+            let mut worst: f64 = 0.0;
+            for i in 0..=200_000 {
+                let x = -40.0 + 80.0 * i as f64 / 200_000.0;
+                let e = x.exp();
+                worst = worst.max(((exp(x) - e) / e).abs());
+            }
+            assert!(worst < 1e-15, "{worst}");
+            assert_eq!(exp(0.0), 1.0);
+            assert!((exp(-700.0) / (-700f64).exp() - 1.0).abs() < 1e-14);
+        }
+
+        #[test]
+        fn atan_matches_the_standard_library() {
+            let mut worst: f64 = 0.0;
+            for i in 0..=200_000 {
+                let a = i as f64 / 200_000.0 * FRAC_PI_2;
+                let (s, c) = a.sin_cos();
+                worst = worst.max((atan_ratio(s, c) - s.atan2(c)).abs());
+                let t = (i as f64 * 1e-3).powi(3);
+                worst = worst.max((atan_ratio(t, 1.0) - t.atan()).abs());
+            }
+            assert!(worst < 1e-15, "{worst}");
+            assert_eq!(atan_ratio(0.0, 1.0), 0.0);
+            assert!((atan_ratio(1.0, 0.0) - FRAC_PI_2).abs() < 1e-16);
+        }
+    }
+}
+
+fn run_rows<K: Kernel>(k: &K, rows: &ZenithRows, out: &mut [BulkSample]) {
+    let w = rows.width();
+    if w == 0 || rows.height() == 0 {
+        return;
+    }
+    let s = k.sun_vector();
+    let cols: Vec<(f64, f64)> = rows.azimuths.iter().map(|a| a.sin_cos()).collect();
+    let wide = simd::wide_available();
+    let body = |(r, line): (usize, &mut [BulkSample])| {
+        let (st, ct) = rows.zeniths[r].sin_cos();
+        let state = k.row(ct);
+        if wide {
+            // SAFETY: the CPU has the features `row_wide` is compiled for (checked above).
+            unsafe { simd::row_wide(k, &state, st, ct, &s, &cols, line) }
+        } else {
+            row_loop(k, &state, st, ct, &s, &cols, line)
+        }
+    };
+    #[cfg(feature = "parallel")]
+    {
+        use rayon::prelude::*;
+        out.par_chunks_mut(w).enumerate().for_each(body);
+    }
+    #[cfg(not(feature = "parallel"))]
+    out.chunks_mut(w).enumerate().for_each(body);
+}
+
+/// The inner loop over one row: one concrete kernel, no calls, no branches but selects.
+#[inline(always)]
+fn row_loop<K: Kernel>(
+    k: &K,
+    state: &K::Row,
+    st: f64,
+    ct: f64,
+    s: &[f64; 3],
+    cols: &[(f64, f64)],
+    line: &mut [BulkSample],
+) {
+    for (o, &(sa, ca)) in line.iter_mut().zip(cols) {
+        let v = [st * sa, st * ca, ct];
+        let (g, cg) = gamma_between(&v, s);
+        *o = k.eval(state, g, cg);
+    }
+}
+
+/// The same loop compiled for wider vector units where the CPU has them (detected at run time,
+/// so the crate itself stays portable). Rust never contracts `a * b + c` into a fused
+/// multiply-add on its own, so both versions give bit-identical results.
+mod simd {
+    use super::{row_loop, BulkSample, Kernel};
+
+    /// Whether [`row_wide`] may run here.
+    #[inline]
+    pub(super) fn wide_available() -> bool {
+        #[cfg(target_arch = "x86_64")]
+        {
+            std::arch::is_x86_feature_detected!("avx2")
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        {
+            false
+        }
+    }
+
+    /// [`row_loop`] with AVX2 (4 lanes of f64).
+    ///
+    /// # Safety
+    ///
+    /// Only where [`wide_available`] is true.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    pub(super) unsafe fn row_wide<K: Kernel>(
+        k: &K,
+        state: &K::Row,
+        st: f64,
+        ct: f64,
+        s: &[f64; 3],
+        cols: &[(f64, f64)],
+        line: &mut [BulkSample],
+    ) {
+        row_loop(k, state, st, ct, s, cols, line)
+    }
+
+    /// Never called: [`wide_available`] is false off x86_64.
+    ///
+    /// # Safety
+    ///
+    /// None needed.
+    #[cfg(not(target_arch = "x86_64"))]
+    pub(super) unsafe fn row_wide<K: Kernel>(
+        k: &K,
+        state: &K::Row,
+        st: f64,
+        ct: f64,
+        s: &[f64; 3],
+        cols: &[(f64, f64)],
+        line: &mut [BulkSample],
+    ) {
+        row_loop(k, state, st, ct, s, cols, line)
+    }
+}
+
+fn run_directions<K: Kernel>(k: &K, dirs: &[SkyDirection], out: &mut [BulkSample]) {
+    const CHUNK: usize = 4096;
+    let s = k.sun_vector();
+    let body = |(c, line): (usize, &mut [BulkSample])| {
+        let start = c * CHUNK;
+        for (o, d) in line.iter_mut().zip(&dirs[start..]) {
+            let v = d.unit_vector();
+            let (g, cg) = gamma_between(&v, &s);
+            *o = k.eval(&k.row(d.zenith().cos()), g, cg);
+        }
+    };
+    #[cfg(feature = "parallel")]
+    {
+        use rayon::prelude::*;
+        out.par_chunks_mut(CHUNK).enumerate().for_each(body);
+    }
+    #[cfg(not(feature = "parallel"))]
+    out.chunks_mut(CHUNK).enumerate().for_each(body);
+}
+
+mod kernel {
+    //! The concrete models' per-row and per-direction arithmetic.
+
+    use super::{BulkSample, Kernel};
+    use crate::models::cie::CieSky;
+    use crate::models::preetham::PreethamSky;
+    use crate::perez::{PerezForm, PerezFunction};
+    use std::f64::consts::FRAC_PI_2;
+
+    /// The indicatrix of one Perez channel, `1 + C (e^(D gamma) - offset) + E cos^2 gamma`.
+    #[derive(Clone, Copy)]
+    struct Indicatrix {
+        c: f64,
+        d: f64,
+        e: f64,
+        offset: f64,
+    }
+
+    impl Indicatrix {
+        fn of(f: &PerezFunction) -> Self {
+            let k = f.coefficients;
+            Self {
+                c: k.c,
+                d: k.d,
+                e: k.e,
+                // As PerezFunction::new computes it.
+                offset: match f.form {
+                    PerezForm::Original => 0.0,
+                    PerezForm::Cie2003 => (k.d * FRAC_PI_2).exp(),
+                },
+            }
+        }
+
+        #[inline(always)]
+        fn eval(&self, gamma: f64, cos2: f64) -> f64 {
+            1.0 + self.c * (super::fastmath::exp(self.d * gamma) - self.offset) + self.e * cos2
+        }
+    }
+
+    /// Preetham: three Perez channels (Y, x, y).
+    pub(super) struct Preetham {
+        sun: [f64; 3],
+        f: [PerezFunction; 3],
+        ind: [Indicatrix; 3],
+        /// `1 / F(0, theta_s)` times the zenith value, per channel (Y: relative, so 1 / F0).
+        scale: [f64; 3],
+        zenith_luminance: f64,
+    }
+
+    impl Preetham {
+        pub(super) fn new(s: &PreethamSky) -> Self {
+            let m = s.model();
+            let [kx, ky] = m.chromaticity_coefficients();
+            let f = [
+                PerezFunction::new(m.luminance_coefficients(), m.form()),
+                PerezFunction::new(kx, m.form()),
+                PerezFunction::new(ky, m.form()),
+            ];
+            let ts = s.sun().zenith();
+            let [xz, yz] = s.zenith_chromaticity();
+            Self {
+                sun: s.sun().direction().unit_vector(),
+                ind: [
+                    Indicatrix::of(&f[0]),
+                    Indicatrix::of(&f[1]),
+                    Indicatrix::of(&f[2]),
+                ],
+                scale: [
+                    1.0 / f[0].at_zenith(ts),
+                    xz / f[1].at_zenith(ts),
+                    yz / f[2].at_zenith(ts),
+                ],
+                f,
+                zenith_luminance: s.zenith_luminance(),
+            }
+        }
+    }
+
+    impl Kernel for Preetham {
+        type Row = [f64; 3];
+
+        fn sun_vector(&self) -> [f64; 3] {
+            self.sun
+        }
+
+        #[inline(always)]
+        fn row(&self, ct: f64) -> [f64; 3] {
+            [
+                self.f[0].gradation(ct) * self.scale[0],
+                self.f[1].gradation(ct) * self.scale[1],
+                self.f[2].gradation(ct) * self.scale[2],
+            ]
+        }
+
+        #[inline(always)]
+        fn eval(&self, row: &[f64; 3], gamma: f64, cg: f64) -> BulkSample {
+            let c2 = cg * cg;
+            let rel = row[0] * self.ind[0].eval(gamma, c2);
+            BulkSample {
+                relative: rel,
+                luminance: self.zenith_luminance * rel,
+                x: row[1] * self.ind[1].eval(gamma, c2),
+                y: row[2] * self.ind[2].eval(gamma, c2),
+            }
+        }
+    }
+
+    /// A CIE sky of types 1..15: one Perez channel (eq. (5)).
+    pub(super) struct CiePerez {
+        sun: [f64; 3],
+        f: PerezFunction,
+        ind: Indicatrix,
+        inv_norm: f64,
+        zenith_luminance: f64,
+    }
+
+    impl CiePerez {
+        pub(super) fn new(s: &CieSky) -> Option<Self> {
+            let k = s.model().sky_type().perez()?;
+            let f = PerezFunction::new(k, PerezForm::Cie2003);
+            Some(Self {
+                sun: s.sun().direction().unit_vector(),
+                ind: Indicatrix::of(&f),
+                inv_norm: 1.0 / f.at_zenith(s.sun().zenith()),
+                f,
+                zenith_luminance: s.zenith_luminance().unwrap_or(f64::NAN),
+            })
+        }
+    }
+
+    impl Kernel for CiePerez {
+        type Row = f64;
+
+        fn sun_vector(&self) -> [f64; 3] {
+            self.sun
+        }
+
+        #[inline(always)]
+        fn row(&self, ct: f64) -> f64 {
+            self.f.gradation(ct) * self.inv_norm
+        }
+
+        #[inline(always)]
+        fn eval(&self, row: &f64, gamma: f64, cg: f64) -> BulkSample {
+            let rel = row * self.ind.eval(gamma, cg * cg);
+            BulkSample {
+                relative: rel,
+                luminance: self.zenith_luminance * rel,
+                x: f64::NAN,
+                y: f64::NAN,
+            }
+        }
+    }
+
+    /// CIE type 16, the traditional overcast sky: `(1 + 2 cos Z) / 3`, a function of the row only.
+    pub(super) struct CieOvercast {
+        sun: [f64; 3],
+        zenith_luminance: f64,
+    }
+
+    impl CieOvercast {
+        pub(super) fn new(s: &CieSky) -> Self {
+            Self {
+                sun: s.sun().direction().unit_vector(),
+                zenith_luminance: s.zenith_luminance().unwrap_or(f64::NAN),
+            }
+        }
+    }
+
+    impl Kernel for CieOvercast {
+        type Row = f64;
+
+        fn sun_vector(&self) -> [f64; 3] {
+            self.sun
+        }
+
+        #[inline(always)]
+        fn row(&self, ct: f64) -> f64 {
+            (1.0 + 2.0 * ct) / 3.0
+        }
+
+        #[inline(always)]
+        fn eval(&self, row: &f64, _gamma: f64, _cg: f64) -> BulkSample {
+            BulkSample {
+                relative: *row,
+                luminance: self.zenith_luminance * row,
+                x: f64::NAN,
+                y: f64::NAN,
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod bulk_tests {
+    use super::*;
+    use crate::angles::Sun;
+    use crate::models::Model;
+    use std::f64::consts::FRAC_PI_2;
+
+    fn rel_close(a: f64, b: f64, tol: f64) -> bool {
+        if a.is_nan() || b.is_nan() {
+            return a.is_nan() && b.is_nan();
+        }
+        (a - b).abs() <= tol * a.abs().max(b.abs()).max(1e-300)
+    }
+
+    fn assert_same(fast: &BulkSample, plain: &SkySample, ctx: &str) {
+        let p = BulkSample::from_sample(plain);
+        assert!(
+            rel_close(fast.relative, p.relative, 1e-12),
+            "{ctx}: {fast:?} vs {p:?}"
+        );
+        assert!(
+            rel_close(fast.luminance, p.luminance, 1e-12),
+            "{ctx}: {fast:?} vs {p:?}"
+        );
+        assert!(rel_close(fast.x, p.x, 1e-12), "{ctx}: {fast:?} vs {p:?}");
+        assert!(rel_close(fast.y, p.y, 1e-12), "{ctx}: {fast:?} vs {p:?}");
+    }
+
+    fn grid() -> ZenithRows {
+        // Rows from the zenith to the horizon itself, columns round the circle and beyond.
+        let z: Vec<f64> = (0..=46).map(|i| i as f64 * FRAC_PI_2 / 46.0).collect();
+        let a: Vec<f64> = (0..97).map(|i| -0.3 + i as f64 * 0.07).collect();
+        ZenithRows::new(z, a).unwrap()
+    }
+
+    #[test]
+    fn bulk_rows_equal_plain_samples() {
+        let specs = [
+            "preetham:T=2",
+            "preetham:T=3.7,coefficients=code",
+            "preetham-cie:T=6",
+            "preetham:T=12",
+            "cie:type=1,Lz=3000",
+            "cie:type=7",
+            "cie:type=12,Dv=20000",
+            "cie:type=15,Lz=1",
+            "cie:type=16,Lz=2000",
+        ];
+        let g = grid();
+        let mut out = vec![BulkSample::default(); g.len()];
+        for spec in specs {
+            for (sz, sa) in [(0.0, 0.0), (35.0, 123.0), (70.0, 350.0), (89.5, 90.0)] {
+                let sky = Model::parse(spec)
+                    .unwrap()
+                    .sky(Sun::from_degrees(sz, sa).unwrap())
+                    .unwrap();
+                evaluate_rows(&sky, &g, &mut out);
+                for r in 0..g.height() {
+                    for c in 0..g.width() {
+                        let d = g.direction(r, c);
+                        let ctx = format!("{spec} sun ({sz}, {sa}) row {r} col {c}");
+                        assert_same(&out[r * g.width() + c], &sky.sample(&d), &ctx);
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn bulk_directions_equal_plain_samples_and_hit_the_sun() {
+        let sun = Sun::from_degrees(40.0, 200.0).unwrap();
+        let sky = Model::parse("preetham:T=2.5").unwrap().sky(sun).unwrap();
+        let mut dirs: Vec<SkyDirection> = (0..5000)
+            .map(|i| {
+                let z = (i as f64 * 0.618_034).fract() * FRAC_PI_2;
+                let a = (i as f64 * 0.414_214).fract() * 7.0;
+                SkyDirection::new(z, a).unwrap()
+            })
+            .collect();
+        // The sun itself and a direction a hair from it (where acos would lose digits).
+        dirs.push(sun.direction());
+        dirs.push(SkyDirection::new(sun.zenith() + 1e-9, sun.azimuth()).unwrap());
+        let mut out = vec![BulkSample::default(); dirs.len()];
+        evaluate_directions(&sky, &dirs, &mut out);
+        for (k, d) in dirs.iter().enumerate() {
+            assert_same(&out[k], &sky.sample(d), &format!("direction {k}"));
+        }
+    }
+
+    #[test]
+    fn bulk_diagnostics_find_what_the_field_finds() {
+        // T = 1.1: the gradation diverges at the horizon row.
+        let sky = Model::parse("preetham:T=1.1")
+            .unwrap()
+            .sky(Sun::from_degrees(40.0, 0.0).unwrap())
+            .unwrap();
+        let g = grid();
+        let mut out = vec![BulkSample::default(); g.len()];
+        evaluate_rows(&sky, &g, &mut out);
+        let log = bulk_diagnostics(&sky, &g, &out);
+        let dirs: Vec<SkyDirection> = (0..g.height())
+            .flat_map(|r| (0..g.width()).map(move |c| (r, c)))
+            .map(|(r, c)| g.direction(r, c))
+            .collect();
+        let field = SkyField::evaluate(&sky, dirs);
+        let kinds = |l: &DiagnosticLog| {
+            let mut k: Vec<_> = l.entries().iter().map(|(d, n)| (d.kind, *n)).collect();
+            k.sort();
+            k
+        };
+        assert!(!log.is_empty());
+        assert_eq!(kinds(&log), kinds(&field.diagnostics));
+    }
+
+    #[test]
+    fn bad_grids_are_refused() {
+        assert!(ZenithRows::new(vec![2.0], vec![0.0]).is_err());
+        assert!(ZenithRows::new(vec![0.5], vec![f64::NAN]).is_err());
+        let g = ZenithRows::new(vec![], vec![0.0]).unwrap();
+        assert!(g.is_empty());
+    }
+}
