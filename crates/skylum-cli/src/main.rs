@@ -30,6 +30,8 @@ enum Command {
     Zenith(commands::zenith::Args),
     /// Evaluate a model in the directions of a CSV file (zenith_deg,azimuth_deg).
     Eval(commands::eval::Args),
+    /// Regenerate every figure of the review (PNG, SVG, CSV and index.html) into a folder.
+    Figures(commands::figures::Args),
     /// Draw one sky, or two in a split circle, as a false-colour PNG.
     Map(commands::map::Args),
     /// The table of the 16 CIE 2003 standard general skies: groups, coefficients, descriptions.
@@ -43,6 +45,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
         Command::Eval(a) => commands::eval::run(a),
         Command::CieTypes(a) => commands::cie_types::run(a),
         Command::Map(a) => commands::map::run(a),
+        Command::Figures(a) => commands::figures::run(a),
     }
 }
 

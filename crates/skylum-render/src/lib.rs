@@ -10,6 +10,8 @@
 //! - [`plot`]: line plots as SVG and PNG.
 
 pub mod canvas;
+pub mod figures;
 pub mod plot;
 pub mod scale;
+pub mod sheet;
 pub mod skymap;

@@ -1,6 +1,6 @@
 //! Line plots as SVG and PNG (plotters, with the bundled font).
 
-use crate::canvas::{ensure_font, write_atomically, RenderError, FONT};
+use crate::canvas::{ensure_font, RenderError, FONT};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;

@@ -2,6 +2,7 @@
 
 pub mod cie_types;
 pub mod eval;
+pub mod figures;
 pub mod map;
 pub mod models;
 pub mod zenith;

@@ -1,0 +1,133 @@
+//! Figure sheets: a grid of sky circles with row and column labels and one colour bar, as in the
+//! review's Figs. 4-7.
+
+use crate::canvas::{Align, Canvas};
+use crate::scale::DecadeScale;
+use crate::skymap::{colour_bar, draw_field, Half, MapCounts, Quantity, BACKGROUND};
+use skylum::grid::GridField;
+
+/// One circle of a sheet: a full sky, or a split circle (upper half, lower half).
+#[derive(Debug, Clone)]
+pub struct Cell {
+    /// The sky of the upper half (or the whole circle).
+    pub upper: GridField,
+    /// The sky of the lower half, for a split circle.
+    pub lower: Option<GridField>,
+}
+
+/// A sheet of circles: `rows x columns` cells.
+#[derive(Debug, Clone)]
+pub struct Sheet {
+    /// Title at the top.
+    pub title: String,
+    /// A label per row (left).
+    pub row_labels: Vec<String>,
+    /// A label per column (top).
+    pub column_labels: Vec<String>,
+    /// Cells, row-major.
+    pub cells: Vec<Vec<Cell>>,
+    /// What the colours show.
+    pub quantity: Quantity,
+}
+
+impl Sheet {
+    /// The smallest decade scale that holds every value of every cell.
+    pub fn fitting_scale(&self) -> DecadeScale {
+        let q = self.quantity;
+        let values = self.cells.iter().flatten().flat_map(|c| {
+            std::iter::once(&c.upper)
+                .chain(c.lower.as_ref())
+                .flat_map(move |f| f.samples.iter().flatten().filter_map(move |s| q.of(s)))
+        });
+        DecadeScale::fitting(values, (0, 1))
+    }
+
+    /// Draws the sheet with `scale`.
+    pub fn draw(&self, scale: &DecadeScale) -> (Canvas, MapCounts) {
+        let px = self
+            .cells
+            .first()
+            .and_then(|r| r.first())
+            .map(|c| c.upper.grid.width)
+            .unwrap_or(64);
+        let gap = 8usize;
+        let (label_w, head_h, title_h, bar_w) = (120usize, 26usize, 34usize, 150usize);
+        let rows = self.cells.len();
+        let cols = self.cells.iter().map(|r| r.len()).max().unwrap_or(0);
+        let w = label_w + cols * (px + gap) + bar_w;
+        let h = (title_h + head_h + rows * (px + gap) + gap).max(title_h + 300);
+        let mut c = Canvas::new(w, h, BACKGROUND);
+        c.text(&self.title, 10, 8, 17.0, Align::Left, [0, 0, 0]);
+        for (k, l) in self.column_labels.iter().enumerate() {
+            let x = label_w + k * (px + gap) + px / 2;
+            c.text(
+                l,
+                x as i64,
+                title_h as i64 + 4,
+                14.0,
+                Align::Centre,
+                [0, 0, 0],
+            );
+        }
+        let mut counts = MapCounts::default();
+        for (r, row) in self.cells.iter().enumerate() {
+            let y = title_h + head_h + r * (px + gap);
+            if let Some(l) = self.row_labels.get(r) {
+                c.text(
+                    l,
+                    label_w as i64 - 8,
+                    (y + px / 2) as i64 - 8,
+                    13.0,
+                    Align::Right,
+                    [0, 0, 0],
+                );
+            }
+            for (k, cell) in row.iter().enumerate() {
+                let x = (label_w + k * (px + gap)) as i64;
+                match &cell.lower {
+                    None => counts.add(draw_field(
+                        &mut c,
+                        x,
+                        y as i64,
+                        &cell.upper,
+                        self.quantity,
+                        scale,
+                        Half::Full,
+                    )),
+                    Some(lower) => {
+                        counts.add(draw_field(
+                            &mut c,
+                            x,
+                            y as i64,
+                            &cell.upper,
+                            self.quantity,
+                            scale,
+                            Half::Upper,
+                        ));
+                        counts.add(draw_field(
+                            &mut c,
+                            x,
+                            y as i64,
+                            lower,
+                            self.quantity,
+                            scale,
+                            Half::Lower,
+                        ));
+                    }
+                }
+            }
+        }
+        let bar_x = (label_w + cols * (px + gap) + 16) as i64;
+        let bar_h = ((h - title_h - head_h) as i64 - 80).clamp(100, 700);
+        colour_bar(
+            &mut c,
+            bar_x,
+            (title_h + head_h) as i64,
+            22,
+            bar_h,
+            scale,
+            self.quantity,
+        );
+        (c, counts)
+    }
+}
