@@ -1,6 +1,5 @@
 //! An RGB picture in memory, with text in the font shipped with skylum, and PNG output.
 
-use plotters::prelude::*;
 use plotters::style::FontStyle;
 use std::path::Path;
 use std::sync::Once;
@@ -125,40 +124,39 @@ impl Canvas {
         }
     }
 
-    /// Draws text of pixel height `size` with its top at `y`, anchored at `x`.
+    /// Blends `c` into one pixel with opacity `alpha` (0..=1).
+    #[inline]
+    pub fn blend(&mut self, x: i64, y: i64, c: [u8; 3], alpha: f32) {
+        if x >= 0 && y >= 0 && (x as usize) < self.width && (y as usize) < self.height {
+            let a = alpha.clamp(0.0, 1.0);
+            let o = (y as usize * self.width + x as usize) * 3;
+            for (dst, src) in self.rgb[o..o + 3].iter_mut().zip(c) {
+                let old = *dst as f32;
+                *dst = (old + (src as f32 - old) * a).round() as u8;
+            }
+        }
+    }
+
+    /// Draws text of pixel height `size` with the top of its line at `y`, anchored at `x`.
     pub fn text(&mut self, s: &str, x: i64, y: i64, size: f64, align: Align, c: [u8; 3]) {
-        ensure_font();
-        let (w, h) = (self.width as u32, self.height as u32);
-        let area = BitMapBackend::with_buffer(&mut self.rgb, (w, h)).into_drawing_area();
-        let colour = RGBColor(c[0], c[1], c[2]);
-        let style = TextStyle::from((FONT, size).into_font()).color(&colour);
-        let tw = area
-            .estimate_text_size(s, &style)
-            .map(|(tw, _)| tw as i64)
-            .unwrap_or(0);
+        let (tw, _) = crate::text::measure(s, size);
         let x0 = match align {
             Align::Left => x,
-            Align::Centre => x - tw / 2,
-            Align::Right => x - tw,
+            Align::Centre => x - (tw / 2.0).round() as i64,
+            Align::Right => x - tw.round() as i64,
         };
-        let _ = area.draw_text(s, &style, (x0 as i32, y as i32));
-        let _ = area.present();
+        crate::text::draw(s, size, |px, py, cov| {
+            self.blend(x0 + px as i64, y + py as i64, c, cov)
+        });
     }
 
     /// Draws text rotated by 90 degrees (reading upwards), centred on `(x, y)`.
     pub fn text_vertical(&mut self, s: &str, x: i64, y: i64, size: f64, c: [u8; 3]) {
-        ensure_font();
-        let (w, h) = (self.width as u32, self.height as u32);
-        let area = BitMapBackend::with_buffer(&mut self.rgb, (w, h)).into_drawing_area();
-        let colour = RGBColor(c[0], c[1], c[2]);
-        let style = TextStyle::from((FONT, size).into_font().transform(FontTransform::Rotate270))
-            .color(&colour);
-        let tw = area
-            .estimate_text_size(s, &TextStyle::from((FONT, size).into_font()))
-            .map(|(tw, _)| tw as i64)
-            .unwrap_or(0);
-        let _ = area.draw_text(s, &style, (x as i32, (y + tw / 2) as i32));
-        let _ = area.present();
+        let (tw, _) = crate::text::measure(s, size);
+        let y0 = y + (tw / 2.0).round() as i64;
+        crate::text::draw(s, size, |px, py, cov| {
+            self.blend(x + py as i64, y0 - px as i64, c, cov)
+        });
     }
 
     /// Copies another canvas with its top left corner at `(x, y)`.

@@ -229,7 +229,9 @@ fn fig1(out: &Path) -> Result<Figure, RenderError> {
     let mut rgb = vec![255u8; w * h * 3];
     {
         crate::canvas::ensure_font();
-        let root = BitMapBackend::with_buffer(&mut rgb, (w as u32, h as u32)).into_drawing_area();
+        let root =
+            crate::text::TextBackend(BitMapBackend::with_buffer(&mut rgb, (w as u32, h as u32)))
+                .into_drawing_area();
         let (left, _) = root.split_horizontally(w as u32 - 150);
         let mut chart = ChartBuilder::on(&left)
             .caption(

@@ -15,3 +15,4 @@ pub mod plot;
 pub mod scale;
 pub mod sheet;
 pub mod skymap;
+pub mod text;

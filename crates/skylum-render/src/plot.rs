@@ -173,7 +173,8 @@ impl LinePlot {
     pub fn save_png(&self, path: &Path, size: (u32, u32)) -> Result<(), RenderError> {
         let mut rgb = vec![255u8; size.0 as usize * size.1 as usize * 3];
         {
-            let area = BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area();
+            let area = crate::text::TextBackend(BitMapBackend::with_buffer(&mut rgb, size))
+                .into_drawing_area();
             self.draw(&area).map_err(|e| RenderError::at(path, e))?;
         }
         crate::canvas::Canvas {
