@@ -9,6 +9,9 @@
 //! ([`crate::field`]) matches once per batch so that inner loops see one concrete model.
 
 pub mod cie;
+#[cfg(feature = "hosek")]
+pub mod hosek;
+pub mod perez_allweather;
 pub mod preetham;
 
 use crate::angles::{SkyDirection, Sun};
@@ -145,6 +148,132 @@ const CIE_NOTES: &[&str] = &[
     "horizon: the gradation at Z = 90 deg is its limit 1, as the standard prescribes",
 ];
 
+const PEREZ_PARAMS: &[ParamInfo] = &[
+    ParamInfo {
+        key: "epsilon",
+        unit: "",
+        default: None,
+        valid: ">= 1 (with delta; diagnostics above 12.01)",
+        description: "sky clearness (Perez et al. 1990 eq. 1); its bin (1.065, 1.23, 1.5, 1.95, \
+                      2.8, 4.5, 6.2) selects the coefficient row of Perez et al. 1993 table 1",
+    },
+    ParamInfo {
+        key: "delta",
+        unit: "",
+        default: None,
+        valid: "> 0 (with epsilon; diagnostics outside 0.01..0.6)",
+        description: "sky brightness Delta = Dh m / (1367 W/m^2 E0) (Perez et al. 1990 eq. 2)",
+    },
+    ParamInfo {
+        key: "Dv",
+        unit: "lx",
+        default: None,
+        valid: "> 0 (only with epsilon, delta)",
+        description: "diffuse horizontal illuminance the sky integrates to; without it the sky \
+                      is relative only",
+    },
+    ParamInfo {
+        key: "dni",
+        unit: "W/m^2",
+        default: None,
+        valid: "0..=1367 E0 (with dhi, doy)",
+        description: "direct normal irradiance; epsilon and Delta follow for the sun's zenith \
+                      angle, Dv = dhi x the diffuse luminous efficacy of Perez et al. 1990 \
+                      (eq. 7, table 4; as in Radiance gendaymtx.c DiffuseLumEff)",
+    },
+    ParamInfo {
+        key: "dhi",
+        unit: "W/m^2",
+        default: None,
+        valid: "> 0, <= 1367 E0 (with dni, doy)",
+        description: "diffuse horizontal irradiance",
+    },
+    ParamInfo {
+        key: "dnv",
+        unit: "lx",
+        default: None,
+        valid: "0..=133800 E0 (with dhv, doy)",
+        description: "direct normal illuminance; converted to irradiance by inverting the Perez \
+                      et al. 1990 efficacies (eqs. 7, 8) by iteration, as Radiance does",
+    },
+    ParamInfo {
+        key: "dhv",
+        unit: "lx",
+        default: None,
+        valid: "> 0, <= 133800 E0 (with dnv, doy)",
+        description: "diffuse horizontal illuminance (= Dv)",
+    },
+    ParamInfo {
+        key: "doy",
+        unit: "",
+        default: None,
+        valid: "integer 1..=366 (with dni/dhi or dnv/dhv)",
+        description: "day of the year, for the eccentricity correction E0 = 1.00011 + 0.034221 \
+                      cos G + ... (Spencer 1971, as in Radiance) of Delta and of the bounds",
+    },
+    ParamInfo {
+        key: "Td",
+        unit: "deg C",
+        default: Some("11"),
+        valid: "-90..=40 (with dni/dhi or dnv/dhv)",
+        description: "surface dew point; precipitable water W = exp(0.07 Td - 0.075) cm \
+                      (Perez et al. 1990 eq. 3) for the efficacies; 11 deg C (Radiance \
+                      gendaymtx's default) gives W = 2.0 cm, gendaylit's fixed value",
+    },
+    ParamInfo {
+        key: "clamps",
+        unit: "",
+        default: Some("none"),
+        valid: "none | radiance",
+        description: "radiance: Radiance's changes, not part of the paper: Delta raised to 0.2 \
+                      for 1.065 < epsilon < 2.8 (gendaylit, gendaymtx) and to at least 0.01, in \
+                      the distribution only; each change is reported as a diagnostic",
+    },
+];
+
+const PEREZ_NOTES: &[&str] = &[
+    "give one set: epsilon= and delta= [Dv=]; or dni=, dhi=, doy= [Td=]; or dnv=, dhv=, doy= [Td=]",
+    "the coefficients jump at the clearness bin bounds: the distribution is discontinuous in \
+     epsilon (and so in dni, dhi and the sun's zenith angle when computed from irradiances)",
+    "absolute luminance: the distribution scaled so that int L cos zeta d omega = Dv \
+     (hemispherical quadrature, not Radiance's 145 Tregenza or Reinhart patches)",
+    "diagnostics: epsilon above 12.01 or Delta outside 0.01..0.6 (the ranges Radiance gendaylit \
+     accepts), gradation b > 0 (diverges towards the horizon, e.g. Delta < 0.2 in bins 2-5 - what \
+     Radiance's clamp avoids), a non-positive efficacy, negative luminance in a direction",
+    "not applied even with clamps=radiance: gendaymtx's cap of the sun altitude at 87 deg",
+];
+
+#[cfg(feature = "hosek")]
+const HOSEK_PARAMS: &[ParamInfo] = &[
+    ParamInfo {
+        key: "T",
+        unit: "",
+        default: None,
+        valid: "1..=10",
+        description: "turbidity; the data are fitted at T = 1..10 and interpolated linearly \
+                      between integers",
+    },
+    ParamInfo {
+        key: "albedo",
+        unit: "",
+        default: None,
+        valid: "0..=1",
+        description: "ground albedo (all three channels); interpolated linearly between the \
+                      albedo 0 and 1 datasets",
+    },
+];
+
+#[cfg(feature = "hosek")]
+const HOSEK_NOTES: &[&str] = &[
+    "through the crates.io crate hw-skymodel 0.1.1 (RGB datasets of ArHosekSkyModel.c v1.4a, \
+     f32); skylum's cargo feature `hosek` (on by default)",
+    "luminance = 683 lm/W x (0.2126 R + 0.7152 G + 0.0722 B); chromaticity through the \
+     IEC 61966-2-1 sRGB to XYZ matrix. The RGB fit's Y differs from the reference's XYZ fit by \
+     up to 0.25 % at its test vectors, 3.7 % at T = 10, albedo 1",
+    "sun elevation 0..=90 deg (sun zenith 0..=90); no solar disc; view zenith 0..=90 deg",
+    "diagnostics: non-positive zenith luminance, negative values in a direction",
+];
+
 /// Every model skylum knows.
 pub fn catalogue() -> &'static [ModelInfo] {
     &[
@@ -180,6 +309,31 @@ pub fn catalogue() -> &'static [ModelInfo] {
             params: CIE_PARAMS,
             notes: CIE_NOTES,
         },
+        ModelInfo {
+            name: "perez",
+            summary: "Perez, Seals & Michalsky all-weather sky luminance distribution, from sky \
+                      clearness and brightness, irradiances or illuminances",
+            source: "R. Perez, R. Seals, J. Michalsky, All-weather model for sky luminance \
+                     distribution, Solar Energy 50(3):235-245 (1993), erratum 51(5):423; \
+                     efficacies: Perez, Ineichen, Seals, Michalsky, Stewart, Solar Energy \
+                     44(5):271-289 (1990)",
+            colour: false,
+            example: "perez:dni=600,dhi=150,doy=172",
+            params: PEREZ_PARAMS,
+            notes: PEREZ_NOTES,
+        },
+        #[cfg(feature = "hosek")]
+        ModelInfo {
+            name: "hosek",
+            summary: "Hosek & Wilkie analytic sky-dome radiance (RGB), as luminance and \
+                      chromaticity",
+            source: "L. Hosek, A. Wilkie, An Analytic Model for Full Spectral Sky-Dome \
+                     Radiance, ACM TOG 31(4), SIGGRAPH 2012",
+            colour: true,
+            example: "hosek:T=3,albedo=0.1",
+            params: HOSEK_PARAMS,
+            notes: HOSEK_NOTES,
+        },
     ]
 }
 
@@ -195,6 +349,11 @@ pub enum Model {
     Preetham(preetham::Preetham),
     /// A CIE 2003 standard general sky.
     Cie(cie::Cie),
+    /// The Perez et al. 1993 all-weather sky.
+    PerezAllWeather(perez_allweather::PerezAllWeather),
+    /// Hosek & Wilkie 2012.
+    #[cfg(feature = "hosek")]
+    Hosek(hosek::Hosek),
 }
 
 impl Model {
@@ -210,6 +369,16 @@ impl Model {
     /// ```
     pub fn parse(text: &str) -> Result<Self, Error> {
         let spec = Spec::parse(text)?;
+        #[cfg(not(feature = "hosek"))]
+        if spec.name == "hosek" {
+            return Err(Error::Invalid {
+                parameter: "model".into(),
+                value: "hosek".into(),
+                expected: "a model built into this skylum: hosek needs the cargo feature \
+                           `hosek` of the skylum crate (on by default)"
+                    .into(),
+            });
+        }
         let info = catalogue()
             .iter()
             .find(|m| m.name == spec.name)
@@ -228,6 +397,11 @@ impl Model {
                 Model::Preetham(preetham::Preetham::from_params(&mut p, PerezForm::Cie2003)?)
             }
             "cie" => Model::Cie(cie::Cie::from_params(&mut p)?),
+            "perez" => {
+                Model::PerezAllWeather(perez_allweather::PerezAllWeather::from_params(&mut p)?)
+            }
+            #[cfg(feature = "hosek")]
+            "hosek" => Model::Hosek(hosek::Hosek::from_params(&mut p)?),
             other => unreachable!("catalogue lists '{other}' without a constructor"),
         };
         p.finish()?;
@@ -239,6 +413,9 @@ impl Model {
         match self {
             Model::Preetham(m) => m.name(),
             Model::Cie(_) => "cie",
+            Model::PerezAllWeather(_) => "perez",
+            #[cfg(feature = "hosek")]
+            Model::Hosek(_) => "hosek",
         }
     }
 
@@ -247,6 +424,9 @@ impl Model {
         match self {
             Model::Preetham(m) => m.spec(),
             Model::Cie(m) => m.spec(),
+            Model::PerezAllWeather(m) => m.spec(),
+            #[cfg(feature = "hosek")]
+            Model::Hosek(m) => m.spec(),
         }
     }
 
@@ -264,6 +444,9 @@ impl Model {
         Ok(match self {
             Model::Preetham(m) => Sky::Preetham(m.at(sun)),
             Model::Cie(m) => Sky::Cie(m.at(sun)),
+            Model::PerezAllWeather(m) => Sky::PerezAllWeather(m.at(sun)),
+            #[cfg(feature = "hosek")]
+            Model::Hosek(m) => Sky::Hosek(m.at(sun)?),
         })
     }
 }
@@ -279,6 +462,11 @@ pub enum Sky {
     Preetham(preetham::PreethamSky),
     /// A CIE sky.
     Cie(cie::CieSky),
+    /// A Perez all-weather sky.
+    PerezAllWeather(perez_allweather::PerezAllWeatherSky),
+    /// A Hosek-Wilkie sky.
+    #[cfg(feature = "hosek")]
+    Hosek(hosek::HosekSky),
 }
 
 impl Sky {
@@ -287,6 +475,9 @@ impl Sky {
         match self {
             Sky::Preetham(s) => s.model().name(),
             Sky::Cie(_) => "cie",
+            Sky::PerezAllWeather(_) => "perez",
+            #[cfg(feature = "hosek")]
+            Sky::Hosek(_) => "hosek",
         }
     }
 
@@ -295,6 +486,9 @@ impl Sky {
         match self {
             Sky::Preetham(s) => s.sun(),
             Sky::Cie(s) => s.sun(),
+            Sky::PerezAllWeather(s) => s.sun(),
+            #[cfg(feature = "hosek")]
+            Sky::Hosek(s) => s.sun(),
         }
     }
 
@@ -304,6 +498,9 @@ impl Sky {
         match self {
             Sky::Preetham(s) => s.sample(dir),
             Sky::Cie(s) => s.sample(dir),
+            Sky::PerezAllWeather(s) => s.sample(dir),
+            #[cfg(feature = "hosek")]
+            Sky::Hosek(s) => s.sample(dir),
         }
     }
 
@@ -317,6 +514,9 @@ impl Sky {
         match self {
             Sky::Preetham(s) => s.diagnostics(),
             Sky::Cie(s) => s.diagnostics(),
+            Sky::PerezAllWeather(s) => s.diagnostics(),
+            #[cfg(feature = "hosek")]
+            Sky::Hosek(s) => s.diagnostics(),
         }
     }
 

@@ -1,0 +1,1091 @@
+//! Perez, Seals & Michalsky 1993, the all-weather sky luminance distribution.
+//!
+//! R. Perez, R. Seals, J. Michalsky, *All-weather model for sky luminance distribution —
+//! preliminary configuration and validation*, Solar Energy 50(3):235-245 (1993), with the
+//! erratum in Solar Energy 51(5):423. The distribution is the Perez function in its original
+//! form (Zotti et al. 2007, eq. (4); [`PerezForm::Original`]),
+//!
+//! `lv(zeta, gamma) = [1 + a exp(b / cos zeta)] [1 + c exp(d gamma) + e cos^2 gamma]`,
+//!
+//! with `a..e` from a table of eight sky-clearness bins ([`COEFFICIENTS`]), each coefficient
+//! `x = x1 + x2 Z + Delta (x3 + x4 Z)` in the solar zenith angle `Z` (radians) and the sky
+//! brightness `Delta`, except `c` and `d` of bin 1 (eqs. (7), (8) of the paper as carried by
+//! Radiance): `c = exp[(Delta (c1 + c2 Z))^c3] - c4`, `d = -exp[Delta (d1 + d2 Z)] + d3 + Delta d4`.
+//!
+//! The sky's state comes either as the indices `epsilon` (clearness) and `Delta` (brightness)
+//! directly, or from diffuse horizontal and direct normal irradiance (W/m^2) or illuminance (lx)
+//! with the day of year ([`Conditions`]):
+//!
+//! - clearness `epsilon = ((Dh + I) / Dh + 1.041 Z^3) / (1 + 1.041 Z^3)` (Perez et al. 1990,
+//!   eq. 1), [`sky_clearness`];
+//! - brightness `Delta = Dh m / (I0 E0)` with `I0 = 1367 W/m^2` (Perez et al. 1990, eq. 2),
+//!   [`sky_brightness`], the relative air mass `m` of Kasten 1966 ([`air_mass_kasten`]) and the
+//!   eccentricity correction `E0` of the day of year ([`eccentricity`]).
+//!
+//! Absolute luminance is the distribution scaled so that the sky integrates to the diffuse
+//! horizontal illuminance `Dv = int L cos zeta d omega` ([`crate::integrate`]). `Dv` is given
+//! (`Dv=`, `dhv=`), or comes from `Dh` through the diffuse luminous efficacy of Perez, Ineichen,
+//! Seals, Michalsky & Stewart 1990 (*Modeling daylight availability and irradiance components
+//! from direct and global irradiance*, Solar Energy 44(5):271-289, eq. 7 and table 4;
+//! [`diffuse_efficacy`]), which needs the atmospheric precipitable water `W` from the surface dew
+//! point ([`precipitable_water`]).
+//!
+//! Source of the tables as transcribed here: NREL/Radiance `src/gen/gendaymtx.c` (I. Ashdown's
+//! re-implementation of J.-J. Delaunay's `gendaylit.c`; `PerezCoeff`, `SkyClearCat`,
+//! `DiffuseLumEff`, `DirectLumEff`) and `src/gen/gendaylit.c`, which hold identical tables
+//! (`references/models.md` section 4).
+//!
+//! Radiance changes the model in ways the paper does not ([`Clamps::Radiance`], off by
+//! default): it raises `Delta` to 0.2 for `1.065 < epsilon < 2.8` (gendaylit
+//! `calc_rel_lum_perez`, gendaymtx `CalcPerezParam`) and keeps `Delta >= 0.01` (gendaylit's lower
+//! limit, `skybriginf`). skylum applies them only when asked and reports each change as a
+//! diagnostic.
+
+use crate::angles::{SkyDirection, Sun};
+use crate::diagnostics::{Diagnostic, DiagnosticKind};
+use crate::error::{Error, Range};
+use crate::integrate::Quadrature;
+use crate::perez::{PerezCoefficients, PerezForm, PerezFunction};
+use crate::sample::SkySample;
+use crate::spec::SpecParams;
+use std::f64::consts::PI;
+
+const NAME: &str = "perez";
+
+/// Lower bounds of the sky-clearness bins 2..8 (bin 1 starts at `epsilon = 1`, bin 8 is open
+/// above): Perez et al. 1993 table 1; Radiance gendaymtx `SkyClearCat`.
+pub const BIN_LOWER_BOUNDS: [f64; 7] = [1.065, 1.230, 1.500, 1.950, 2.800, 4.500, 6.200];
+
+/// The coefficient table of Perez et al. 1993 (table 1, with the 1993 erratum): one row per
+/// clearness bin, for each of `a, b, c, d, e` the four values `x1, x2, x3, x4` of
+/// `x = x1 + x2 Z + Delta (x3 + x4 Z)` (bin 1's `c` and `d`: see [`coefficients`]).
+///
+/// Transcribed from NREL/Radiance `src/gen/gendaymtx.c` `PerezCoeff` (identical in
+/// `gendaylit.c`, `coeff_perez`); `references/models.md` section 4. (openalea's
+/// `sky_luminance.py` prints bin 3's `a2` as -0.2215, a typo.)
+#[rustfmt::skip]
+pub const COEFFICIENTS: [[[f64; 4]; 5]; 8] = [
+    [[1.3525, -0.2576, -0.2690, -1.4366], [-0.7670, 0.0007, 1.2734, -0.1233], [2.8000, 0.6004, 1.2375, 1.0000], [1.8734, 0.6297, 0.9738, 0.2809], [0.0356, -0.1246, -0.5718, 0.9938]],
+    [[-1.2219, -0.7730, 1.4148, 1.1016], [-0.2054, 0.0367, -3.9128, 0.9156], [6.9750, 0.1774, 6.4477, -0.1239], [-1.5798, -0.5081, -1.7812, 0.1080], [0.2624, 0.0672, -0.2190, -0.4285]],
+    [[-1.1000, -0.2515, 0.8952, 0.0156], [0.2782, -0.1812, -4.5000, 1.1766], [24.7219, -13.0812, -37.7000, 34.8438], [-5.0000, 1.5218, 3.9229, -2.6204], [-0.0156, 0.1597, 0.4199, -0.5562]],
+    [[-0.5484, -0.6654, -0.2672, 0.7117], [0.7234, -0.6219, -5.6812, 2.6297], [33.3389, -18.3000, -62.2500, 52.0781], [-3.5000, 0.0016, 1.1477, 0.1062], [0.4659, -0.3296, -0.0876, -0.0329]],
+    [[-0.6000, -0.3566, -2.5000, 2.3250], [0.2937, 0.0496, -5.6812, 1.8415], [21.0000, -4.7656, -21.5906, 7.2492], [-3.5000, -0.1554, 1.4062, 0.3988], [0.0032, 0.0766, -0.0656, -0.1294]],
+    [[-1.0156, -0.3670, 1.0078, 1.4051], [0.2875, -0.5328, -3.8500, 3.3750], [14.0000, -0.9999, -7.1406, 7.5469], [-3.4000, -0.1078, -1.0750, 1.5702], [-0.0672, 0.4016, 0.3017, -0.4844]],
+    [[-1.0000, 0.0211, 0.5025, -0.5119], [-0.3000, 0.1922, 0.7023, -1.6317], [19.0000, -5.0000, 1.2438, -1.9094], [-4.0000, 0.0250, 0.3844, 0.2656], [1.0468, -0.3788, -2.4517, 1.4656]],
+    [[-1.0500, 0.0289, 0.4260, 0.3590], [-0.3250, 0.1156, 0.7781, 0.0025], [31.0625, -14.5000, -46.1148, 55.3750], [-7.2312, 0.4050, 13.3500, 0.6234], [1.5000, -0.6426, 1.8564, 0.5636]],
+];
+
+/// Diffuse luminous efficacy `a + b W + c cos Z + d ln Delta` (lm/W), one `[a, b, c, d]` per
+/// clearness bin: Perez et al. 1990, eq. 7 and table 4; transcribed from Radiance gendaymtx.c
+/// `DiffuseLumEff` (identical in gendaylit.c `glob_h_diffuse_effi_PEREZ`).
+#[rustfmt::skip]
+pub const DIFFUSE_EFFICACY: [[f64; 4]; 8] = [
+    [97.24, -0.46, 12.00, -8.91],
+    [107.22, 1.15, 0.59, -3.95],
+    [104.97, 2.96, -5.53, -8.77],
+    [102.39, 5.59, -13.95, -13.90],
+    [100.71, 5.94, -22.75, -23.74],
+    [106.42, 3.83, -36.15, -28.83],
+    [141.88, 1.90, -53.24, -14.03],
+    [152.23, 0.35, -45.27, -7.98],
+];
+
+/// Direct normal luminous efficacy `a + b W + c exp(5.73 Z - 5) + d Delta` (lm/W), one
+/// `[a, b, c, d]` per clearness bin: Perez et al. 1990, eq. 8 and table 4; transcribed from
+/// Radiance gendaymtx.c `DirectLumEff` (identical in gendaylit.c `direct_n_effi_PEREZ`).
+#[rustfmt::skip]
+pub const DIRECT_EFFICACY: [[f64; 4]; 8] = [
+    [57.20, -4.55, -2.98, 117.12],
+    [98.99, -3.46, -1.21, 12.38],
+    [109.83, -4.90, -1.71, -8.81],
+    [110.34, -5.84, -1.99, -4.56],
+    [106.36, -3.97, -1.75, -6.16],
+    [107.19, -1.25, -1.51, -26.73],
+    [105.75, 0.77, -1.26, -34.44],
+    [101.18, 1.58, -1.10, -8.29],
+];
+
+/// The solar constant `I0` of the brightness index, W/m^2 (Perez et al. 1990 eq. 2; Radiance
+/// `solar_constant_e`).
+pub const SOLAR_CONSTANT_W_M2: f64 = 1367.0;
+
+/// The luminous solar constant used to bound direct normal and diffuse illuminance, lx. Sources
+/// disagree (127.5 klx in Radiance, 133.334 klx Darula et al. 2005, 133.8 klx CIE 85;
+/// `references/models.md` section 1); the bound takes the largest, 133.8 klx, so that no
+/// illuminance consistent with any of them is refused.
+pub const LUMINOUS_SOLAR_CONSTANT_LX: f64 = 133_800.0;
+
+/// The ratio of illuminance to irradiance that starts the conversion of illuminances to
+/// irradiances, lm/W: Radiance's `solar_constant_l * 1000 / solar_constant_e` = 127500/1367
+/// (gendaylit `illu_to_irra_index`, gendaymtx `CalcSkyParamFromIllum`).
+pub const START_EFFICACY_LM_W: f64 = 127_500.0 / 1367.0;
+
+/// The default surface dew point temperature, deg C: 11 deg C, Radiance gendaymtx's default,
+/// which gives `W = exp(0.07 x 11 - 0.075) = 2.004 cm`, the `W = 2 cm` that gendaylit assumes.
+pub const DEFAULT_DEW_POINT_C: f64 = 11.0;
+
+/// Valid dew point temperatures, deg C: what occurs at the earth's surface.
+pub const DEW_POINT_RANGE: Range = Range::closed(-90.0, 40.0, "deg C");
+
+/// Valid day of the year.
+pub const DOY_RANGE: Range = Range::closed(1.0, 366.0, "");
+
+/// Valid sky clearness.
+pub const EPSILON_RANGE: Range = Range::at_least(1.0, "");
+
+/// The clearness and brightness ranges Radiance gendaylit accepts (`skyclearinf..skyclearsup`,
+/// `skybriginf..skybrigsup`): outside them skylum computes and reports a diagnostic.
+pub const TYPICAL_EPSILON: (f64, f64) = (1.0, 12.01);
+/// See [`TYPICAL_EPSILON`].
+pub const TYPICAL_DELTA: (f64, f64) = (0.01, 0.6);
+
+/// The sky-clearness bin (1..=8) of `epsilon` (Perez et al. 1993 table 1): bin `k` is
+/// `[lower_k, lower_k+1)`, bin 1 starts at 1 and bin 8 (`epsilon >= 6.2`) is open above.
+///
+/// ```
+/// use skylum::models::perez_allweather::clearness_bin;
+/// assert_eq!(clearness_bin(1.0), 1);
+/// assert_eq!(clearness_bin(1.065), 2);
+/// assert_eq!(clearness_bin(3.0), 6);
+/// assert_eq!(clearness_bin(20.0), 8);
+/// ```
+pub fn clearness_bin(epsilon: f64) -> usize {
+    1 + BIN_LOWER_BOUNDS.iter().filter(|&&b| epsilon >= b).count()
+}
+
+/// The Perez coefficients `a..e` and the bin for a sun zenith angle `Z` (radians), clearness
+/// `epsilon` and brightness `Delta`, exactly as the paper defines them (no clamps):
+/// `x = x1 + x2 Z + Delta (x3 + x4 Z)`, and in bin 1 `c = exp[(Delta (c1 + c2 Z))^c3] - c4`,
+/// `d = -exp[Delta (d1 + d2 Z)] + d3 + Delta d4` (Perez et al. 1993 eqs. (6)-(8); Radiance
+/// gendaymtx `CalcPerezParam`).
+pub fn coefficients(sun_zenith: f64, epsilon: f64, delta: f64) -> (usize, PerezCoefficients) {
+    let bin = clearness_bin(epsilon);
+    let t = &COEFFICIENTS[bin - 1];
+    let z = sun_zenith;
+    let lin = |x: &[f64; 4]| x[0] + x[1] * z + delta * (x[2] + x[3] * z);
+    let (c, d) = if bin == 1 {
+        let (c, d) = (&t[2], &t[3]);
+        (
+            (delta * (c[0] + c[1] * z)).powf(c[2]).exp() - c[3],
+            -(delta * (d[0] + d[1] * z)).exp() + d[2] + delta * d[3],
+        )
+    } else {
+        (lin(&t[2]), lin(&t[3]))
+    };
+    (
+        bin,
+        PerezCoefficients {
+            a: lin(&t[0]),
+            b: lin(&t[1]),
+            c,
+            d,
+            e: lin(&t[4]),
+        },
+    )
+}
+
+/// Relative optical air mass of Kasten 1966, `m = 1 / (cos Z + 0.15 (93.885 - Z_deg)^-1.253)`
+/// (F. Kasten, *A new table and approximation formula for the relative optical air mass*, Arch.
+/// Meteorol. Geophys. Bioklimatol. B14 (1966) 206-233; as used by Radiance gendaymtx
+/// `CalcAirMass`). `Z` in radians, `0..=pi/2`.
+pub fn air_mass_kasten(sun_zenith: f64) -> f64 {
+    1.0 / (sun_zenith.cos() + 0.15 * (93.885 - sun_zenith.to_degrees()).powf(-1.253))
+}
+
+/// Eccentricity correction factor `E0 = (R0/R)^2` of the day of year `J` (1..=366):
+/// `E0 = 1.00011 + 0.034221 cos G + 0.00128 sin G + 0.000719 cos 2G + 0.000077 sin 2G`,
+/// `G = 2 pi (J - 1) / 365` (Spencer 1971, as given by Sen 2008 p. 72 and used by Radiance
+/// gendaymtx `CalcEccentricity` and gendaylit `get_eccentricity`).
+pub fn eccentricity(day_of_year: u16) -> f64 {
+    let g = 2.0 * PI * (f64::from(day_of_year) - 1.0) / 365.0;
+    1.00011
+        + 0.034221 * g.cos()
+        + 0.00128 * g.sin()
+        + 0.000719 * (2.0 * g).cos()
+        + 0.000077 * (2.0 * g).sin()
+}
+
+/// Sky clearness `epsilon = ((Dh + I) / Dh + 1.041 Z^3) / (1 + 1.041 Z^3)` from diffuse horizontal
+/// `Dh` and direct normal `I` irradiance (same unit) and the sun zenith angle `Z` in radians
+/// (Perez et al. 1990 eq. 1; Perez et al. 1993).
+pub fn sky_clearness(dhi: f64, dni: f64, sun_zenith: f64) -> f64 {
+    let k = 1.041 * sun_zenith.powi(3);
+    ((dhi + dni) / dhi + k) / (1.0 + k)
+}
+
+/// Sky brightness `Delta = Dh m / (I0 E0)` from the diffuse horizontal irradiance `Dh` in W/m^2,
+/// the sun zenith angle (radians) and the day of year (Perez et al. 1990 eq. 2), with `m` from
+/// [`air_mass_kasten`], `E0` from [`eccentricity`] and `I0` = [`SOLAR_CONSTANT_W_M2`].
+pub fn sky_brightness(dhi: f64, sun_zenith: f64, day_of_year: u16) -> f64 {
+    dhi * air_mass_kasten(sun_zenith) / (SOLAR_CONSTANT_W_M2 * eccentricity(day_of_year))
+}
+
+/// Atmospheric precipitable water `W = exp(0.07 Td - 0.075)` in cm from the surface dew point
+/// `Td` in deg C (Perez et al. 1990 eq. 3, after Wright, Perez & Michalsky 1989).
+pub fn precipitable_water(dew_point_c: f64) -> f64 {
+    (0.07 * dew_point_c - 0.075).exp()
+}
+
+/// Diffuse luminous efficacy, lm/W, of bin `bin` (1..=8): `a + b W + c cos Z + d ln Delta`
+/// (Perez et al. 1990 eq. 7, table 4; [`DIFFUSE_EFFICACY`]). `W` in cm, `Z` in radians.
+pub fn diffuse_efficacy(bin: usize, w: f64, sun_zenith: f64, delta: f64) -> f64 {
+    let [a, b, c, d] = DIFFUSE_EFFICACY[bin - 1];
+    a + b * w + c * sun_zenith.cos() + d * delta.ln()
+}
+
+/// Direct normal luminous efficacy, lm/W, of bin `bin` (1..=8):
+/// `a + b W + c exp(5.73 Z - 5) + d Delta` (Perez et al. 1990 eq. 8, table 4;
+/// [`DIRECT_EFFICACY`]). It goes negative for an
+/// overcast bin with a low sun; Radiance clamps it at 0, skylum returns it as it is.
+pub fn direct_efficacy(bin: usize, w: f64, sun_zenith: f64, delta: f64) -> f64 {
+    let [a, b, c, d] = DIRECT_EFFICACY[bin - 1];
+    a + b * w + c * (5.73 * sun_zenith - 5.0).exp() + d * delta
+}
+
+/// What describes the sky's state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Conditions {
+    /// Clearness `epsilon` and brightness `Delta` given; `Dv` (lx) optional, without it the sky is
+    /// relative only.
+    Indices {
+        /// Sky clearness, `>= 1`.
+        epsilon: f64,
+        /// Sky brightness, `> 0`.
+        delta: f64,
+        /// Diffuse horizontal illuminance, lx.
+        dv: Option<f64>,
+    },
+    /// Direct normal and diffuse horizontal irradiance, W/m^2; `Dv` by the diffuse efficacy.
+    Irradiance {
+        /// Direct normal irradiance.
+        dni: f64,
+        /// Diffuse horizontal irradiance.
+        dhi: f64,
+        /// Day of the year, 1..=366.
+        day_of_year: u16,
+        /// Surface dew point, deg C.
+        dew_point_c: f64,
+    },
+    /// Direct normal and diffuse horizontal illuminance, lx; converted to irradiance by the
+    /// inverse of the efficacy models (iterated, as Radiance does) to find `epsilon` and `Delta`.
+    Illuminance {
+        /// Direct normal illuminance.
+        dnv: f64,
+        /// Diffuse horizontal illuminance.
+        dhv: f64,
+        /// Day of the year, 1..=366.
+        day_of_year: u16,
+        /// Surface dew point, deg C.
+        dew_point_c: f64,
+    },
+}
+
+/// Whether to apply Radiance's changes to the model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Clamps {
+    /// The model as published (default).
+    None,
+    /// Radiance's: `Delta >= 0.2` for `1.065 < epsilon < 2.8`, and `Delta >= 0.01`, in the
+    /// distribution (not in the efficacy).
+    Radiance,
+}
+
+/// The Perez all-weather model with validated conditions.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PerezAllWeather {
+    conditions: Conditions,
+    clamps: Clamps,
+}
+
+fn check(parameter: &str, v: f64, valid: Range) -> Result<(), Error> {
+    if valid.contains(v) {
+        Ok(())
+    } else {
+        Err(Error::out_of_range(format!("{NAME}:{parameter}"), v, valid))
+    }
+}
+
+/// The extraterrestrial normal irradiance of a day, `I0 E0`, W/m^2.
+pub fn extraterrestrial_irradiance(day_of_year: u16) -> f64 {
+    SOLAR_CONSTANT_W_M2 * eccentricity(day_of_year)
+}
+
+/// The extraterrestrial normal illuminance of a day bounding `dnv` and `dhv`, lx.
+pub fn extraterrestrial_illuminance(day_of_year: u16) -> f64 {
+    LUMINOUS_SOLAR_CONSTANT_LX * eccentricity(day_of_year)
+}
+
+impl PerezAllWeather {
+    /// The model for the given conditions. Refused: `epsilon < 1`, `Delta <= 0`, `Dv <= 0`, a
+    /// day outside 1..=366, a dew point outside -90..=40 deg C, negative direct or non-positive
+    /// diffuse irradiance (illuminance), and direct or diffuse values above the extraterrestrial
+    /// value of the day (1367 W/m^2 x `E0`, or 133.8 klx x `E0`).
+    ///
+    /// ```
+    /// use skylum::models::perez_allweather::{Clamps, Conditions, PerezAllWeather};
+    /// let m = PerezAllWeather::new(
+    ///     Conditions::Indices { epsilon: 3.0, delta: 0.2, dv: None }, Clamps::None).unwrap();
+    /// assert_eq!(m.spec(), "perez:epsilon=3,delta=0.2");
+    /// let bad = Conditions::Indices { epsilon: 0.9, delta: 0.2, dv: None };
+    /// assert!(PerezAllWeather::new(bad, Clamps::None).is_err());
+    /// ```
+    pub fn new(conditions: Conditions, clamps: Clamps) -> Result<Self, Error> {
+        let doy_ok = |doy: u16| check("doy", f64::from(doy), DOY_RANGE);
+        match conditions {
+            Conditions::Indices { epsilon, delta, dv } => {
+                check("epsilon", epsilon, EPSILON_RANGE)?;
+                check("delta", delta, Range::above(0.0, ""))?;
+                if let Some(dv) = dv {
+                    check("Dv", dv, Range::above(0.0, "lx"))?;
+                }
+            }
+            Conditions::Irradiance {
+                dni,
+                dhi,
+                day_of_year,
+                dew_point_c,
+            } => {
+                doy_ok(day_of_year)?;
+                check("Td", dew_point_c, DEW_POINT_RANGE)?;
+                let top = extraterrestrial_irradiance(day_of_year);
+                check("dni", dni, Range::closed(0.0, top, "W/m^2"))?;
+                check("dhi", dhi, Range::above(0.0, "W/m^2"))?;
+                check("dhi", dhi, Range::closed(0.0, top, "W/m^2"))?;
+            }
+            Conditions::Illuminance {
+                dnv,
+                dhv,
+                day_of_year,
+                dew_point_c,
+            } => {
+                doy_ok(day_of_year)?;
+                check("Td", dew_point_c, DEW_POINT_RANGE)?;
+                let top = extraterrestrial_illuminance(day_of_year);
+                check("dnv", dnv, Range::closed(0.0, top, "lx"))?;
+                check("dhv", dhv, Range::above(0.0, "lx"))?;
+                check("dhv", dhv, Range::closed(0.0, top, "lx"))?;
+            }
+        }
+        Ok(Self { conditions, clamps })
+    }
+
+    /// Reads one of the three parameter sets and the options from a spec.
+    pub(crate) fn from_params(p: &mut SpecParams) -> Result<Self, Error> {
+        let sets: [(&str, &[&str]); 3] = [
+            ("sky indices", &["epsilon", "delta", "Dv"]),
+            ("irradiances in W/m^2", &["dni", "dhi"]),
+            ("illuminances in lx", &["dnv", "dhv"]),
+        ];
+        let given: Vec<(&str, Vec<&str>)> = sets
+            .iter()
+            .map(|(n, keys)| (*n, keys.iter().copied().filter(|k| p.has(k)).collect()))
+            .filter(|(_, keys): &(&str, Vec<&str>)| !keys.is_empty())
+            .collect();
+        if given.len() > 1 {
+            let what: Vec<String> = given
+                .iter()
+                .map(|(n, keys)| format!("{} ({n})", keys.join(", ")))
+                .collect();
+            return Err(Error::Conflict {
+                model: NAME,
+                message: format!(
+                    "{} describe the sky twice: give one set, epsilon= and delta= [Dv=], or \
+                     dni=, dhi= and doy= [Td=], or dnv=, dhv= and doy= [Td=]",
+                    what.join(" and ")
+                ),
+            });
+        }
+        let any = Range::finite("");
+        let clamps = match p.choice("clamps", &["none", "radiance"])? {
+            Some("radiance") => Clamps::Radiance,
+            _ => Clamps::None,
+        };
+        let set = given.first().map(|(n, _)| *n);
+        let conditions = match set {
+            None => {
+                return Err(Error::MissingParameter {
+                    model: NAME,
+                    key: "epsilon",
+                    help: "give epsilon= (>= 1) and delta= (> 0), optionally Dv= in lx; or \
+                           dni=, dhi= (W/m^2) and doy=; or dnv=, dhv= (lx) and doy="
+                        .into(),
+                })
+            }
+            Some("sky indices") => {
+                if let Some(k) = ["doy", "Td"].into_iter().find(|k| p.has(k)) {
+                    return Err(Error::Conflict {
+                        model: NAME,
+                        message: format!(
+                            "{k}= is used only with irradiances (dni=, dhi=) or illuminances \
+                             (dnv=, dhv=), not with epsilon= and delta="
+                        ),
+                    });
+                }
+                Conditions::Indices {
+                    epsilon: p.required_number("epsilon", &any)?,
+                    delta: p.required_number("delta", &any)?,
+                    dv: p.number("Dv", &any)?,
+                }
+            }
+            Some(kind) => {
+                let doy = p.required_number("doy", &any)?;
+                if !DOY_RANGE.contains(doy) || doy.fract() != 0.0 {
+                    return Err(Error::Invalid {
+                        parameter: format!("{NAME}:doy"),
+                        value: doy.to_string(),
+                        expected: format!("an integer day of the year, {DOY_RANGE}"),
+                    });
+                }
+                let doy = doy as u16;
+                let dew_point_c = p.number("Td", &any)?.unwrap_or(DEFAULT_DEW_POINT_C);
+                if kind == "irradiances in W/m^2" {
+                    Conditions::Irradiance {
+                        dni: p.required_number("dni", &any)?,
+                        dhi: p.required_number("dhi", &any)?,
+                        day_of_year: doy,
+                        dew_point_c,
+                    }
+                } else {
+                    Conditions::Illuminance {
+                        dnv: p.required_number("dnv", &any)?,
+                        dhv: p.required_number("dhv", &any)?,
+                        day_of_year: doy,
+                        dew_point_c,
+                    }
+                }
+            }
+        };
+        Self::new(conditions, clamps)
+    }
+
+    /// The conditions.
+    pub fn conditions(&self) -> Conditions {
+        self.conditions
+    }
+
+    /// The clamps option.
+    pub fn clamps(&self) -> Clamps {
+        self.clamps
+    }
+
+    /// The canonical spec, e.g. `perez:dni=600,dhi=150,doy=172`.
+    pub fn spec(&self) -> String {
+        let mut s = match self.conditions {
+            Conditions::Indices { epsilon, delta, dv } => {
+                let mut s = format!("{NAME}:epsilon={epsilon},delta={delta}");
+                if let Some(dv) = dv {
+                    s.push_str(&format!(",Dv={dv}"));
+                }
+                s
+            }
+            Conditions::Irradiance {
+                dni,
+                dhi,
+                day_of_year,
+                dew_point_c,
+            } => with_td(
+                format!("{NAME}:dni={dni},dhi={dhi},doy={day_of_year}"),
+                dew_point_c,
+            ),
+            Conditions::Illuminance {
+                dnv,
+                dhv,
+                day_of_year,
+                dew_point_c,
+            } => with_td(
+                format!("{NAME}:dnv={dnv},dhv={dhv},doy={day_of_year}"),
+                dew_point_c,
+            ),
+        };
+        if self.clamps == Clamps::Radiance {
+            s.push_str(",clamps=radiance");
+        }
+        s
+    }
+
+    /// The sky for one sun: the indices, the coefficients, and the normalisation to `Dv`.
+    pub fn at(&self, sun: Sun) -> PerezAllWeatherSky {
+        let z = sun.zenith();
+        let mut notes = Vec::new();
+        let mut note = |kind, message: String| {
+            notes.push(Diagnostic {
+                kind,
+                model: NAME,
+                message,
+                direction: None,
+            })
+        };
+        // epsilon, Delta and Dv from the conditions.
+        let (epsilon, delta, dv) = match self.conditions {
+            Conditions::Indices { epsilon, delta, dv } => (epsilon, delta, dv),
+            Conditions::Irradiance {
+                dni,
+                dhi,
+                day_of_year,
+                dew_point_c,
+            } => {
+                let eps = sky_clearness(dhi, dni, z);
+                let del = sky_brightness(dhi, z, day_of_year);
+                let w = precipitable_water(dew_point_c);
+                let eff = diffuse_efficacy(clearness_bin(eps), w, z, del);
+                if eff <= 0.0 {
+                    note(
+                        DiagnosticKind::NegativeFactor,
+                        format!(
+                            "the diffuse luminous efficacy of Perez et al. 1990 (eq. 7) is \
+                             {eff:.3} lm/W at epsilon {eps:.4}, Delta {del:.4}: Dv = dhi x \
+                             efficacy is not positive"
+                        ),
+                    );
+                }
+                (eps, del, Some(dhi * eff))
+            }
+            Conditions::Illuminance {
+                dnv,
+                dhv,
+                day_of_year,
+                dew_point_c,
+            } => {
+                let w = precipitable_water(dew_point_c);
+                let (eps, del, trouble) = indices_from_illuminance(dnv, dhv, z, day_of_year, w);
+                if let Some(m) = trouble {
+                    note(DiagnosticKind::FormulaOutsideRange, m);
+                }
+                (eps, del, Some(dhv))
+            }
+        };
+        // Radiance's clamps, when asked for, each reported.
+        let mut delta_used = delta;
+        if self.clamps == Clamps::Radiance {
+            if epsilon > 1.065 && epsilon < 2.8 && delta_used < 0.2 {
+                note(
+                    DiagnosticKind::OutsideFittedRange,
+                    format!(
+                        "clamps=radiance: Delta raised from {delta_used:.5} to 0.2 for \
+                         1.065 < epsilon = {epsilon:.4} < 2.8 (Radiance gendaylit/gendaymtx; \
+                         not part of Perez et al. 1993)"
+                    ),
+                );
+                delta_used = 0.2;
+            }
+            if delta_used < TYPICAL_DELTA.0 {
+                note(
+                    DiagnosticKind::OutsideFittedRange,
+                    format!(
+                        "clamps=radiance: Delta raised from {delta_used:.5} to {} (Radiance \
+                         gendaylit's lower limit)",
+                        TYPICAL_DELTA.0
+                    ),
+                );
+                delta_used = TYPICAL_DELTA.0;
+            }
+        }
+        let (bin, k) = coefficients(z, epsilon, delta_used);
+        let perez = PerezFunction::new(k, PerezForm::Original);
+        let norm = perez.at_zenith(z);
+        let mut sky = PerezAllWeatherSky {
+            model: self.clone(),
+            sun,
+            epsilon,
+            delta,
+            delta_used,
+            bin,
+            perez,
+            norm,
+            dv,
+            zenith_luminance: None,
+            relative_integral: None,
+            notes,
+        };
+        if let Some(dv) = dv {
+            let i = sky.relative_illuminance_integral(&Quadrature::default());
+            sky.relative_integral = Some(i);
+            sky.zenith_luminance = Some(dv / i);
+        }
+        sky
+    }
+}
+
+fn with_td(mut s: String, td: f64) -> String {
+    if td != DEFAULT_DEW_POINT_C {
+        s.push_str(&format!(",Td={td}"));
+    }
+    s
+}
+
+/// Clearness and brightness from direct normal and diffuse horizontal illuminance (lx), by the
+/// fixed-point iteration Radiance uses (gendaylit `illu_to_irra_index`, gendaymtx
+/// `CalcSkyParamFromIllum`): start from irradiances = illuminances / [`START_EFFICACY_LM_W`], then
+/// repeat `Dh = Dv / diffuse efficacy`, `I = Nv / direct efficacy` with the bin and `Delta` of the
+/// previous step, until both change by less than 1e-9 relative (Radiance stops at 10 W/m^2 or 5
+/// steps; skylum iterates up to 50 steps). Returns `(epsilon, Delta, trouble)`, where `trouble`
+/// says why the iteration did not converge (a non-positive efficacy, or a cycle between bins).
+fn indices_from_illuminance(
+    dnv: f64,
+    dhv: f64,
+    z: f64,
+    doy: u16,
+    w: f64,
+) -> (f64, f64, Option<String>) {
+    let mut dh = dhv / START_EFFICACY_LM_W;
+    let mut i = dnv / START_EFFICACY_LM_W;
+    for _ in 0..50 {
+        let eps = sky_clearness(dh, i, z);
+        let del = sky_brightness(dh, z, doy);
+        let bin = clearness_bin(eps);
+        let (ed, eb) = (
+            diffuse_efficacy(bin, w, z, del),
+            direct_efficacy(bin, w, z, del),
+        );
+        if ed <= 0.0 || (dnv > 0.0 && eb <= 0.0) {
+            return (
+                eps,
+                del,
+                Some(format!(
+                    "illuminance to irradiance: the luminous efficacy of Perez et al. 1990 is not \
+                     positive (diffuse {ed:.3}, direct {eb:.3} lm/W in bin {bin}); epsilon \
+                     {eps:.4} and Delta {del:.4} are from the last step that had one"
+                )),
+            );
+        }
+        let (ndh, ni) = (dhv / ed, if dnv > 0.0 { dnv / eb } else { 0.0 });
+        let done = (ndh - dh).abs() <= 1e-9 * ndh && (ni - i).abs() <= 1e-9 * ni.max(1e-300);
+        dh = ndh;
+        i = ni;
+        if done {
+            return (sky_clearness(dh, i, z), sky_brightness(dh, z, doy), None);
+        }
+    }
+    let (eps, del) = (sky_clearness(dh, i, z), sky_brightness(dh, z, doy));
+    (
+        eps,
+        del,
+        Some(format!(
+            "illuminance to irradiance did not converge in 50 steps (it alternates between \
+             clearness bins near epsilon {eps:.4}): epsilon and Delta are from the last step"
+        )),
+    )
+}
+
+/// The all-weather sky for one sun.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PerezAllWeatherSky {
+    model: PerezAllWeather,
+    sun: Sun,
+    epsilon: f64,
+    delta: f64,
+    delta_used: f64,
+    bin: usize,
+    perez: PerezFunction,
+    norm: f64,
+    dv: Option<f64>,
+    zenith_luminance: Option<f64>,
+    relative_integral: Option<f64>,
+    notes: Vec<Diagnostic>,
+}
+
+impl PerezAllWeatherSky {
+    /// The model.
+    pub fn model(&self) -> &PerezAllWeather {
+        &self.model
+    }
+
+    /// The sun.
+    pub fn sun(&self) -> Sun {
+        self.sun
+    }
+
+    /// Sky clearness `epsilon` (given, or computed for this sun).
+    pub fn epsilon(&self) -> f64 {
+        self.epsilon
+    }
+
+    /// Sky brightness `Delta` (given, or computed for this sun), before any clamp.
+    pub fn delta(&self) -> f64 {
+        self.delta
+    }
+
+    /// `Delta` as used in the coefficients (after Radiance's clamps, if asked for).
+    pub fn delta_used(&self) -> f64 {
+        self.delta_used
+    }
+
+    /// The clearness bin, 1..=8.
+    pub fn bin(&self) -> usize {
+        self.bin
+    }
+
+    /// The Perez coefficients `a..e` of this sky.
+    pub fn coefficients(&self) -> PerezCoefficients {
+        self.perez.coefficients
+    }
+
+    /// Diffuse horizontal illuminance the sky is normalised to, lx, if absolute.
+    pub fn diffuse_illuminance(&self) -> Option<f64> {
+        self.dv
+    }
+
+    /// Zenith luminance, cd/m^2, if absolute: `Dv / int (lv / lv_zenith) cos zeta d omega`.
+    pub fn zenith_luminance(&self) -> Option<f64> {
+        self.zenith_luminance
+    }
+
+    /// `lv / lv_zenith` from the view zenith angle, the angle to the sun and its cosine.
+    #[inline]
+    pub fn relative_angles(&self, zeta: f64, gamma: f64, cos_gamma: f64) -> f64 {
+        self.perez.gradation(zeta.cos()) * self.perez.indicatrix(gamma, cos_gamma) / self.norm
+    }
+
+    /// The sky in one direction.
+    #[inline]
+    pub fn sample(&self, dir: &SkyDirection) -> SkySample {
+        let (gamma, cos_gamma) = self.sun.gamma_to(dir);
+        let rel = self.relative_angles(dir.zenith(), gamma, cos_gamma);
+        SkySample {
+            luminance: self.zenith_luminance.map(|l| l * rel),
+            relative: rel,
+            chromaticity: None,
+        }
+    }
+
+    /// `int (lv / lv_zenith) cos zeta d omega` over the hemisphere, sr: `Dv / Lz`. Cached when
+    /// the sky is absolute; otherwise computed with `q`.
+    pub fn relative_illuminance_integral(&self, q: &Quadrature) -> f64 {
+        if let Some(i) = self.relative_integral {
+            return i;
+        }
+        let sun = self.sun;
+        q.cos_weighted(sun.azimuth(), |z, a| {
+            let d = SkyDirection::new(z, a).expect("quadrature nodes lie on the hemisphere");
+            let (g, c) = sun.gamma_to(&d);
+            self.relative_angles(z, g, c)
+        })
+    }
+
+    /// Where this sky leaves the ranges the model is known for, independent of the direction.
+    pub fn diagnostics(&self) -> Vec<Diagnostic> {
+        let mut out = self.notes.clone();
+        let mut push = |kind, message: String| {
+            out.push(Diagnostic {
+                kind,
+                model: NAME,
+                message,
+                direction: None,
+            })
+        };
+        let (eps, del) = (self.epsilon, self.delta);
+        if eps > TYPICAL_EPSILON.1 {
+            push(
+                DiagnosticKind::OutsideFittedRange,
+                format!(
+                    "sky clearness epsilon = {eps:.4} is above {}, the largest Radiance gendaylit \
+                     accepts; bin 8 (epsilon >= 6.2) is extrapolated",
+                    TYPICAL_EPSILON.1
+                ),
+            );
+        }
+        if !(TYPICAL_DELTA.0..=TYPICAL_DELTA.1).contains(&del) {
+            push(
+                DiagnosticKind::OutsideFittedRange,
+                format!(
+                    "sky brightness Delta = {del:.5} is outside {}..{}, the range Radiance \
+                     gendaylit accepts",
+                    TYPICAL_DELTA.0, TYPICAL_DELTA.1
+                ),
+            );
+        }
+        let PerezCoefficients { a, b, .. } = self.perez.coefficients;
+        if b > 0.0 {
+            push(
+                DiagnosticKind::NonFinite,
+                format!(
+                    "gradation b = {b:.5} > 0 (bin {}, epsilon {eps:.4}, Delta {:.4}): \
+                     1 + a e^(b/cos zeta) with a = {a:.5} diverges towards the horizon{}",
+                    self.bin,
+                    self.delta_used,
+                    if self.dv.is_some() {
+                        ", so the hemispherical integral diverges and the normalisation to Dv \
+                         depends on the quadrature"
+                    } else {
+                        ""
+                    }
+                ),
+            );
+        }
+        if self.norm <= 0.0 || !self.norm.is_finite() {
+            push(
+                DiagnosticKind::NegativeFactor,
+                format!(
+                    "the Perez function at the zenith lv(0, Z) = {:.5} is not positive: relative \
+                     luminance is a ratio of negative numbers",
+                    self.norm
+                ),
+            );
+        }
+        if let Some(lz) = self.zenith_luminance {
+            if !(lz > 0.0 && lz.is_finite()) {
+                push(
+                    DiagnosticKind::NonPositiveZenithLuminance,
+                    format!(
+                        "zenith luminance {lz} cd/m^2 from Dv = {:.3} lx at sun zenith {:.3} deg",
+                        self.dv.unwrap_or(f64::NAN),
+                        self.sun.zenith().to_degrees()
+                    ),
+                );
+            }
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn coefficient_test_points_of_models_md() {
+        // references/models.md section 4, (Z, epsilon, Delta) -> bin, a, b, c, d, e.
+        let cases = [
+            (
+                30.0,
+                1.00,
+                0.20,
+                1,
+                [1.013381, -0.524865, 0.744790, -0.523693, -0.039930],
+            ),
+            (
+                30.0,
+                1.10,
+                0.25,
+                2,
+                [-1.128743, -1.044532, 8.663593, -2.277003, 0.186745],
+            ),
+            (
+                45.0,
+                3.0,
+                0.20,
+                6,
+                [-0.881569, -0.370816, 12.972025, -3.453019, 0.232467],
+            ),
+            (
+                60.0,
+                6.5,
+                0.12,
+                8,
+                [-0.923503, -0.110258, 17.302987, -5.126746, 1.120663],
+            ),
+        ];
+        for (z, eps, del, bin, want) in cases {
+            let (b, k) = coefficients(f64::to_radians(z), eps, del);
+            assert_eq!(b, bin, "Z {z} eps {eps}");
+            for (got, w) in [k.a, k.b, k.c, k.d, k.e].into_iter().zip(want) {
+                assert!((got - w).abs() < 1e-6, "Z {z} eps {eps}: {got} vs {w}");
+            }
+        }
+    }
+
+    #[test]
+    fn bins_are_half_open() {
+        assert_eq!(clearness_bin(1.0649999), 1);
+        for (k, lo) in BIN_LOWER_BOUNDS.iter().enumerate() {
+            assert_eq!(clearness_bin(*lo), k + 2);
+            assert_eq!(clearness_bin(lo - 1e-9), k + 1);
+        }
+    }
+
+    #[test]
+    fn epsilon_and_delta_by_hand() {
+        // dni = 600, dhi = 150 W/m^2, sun zenith Z = 30 deg, day 172 (21 June).
+        // Z = pi/6 = 0.5235988 rad; Z^3 = 0.1435476; 1.041 Z^3 = 0.1494330.
+        // epsilon = ((150 + 600)/150 + 0.1494330) / (1 + 0.1494330) = 5.1494330 / 1.1494330
+        //         = 4.479977 (bin 6, [2.8, 4.5)).
+        // Kasten: (93.885 - 30)^-1.253 = 63.885^-1.253 = 0.0054654; x 0.15 = 0.00081981;
+        //         m = 1 / (0.8660254 + 0.0008198) = 1.153608.
+        // Day angle G = 2 pi 171 / 365 = 2.943629 rad: cos G = -0.980575, sin G = 0.196143,
+        //         cos 2G = 0.923056, sin 2G = -0.384665;
+        //         E0 = 1.00011 - 0.0335563 + 0.0002511 + 0.0006637 - 0.0000296 = 0.967443.
+        // Delta = 150 x 1.153608 / (1367 x 0.967443) = 173.0412 / 1322.494 = 0.130845.
+        let z = 30f64.to_radians();
+        assert!((sky_clearness(150.0, 600.0, z) - 4.479977).abs() < 1e-6);
+        assert!((air_mass_kasten(z) - 1.153608).abs() < 1e-6);
+        assert!((eccentricity(172) - 0.967443).abs() < 1e-6);
+        assert!((sky_brightness(150.0, z, 172) - 0.130845).abs() < 1e-6);
+        // W = exp(0.07 x 11 - 0.075) = exp(0.695) = 2.003709 cm; diffuse efficacy of bin 6:
+        // 106.42 + 3.83 x 2.003709 - 36.15 x 0.8660254 - 28.83 x ln 0.130845
+        // = 106.42 + 7.674206 - 31.306818 + 58.632874 = 141.420262 lm/W; Dv = 21213.04 lx.
+        assert!((precipitable_water(11.0) - 2.003709).abs() < 1e-6);
+        let sky = perez("perez:dni=600,dhi=150,doy=172").at(Sun::new(z, 0.0).unwrap());
+        assert_eq!(sky.bin(), 6);
+        assert!((sky.diffuse_illuminance().unwrap() - 21213.04).abs() < 0.01);
+    }
+
+    fn perez(spec: &str) -> PerezAllWeather {
+        match crate::models::Model::parse(spec).unwrap() {
+            crate::models::Model::PerezAllWeather(m) => m,
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn sky_integrates_back_to_dv() {
+        let fine = Quadrature {
+            zenith_panels: 64,
+            azimuth_steps: 1440,
+        };
+        for spec in [
+            "perez:epsilon=3,delta=0.2,Dv=20000",
+            "perez:epsilon=1.02,delta=0.3,Dv=10000",
+            "perez:epsilon=1.7,delta=0.25,Dv=15000",
+            "perez:epsilon=7,delta=0.12,Dv=18000",
+            "perez:dni=600,dhi=150,doy=172",
+            "perez:dnv=60000,dhv=18000,doy=100",
+        ] {
+            let m = perez(spec);
+            for sz in [0.0, 35.0, 70.0, 88.0] {
+                let sky = m.at(Sun::from_degrees(sz, 40.0).unwrap());
+                let dv = sky.diffuse_illuminance().unwrap();
+                let lz = sky.zenith_luminance().unwrap();
+                // Integrate the absolute luminance afresh with a finer rule.
+                let sun = sky.sun();
+                let got = fine.cos_weighted(0.0, |z, a| {
+                    let d = SkyDirection::new(z, a).unwrap();
+                    let (g, c) = sun.gamma_to(&d);
+                    lz * sky.relative_angles(z, g, c)
+                });
+                assert!(
+                    (got - dv).abs() / dv < 1e-3,
+                    "{spec} sun {sz}: {got} vs {dv}"
+                );
+                assert!(sky
+                    .diagnostics()
+                    .iter()
+                    .all(|d| d.kind != DiagnosticKind::NonFinite));
+            }
+        }
+    }
+
+    #[test]
+    fn illuminance_input_reproduces_the_irradiance_case() {
+        // Take the irradiance case, convert with the model's own efficacies, and invert.
+        let z = 30f64.to_radians();
+        let (eps, del) = (
+            sky_clearness(150.0, 600.0, z),
+            sky_brightness(150.0, z, 172),
+        );
+        let w = precipitable_water(11.0);
+        let bin = clearness_bin(eps);
+        let dhv = 150.0 * diffuse_efficacy(bin, w, z, del);
+        let dnv = 600.0 * direct_efficacy(bin, w, z, del);
+        let (e2, d2, trouble) = indices_from_illuminance(dnv, dhv, z, 172, w);
+        assert!(trouble.is_none(), "{trouble:?}");
+        assert!(
+            (e2 - eps).abs() < 1e-8 && (d2 - del).abs() < 1e-8,
+            "{e2} {d2}"
+        );
+    }
+
+    #[test]
+    fn relative_sky_has_no_luminance() {
+        let sky = perez("perez:epsilon=3,delta=0.2").at(Sun::from_degrees(45.0, 0.0).unwrap());
+        let s = sky.sample(&SkyDirection::from_degrees(60.0, 180.0).unwrap());
+        assert!(s.luminance.is_none());
+        assert!(s.relative > 0.0);
+        assert!((sky.sample(&SkyDirection::ZENITH).relative - 1.0).abs() < 1e-14);
+        assert!(sky.diagnostics().is_empty(), "{:?}", sky.diagnostics());
+    }
+
+    #[test]
+    fn radiance_clamps_are_optional_and_reported() {
+        let sun = Sun::from_degrees(20.0, 0.0).unwrap();
+        let plain = perez("perez:epsilon=1.7,delta=0.1").at(sun);
+        let clamped = perez("perez:epsilon=1.7,delta=0.1,clamps=radiance").at(sun);
+        assert_eq!(plain.delta_used(), 0.1);
+        assert_eq!(clamped.delta_used(), 0.2);
+        assert_eq!(
+            clamped.coefficients(),
+            coefficients(sun.zenith(), 1.7, 0.2).1
+        );
+        assert!(clamped
+            .diagnostics()
+            .iter()
+            .any(|d| d.message.contains("clamps=radiance")));
+        // Unclamped, bin 4 at Delta 0.1 has b > 0: the gradation diverges, and skylum says so.
+        assert!(plain.coefficients().b > 0.0);
+        assert!(plain
+            .diagnostics()
+            .iter()
+            .any(|d| d.kind == DiagnosticKind::NonFinite));
+        assert!(!clamped
+            .diagnostics()
+            .iter()
+            .any(|d| d.kind == DiagnosticKind::NonFinite));
+    }
+
+    #[test]
+    fn outside_gendaylit_ranges_is_reported() {
+        let sky = perez("perez:epsilon=14,delta=0.7").at(Sun::from_degrees(30.0, 0.0).unwrap());
+        let n = sky
+            .diagnostics()
+            .iter()
+            .filter(|d| d.kind == DiagnosticKind::OutsideFittedRange)
+            .count();
+        assert_eq!(n, 2, "{:?}", sky.diagnostics());
+    }
+
+    #[test]
+    fn bad_input_names_the_parameter_and_range() {
+        let err = |s: &str| crate::models::Model::parse(s).unwrap_err().to_string();
+        let e = err("perez:epsilon=0.9,delta=0.2");
+        assert!(e.contains("perez:epsilon") && e.contains(">= 1"), "{e}");
+        let e = err("perez:epsilon=2,delta=0");
+        assert!(e.contains("perez:delta") && e.contains("> 0"), "{e}");
+        let e = err("perez:dni=-5,dhi=100,doy=10");
+        assert!(e.contains("perez:dni") && e.contains("0..="), "{e}");
+        let e = err("perez:dni=100,dhi=-1,doy=10");
+        assert!(e.contains("perez:dhi") && e.contains("> 0"), "{e}");
+        // Extraterrestrial normal irradiance on day 172: 1367 x 0.967443 = 1322.5 W/m^2.
+        let e = err("perez:dni=1330,dhi=100,doy=172");
+        assert!(e.contains("perez:dni") && e.contains("1322.49"), "{e}");
+        assert!(crate::models::Model::parse("perez:dni=1330,dhi=100,doy=3").is_ok());
+        let e = err("perez:dnv=140000,dhv=100,doy=172");
+        assert!(e.contains("perez:dnv") && e.contains("lx"), "{e}");
+        let e = err("perez:epsilon=3,delta=0.2,dni=100");
+        assert!(e.contains("describe the sky twice"), "{e}");
+        let e = err("perez:dni=100,dhi=100,dhv=1000,doy=1");
+        assert!(e.contains("dhv") && e.contains("dni"), "{e}");
+        let e = err("perez:dni=100,dhi=100");
+        assert!(e.contains("doy"), "{e}");
+        let e = err("perez:dni=100,dhi=100,doy=400");
+        assert!(e.contains("perez:doy") && e.contains("1..=366"), "{e}");
+        let e = err("perez:dni=100,dhi=100,doy=10.5");
+        assert!(e.contains("perez:doy"), "{e}");
+        let e = err("perez:epsilon=3,delta=0.2,doy=10");
+        assert!(e.contains("doy="), "{e}");
+        let e = err("perez:dni=100,dhi=100,doy=10,Td=60");
+        assert!(e.contains("perez:Td") && e.contains("-90..=40"), "{e}");
+        let e = err("perez");
+        assert!(e.contains("epsilon") && e.contains("dni"), "{e}");
+        let e = err("perez:epsilon=3");
+        assert!(e.contains("delta"), "{e}");
+        let e = err("perez:epsilon=3,delta=0.2,clamps=yes");
+        assert!(e.contains("none, radiance"), "{e}");
+    }
+
+    #[test]
+    fn specs_round_trip() {
+        for s in [
+            "perez:epsilon=3,delta=0.2",
+            "perez:epsilon=3,delta=0.2,Dv=20000",
+            "perez:dni=600,dhi=150,doy=172",
+            "perez:dni=600,dhi=150,doy=172,Td=-3.5",
+            "perez:dnv=60000,dhv=18000,doy=100,clamps=radiance",
+        ] {
+            let m = crate::models::Model::parse(s).unwrap();
+            assert_eq!(m.spec(), s);
+            assert_eq!(crate::models::Model::parse(&m.spec()).unwrap(), m);
+        }
+        let m =
+            crate::models::Model::parse("perez:dhi=150,doy=172,dni=600,Td=11,clamps=none").unwrap();
+        assert_eq!(m.spec(), "perez:dni=600,dhi=150,doy=172");
+    }
+}
