@@ -150,8 +150,8 @@ impl Hosek {
             state,
             zenith_luminance: 1.0,
         };
-        let (theta_s, cos_s) = (sun.zenith(), sun.zenith().cos());
-        sky.zenith_luminance = sky.luminance_of(sky.rgb_angles(0.0, theta_s, cos_s));
+        let theta_s = sun.zenith();
+        sky.zenith_luminance = sky.luminance_of(sky.rgb_angles(0.0, theta_s));
         Ok(sky)
     }
 }
@@ -182,10 +182,10 @@ impl HosekSky {
     }
 
     /// Radiance in the three channels (linear sRGB primaries, the reference's units) for a view
-    /// zenith angle `theta` and angle to the sun `gamma`, radians (`cos_gamma` unused by the crate,
-    /// which takes `gamma`; kept for the common signature).
+    /// zenith angle `theta` and angle to the sun `gamma`, radians, evaluated by `hw-skymodel` in
+    /// `f32`.
     #[inline]
-    pub fn rgb_angles(&self, theta: f64, gamma: f64, _cos_gamma: f64) -> [f64; 3] {
+    pub fn rgb_angles(&self, theta: f64, gamma: f64) -> [f64; 3] {
         let (t, g) = (theta as f32, gamma as f32);
         [
             f64::from(self.state.radiance(t, g, Channel::R)),
@@ -198,10 +198,12 @@ impl HosekSky {
         LUMINOUS_EFFICACY * srgb_to_xyz(rgb)[1]
     }
 
-    /// Luminance, relative luminance and chromaticity for `theta`, `gamma`.
+    /// Luminance, relative luminance and chromaticity for `theta`, `gamma` (radians). The
+    /// signature is that of the other models' `sample_angles`; `cos_gamma` is not used, because
+    /// the crate takes `gamma` and computes its cosine itself (in `f32`).
     #[inline]
-    pub fn sample_angles(&self, theta: f64, gamma: f64, cos_gamma: f64) -> SkySample {
-        let xyz = srgb_to_xyz(self.rgb_angles(theta, gamma, cos_gamma));
+    pub fn sample_angles(&self, theta: f64, gamma: f64, _cos_gamma: f64) -> SkySample {
+        let xyz = srgb_to_xyz(self.rgb_angles(theta, gamma));
         let lum = LUMINOUS_EFFICACY * xyz[1];
         let sum = xyz[0] + xyz[1] + xyz[2];
         SkySample {
@@ -301,7 +303,7 @@ mod tests {
             let views = [(0.0, 90.0 - el), (60.0, 30.0), (85.0, 120.0)];
             for ((th, g), want) in views.into_iter().zip(rgbs) {
                 let (th, g) = (f64::to_radians(th), f64::to_radians(g));
-                let got = s.rgb_angles(th, g, g.cos());
+                let got = s.rgb_angles(th, g);
                 for c in 0..3 {
                     let rel = (got[c] - want[c]).abs() / want[c];
                     assert!(rel < 1e-5, "T {t} a {a} el {el}: {got:?} vs {want:?}");

@@ -238,8 +238,12 @@ const PEREZ_NOTES: &[&str] = &[
     "absolute luminance: the distribution scaled so that int L cos zeta d omega = Dv \
      (hemispherical quadrature, not Radiance's 145 Tregenza or Reinhart patches)",
     "diagnostics: epsilon above 12.01 or Delta outside 0.01..0.6 (the ranges Radiance gendaylit \
-     accepts), gradation b > 0 (diverges towards the horizon, e.g. Delta < 0.2 in bins 2-5 - what \
-     Radiance's clamp avoids), a non-positive efficacy, negative luminance in a direction",
+     accepts), a non-positive efficacy, negative luminance in a direction, and gradation b > 0: \
+     1 + a e^(b/cos zeta) then diverges at the horizon (to -inf, as a < 0), so the integral for \
+     Dv diverges too. b > 0 happens for small Delta in bins 3-6 (below 0.06-0.13; Radiance's \
+     Delta >= 0.2 clamp avoids it in bins 2-5) and in bin 8 for Delta above 0.18 (sun at the \
+     horizon) to 0.42 (sun at the zenith); Radiance's sky patches stop short of the horizon and \
+     do not see it",
     "not applied even with clamps=radiance: gendaymtx's cap of the sun altitude at 87 deg",
 ];
 

@@ -395,7 +395,7 @@ impl PerezAllWeather {
                 ),
             });
         }
-        let any = Range::finite("");
+        let positive = |unit| Range::above(0.0, unit);
         let clamps = match p.choice("clamps", &["none", "radiance"])? {
             Some("radiance") => Clamps::Radiance,
             _ => Clamps::None,
@@ -422,13 +422,13 @@ impl PerezAllWeather {
                     });
                 }
                 Conditions::Indices {
-                    epsilon: p.required_number("epsilon", &any)?,
-                    delta: p.required_number("delta", &any)?,
-                    dv: p.number("Dv", &any)?,
+                    epsilon: p.required_number("epsilon", &EPSILON_RANGE)?,
+                    delta: p.required_number("delta", &positive(""))?,
+                    dv: p.number("Dv", &positive("lx"))?,
                 }
             }
             Some(kind) => {
-                let doy = p.required_number("doy", &any)?;
+                let doy = p.required_number("doy", &Range::finite(""))?;
                 if !DOY_RANGE.contains(doy) || doy.fract() != 0.0 {
                     return Err(Error::Invalid {
                         parameter: format!("{NAME}:doy"),
@@ -437,18 +437,26 @@ impl PerezAllWeather {
                     });
                 }
                 let doy = doy as u16;
-                let dew_point_c = p.number("Td", &any)?.unwrap_or(DEFAULT_DEW_POINT_C);
+                let dew_point_c = p
+                    .number("Td", &DEW_POINT_RANGE)?
+                    .unwrap_or(DEFAULT_DEW_POINT_C);
+                // The direct values are bounded by the day's extraterrestrial value; `new` checks
+                // the same bound for the diffuse ones.
+                let (top_w, top_lx) = (
+                    extraterrestrial_irradiance(doy),
+                    extraterrestrial_illuminance(doy),
+                );
                 if kind == "irradiances in W/m^2" {
                     Conditions::Irradiance {
-                        dni: p.required_number("dni", &any)?,
-                        dhi: p.required_number("dhi", &any)?,
+                        dni: p.required_number("dni", &Range::closed(0.0, top_w, "W/m^2"))?,
+                        dhi: p.required_number("dhi", &positive("W/m^2"))?,
                         day_of_year: doy,
                         dew_point_c,
                     }
                 } else {
                     Conditions::Illuminance {
-                        dnv: p.required_number("dnv", &any)?,
-                        dhv: p.required_number("dhv", &any)?,
+                        dnv: p.required_number("dnv", &Range::closed(0.0, top_lx, "lx"))?,
+                        dhv: p.required_number("dhv", &positive("lx"))?,
                         day_of_year: doy,
                         dew_point_c,
                     }
