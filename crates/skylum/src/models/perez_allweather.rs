@@ -993,6 +993,26 @@ mod tests {
     }
 
     #[test]
+    fn negative_direct_efficacy_is_reported() {
+        // Overcast (bin 1) with the sun 2 deg above the horizon: eq. 8 gives
+        // 57.20 - 4.55 W - 2.98 exp(5.73 x 1.5359 - 5) + 117.12 Delta < 0 for Delta below ~0.9,
+        // so a direct illuminance cannot be turned into an irradiance.
+        let z = 88f64.to_radians();
+        let w = precipitable_water(DEFAULT_DEW_POINT_C);
+        assert!(direct_efficacy(1, w, z, 0.4) < 0.0);
+        let sky = perez("perez:dnv=100,dhv=3000,doy=1").at(Sun::new(z, 0.0).unwrap());
+        let d = sky.diagnostics();
+        assert!(
+            d.iter()
+                .any(|d| d.kind == DiagnosticKind::FormulaOutsideRange
+                    && d.message.contains("not positive")),
+            "{d:?}"
+        );
+        assert_eq!(sky.bin(), 1);
+        assert!(sky.zenith_luminance().unwrap() > 0.0);
+    }
+
+    #[test]
     fn relative_sky_has_no_luminance() {
         let sky = perez("perez:epsilon=3,delta=0.2").at(Sun::from_degrees(45.0, 0.0).unwrap());
         let s = sky.sample(&SkyDirection::from_degrees(60.0, 180.0).unwrap());
