@@ -1,6 +1,6 @@
 //! Line plots as SVG and PNG (plotters, with the bundled font).
 
-use crate::canvas::{ensure_font, write_atomically, RenderError, FONT};
+use crate::canvas::{ensure_font, RenderError, FONT};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
@@ -173,7 +173,8 @@ impl LinePlot {
     pub fn save_png(&self, path: &Path, size: (u32, u32)) -> Result<(), RenderError> {
         let mut rgb = vec![255u8; size.0 as usize * size.1 as usize * 3];
         {
-            let area = BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area();
+            let area = crate::text::TextBackend(BitMapBackend::with_buffer(&mut rgb, size))
+                .into_drawing_area();
             self.draw(&area).map_err(|e| RenderError::at(path, e))?;
         }
         crate::canvas::Canvas {

@@ -186,6 +186,10 @@ pub fn evaluate_rows(sky: &Sky, rows: &ZenithRows, out: &mut [BulkSample]) {
             Some(k) => run_rows(&k, rows, out),
             None => run_rows(&kernel::CieOvercast::new(s), rows, out),
         },
+        // Models without a row kernel yet: their own per-direction code, still matched once.
+        Sky::PerezAllWeather(s) => run_rows_each(rows, out, |d| s.sample(d)),
+        #[cfg(feature = "hosek")]
+        Sky::Hosek(s) => run_rows_each(rows, out, |d| s.sample(d)),
     }
 }
 
@@ -211,6 +215,9 @@ pub fn evaluate_directions(sky: &Sky, dirs: &[SkyDirection], out: &mut [BulkSamp
             Some(k) => run_directions(&k, dirs, out),
             None => run_directions(&kernel::CieOvercast::new(s), dirs, out),
         },
+        Sky::PerezAllWeather(s) => run_directions_each(dirs, out, |d| s.sample(d)),
+        #[cfg(feature = "hosek")]
+        Sky::Hosek(s) => run_directions_each(dirs, out, |d| s.sample(d)),
     }
 }
 
@@ -403,6 +410,49 @@ fn run_rows<K: Kernel>(k: &K, rows: &ZenithRows, out: &mut [BulkSample]) {
     }
     #[cfg(not(feature = "parallel"))]
     out.chunks_mut(w).enumerate().for_each(body);
+}
+
+/// Rows of a model without a row kernel: its own `sample` per direction, rows in parallel.
+fn run_rows_each<F>(rows: &ZenithRows, out: &mut [BulkSample], f: F)
+where
+    F: Fn(&SkyDirection) -> SkySample + Sync,
+{
+    let w = rows.width();
+    if w == 0 || rows.height() == 0 {
+        return;
+    }
+    let body = |(r, line): (usize, &mut [BulkSample])| {
+        for (c, o) in line.iter_mut().enumerate() {
+            *o = BulkSample::from_sample(&f(&rows.direction(r, c)));
+        }
+    };
+    #[cfg(feature = "parallel")]
+    {
+        use rayon::prelude::*;
+        out.par_chunks_mut(w).enumerate().for_each(body);
+    }
+    #[cfg(not(feature = "parallel"))]
+    out.chunks_mut(w).enumerate().for_each(body);
+}
+
+/// Directions of a model without a row kernel, in parallel chunks.
+fn run_directions_each<F>(dirs: &[SkyDirection], out: &mut [BulkSample], f: F)
+where
+    F: Fn(&SkyDirection) -> SkySample + Sync,
+{
+    const CHUNK: usize = 4096;
+    let body = |(c, line): (usize, &mut [BulkSample])| {
+        for (o, d) in line.iter_mut().zip(&dirs[c * CHUNK..]) {
+            *o = BulkSample::from_sample(&f(d));
+        }
+    };
+    #[cfg(feature = "parallel")]
+    {
+        use rayon::prelude::*;
+        out.par_chunks_mut(CHUNK).enumerate().for_each(body);
+    }
+    #[cfg(not(feature = "parallel"))]
+    out.chunks_mut(CHUNK).enumerate().for_each(body);
 }
 
 /// The inner loop over one row: one concrete kernel, no calls, no branches but selects.
@@ -740,6 +790,8 @@ mod bulk_tests {
             "cie:type=12,Dv=20000",
             "cie:type=15,Lz=1",
             "cie:type=16,Lz=2000",
+            "perez:dni=600,dhi=150,doy=172",
+            "hosek:T=3,albedo=0.1",
         ];
         let g = grid();
         let mut out = vec![BulkSample::default(); g.len()];
