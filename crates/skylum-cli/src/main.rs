@@ -36,6 +36,8 @@ enum Command {
     Map(commands::map::Args),
     /// The table of the 16 CIE 2003 standard general skies: groups, coefficients, descriptions.
     CieTypes(commands::cie_types::Args),
+    /// An HDR environment map (OpenEXR or Radiance HDR) of a sky and its sun, for renderers.
+    Envmap(commands::envmap::Args),
 }
 
 fn run(cli: Cli) -> Result<(), CliError> {
@@ -44,6 +46,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
         Command::Zenith(a) => commands::zenith::run(a),
         Command::Eval(a) => commands::eval::run(a),
         Command::CieTypes(a) => commands::cie_types::run(a),
+        Command::Envmap(a) => commands::envmap::run(a),
         Command::Map(a) => commands::map::run(a),
         Command::Figures(a) => commands::figures::run(a),
     }

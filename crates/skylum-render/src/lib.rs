@@ -5,11 +5,13 @@
 //! figure was given.
 //!
 //! - [`scale`]: the review's logarithmic decade scale, and a diverging scale for ratios;
+//! - [`envmap`]: HDR environment maps (OpenEXR, Radiance HDR) with their metadata;
 //! - [`canvas`]: an RGB picture with text in the bundled font (Noto Sans), written as PNG;
 //! - [`skymap`]: sky maps, split circles and colour bars;
 //! - [`plot`]: line plots as SVG and PNG.
 
 pub mod canvas;
+pub mod envmap;
 pub mod figures;
 pub mod plot;
 pub mod scale;

@@ -1,6 +1,7 @@
 //! One module per subcommand.
 
 pub mod cie_types;
+pub mod envmap;
 pub mod eval;
 pub mod figures;
 pub mod map;
