@@ -313,7 +313,8 @@ pub(crate) mod fastmath {
         p * f64::from_bits(((k + 1023) as u64) << 52)
     }
 
-    /// `atan(num / den)` for `num, den >= 0` (not both zero), in `0..=pi/2`: the Cephes
+    /// `atan(num / den)` for `num, den >= 0` (not both zero, both below 1e30), in `0..=pi/2`:
+    /// the Cephes
     /// `atan.c` reduction (to `|x| <= 0.66` through `tan(3 pi/8)` and `pi/4`) and its rational
     /// approximation `x + x z P(z) / Q(z)`, `z = x^2` (S. L. Moshier, Cephes Math Library 2.8,
     /// 2000; the same coefficients as Go's `math/atan.go`), with selects in place of branches.
@@ -344,11 +345,18 @@ pub(crate) mod fastmath {
         } else {
             (num, den, 0.0, 0.0)
         };
-        let x = n / d;
-        let z = x * x;
-        let p = (((P[0] * z + P[1]) * z + P[2]) * z + P[3]) * z + P[4];
-        let q = ((((z + Q[0]) * z + Q[1]) * z + Q[2]) * z + Q[3]) * z + Q[4];
-        base + (x * (z * p / q) + x + more)
+        // x + x z P(z) / Q(z) with x = n/d, z = x^2, written homogeneously in (n^2, d^2) so
+        // that one division remains: (n^3 P_h + n Q_h) / (d Q_h), P_h = d^8 P(z),
+        // Q_h = d^10 Q(z). |n| <= d always; from `gamma_between` (num^2 + den^2 = 4) d lies
+        // in 1.6..2.9, and any d up to 1e30 stays clear of overflow in d^10.
+        let (n2, d2) = (n * n, d * d);
+        let ph = (((P[0] * n2 + P[1] * d2) * n2 + P[2] * d2 * d2) * n2 + P[3] * d2 * d2 * d2) * n2
+            + P[4] * d2 * d2 * d2 * d2;
+        let qh = ((((n2 + Q[0] * d2) * n2 + Q[1] * d2 * d2) * n2 + Q[2] * d2 * d2 * d2) * n2
+            + Q[3] * d2 * d2 * d2 * d2)
+            * n2
+            + Q[4] * d2 * d2 * d2 * d2 * d2;
+        base + ((n * n2 * ph + n * qh) / (d * qh) + more)
     }
 
     #[cfg(test)]
@@ -392,15 +400,16 @@ fn run_rows<K: Kernel>(k: &K, rows: &ZenithRows, out: &mut [BulkSample]) {
     }
     let s = k.sun_vector();
     let cols: Vec<(f64, f64)> = rows.azimuths.iter().map(|a| a.sin_cos()).collect();
-    let wide = simd::wide_available();
+    let level = simd::level();
     let body = |(r, line): (usize, &mut [BulkSample])| {
         let (st, ct) = rows.zeniths[r].sin_cos();
         let state = k.row(ct);
-        if wide {
-            // SAFETY: the CPU has the features `row_wide` is compiled for (checked above).
-            unsafe { simd::row_wide(k, &state, st, ct, &s, &cols, line) }
-        } else {
-            row_loop(k, &state, st, ct, &s, &cols, line)
+        match level {
+            // SAFETY: the CPU has the features these versions are compiled for (checked by
+            // `simd::level`).
+            simd::Level::Avx512 => unsafe { simd::row_avx512(k, &state, st, ct, &s, &cols, line) },
+            simd::Level::Avx2 => unsafe { simd::row_avx2(k, &state, st, ct, &s, &cols, line) },
+            simd::Level::Baseline => row_loop(k, &state, st, ct, &s, &cols, line),
         }
     };
     #[cfg(feature = "parallel")]
@@ -475,59 +484,59 @@ fn row_loop<K: Kernel>(
 
 /// The same loop compiled for wider vector units where the CPU has them (detected at run time,
 /// so the crate itself stays portable). Rust never contracts `a * b + c` into a fused
-/// multiply-add on its own, so both versions give bit-identical results.
+/// multiply-add on its own, so every version gives bit-identical results.
 mod simd {
     use super::{row_loop, BulkSample, Kernel};
 
-    /// Whether [`row_wide`] may run here.
-    #[inline]
-    pub(super) fn wide_available() -> bool {
+    /// The widest vector unit available.
+    #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+    pub(super) enum Level {
+        /// AVX-512F: 8 lanes of f64.
+        Avx512,
+        /// AVX2: 4 lanes.
+        Avx2,
+        /// What the target guarantees (SSE2 on x86_64: 2 lanes).
+        Baseline,
+    }
+
+    /// The level of this CPU.
+    pub(super) fn level() -> Level {
         #[cfg(target_arch = "x86_64")]
         {
-            std::arch::is_x86_feature_detected!("avx2")
+            if std::arch::is_x86_feature_detected!("avx512f") {
+                return Level::Avx512;
+            }
+            if std::arch::is_x86_feature_detected!("avx2") {
+                return Level::Avx2;
+            }
         }
-        #[cfg(not(target_arch = "x86_64"))]
-        {
-            false
-        }
+        Level::Baseline
     }
 
-    /// [`row_loop`] with AVX2 (4 lanes of f64).
-    ///
-    /// # Safety
-    ///
-    /// Only where [`wide_available`] is true.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    pub(super) unsafe fn row_wide<K: Kernel>(
-        k: &K,
-        state: &K::Row,
-        st: f64,
-        ct: f64,
-        s: &[f64; 3],
-        cols: &[(f64, f64)],
-        line: &mut [BulkSample],
-    ) {
-        row_loop(k, state, st, ct, s, cols, line)
+    macro_rules! wide {
+        ($name:ident, $features:literal) => {
+            /// [`row_loop`] compiled with more vector features.
+            ///
+            /// # Safety
+            ///
+            /// Only where [`level`] reports them.
+            #[cfg_attr(target_arch = "x86_64", target_feature(enable = $features))]
+            pub(super) unsafe fn $name<K: Kernel>(
+                k: &K,
+                state: &K::Row,
+                st: f64,
+                ct: f64,
+                s: &[f64; 3],
+                cols: &[(f64, f64)],
+                line: &mut [BulkSample],
+            ) {
+                row_loop(k, state, st, ct, s, cols, line)
+            }
+        };
     }
 
-    /// Never called: [`wide_available`] is false off x86_64.
-    ///
-    /// # Safety
-    ///
-    /// None needed.
-    #[cfg(not(target_arch = "x86_64"))]
-    pub(super) unsafe fn row_wide<K: Kernel>(
-        k: &K,
-        state: &K::Row,
-        st: f64,
-        ct: f64,
-        s: &[f64; 3],
-        cols: &[(f64, f64)],
-        line: &mut [BulkSample],
-    ) {
-        row_loop(k, state, st, ct, s, cols, line)
-    }
+    wide!(row_avx2, "avx2");
+    wide!(row_avx512, "avx512f");
 }
 
 fn run_directions<K: Kernel>(k: &K, dirs: &[SkyDirection], out: &mut [BulkSample]) {
@@ -857,6 +866,36 @@ mod bulk_tests {
         };
         assert!(!log.is_empty());
         assert_eq!(kinds(&log), kinds(&field.diagnostics));
+    }
+
+    #[test]
+    fn every_vector_width_gives_the_same_bits() {
+        let sky = Model::parse("preetham:T=2.7")
+            .unwrap()
+            .sky(Sun::from_degrees(33.0, 77.0).unwrap())
+            .unwrap();
+        let Sky::Preetham(p) = &sky else {
+            unreachable!()
+        };
+        let k = kernel::Preetham::new(p);
+        let s = k.sun_vector();
+        let cols: Vec<(f64, f64)> = (0..1001).map(|i| (i as f64 * 0.0063).sin_cos()).collect();
+        let (st, ct) = 0.9f64.sin_cos();
+        let state = k.row(ct);
+        let mut base = vec![BulkSample::default(); cols.len()];
+        row_loop(&k, &state, st, ct, &s, &cols, &mut base);
+        let level = simd::level();
+        let mut wide = vec![BulkSample::default(); cols.len()];
+        if matches!(level, simd::Level::Avx2 | simd::Level::Avx512) {
+            // SAFETY: the CPU has AVX2 (every AVX-512 CPU has it too).
+            unsafe { simd::row_avx2(&k, &state, st, ct, &s, &cols, &mut wide) };
+            assert_eq!(base, wide);
+        }
+        if level == simd::Level::Avx512 {
+            // SAFETY: the CPU has AVX-512F.
+            unsafe { simd::row_avx512(&k, &state, st, ct, &s, &cols, &mut wide) };
+            assert_eq!(base, wide);
+        }
     }
 
     #[test]
