@@ -20,6 +20,7 @@ fn envmap_exr(c: &mut Criterion) {
         white: White::D65,
         units: Units::Radiance,
         encoding: Encoding::LinearSrgb,
+        include_sky: true,
     };
     let mut group = c.benchmark_group("envmap_2048x1024");
     group.sample_size(10);

@@ -170,6 +170,9 @@ pub struct EnvMapOptions {
     pub units: Units,
     /// Colour encoding.
     pub encoding: Encoding,
+    /// Whether the sky is drawn (false: the sun alone, for renderers that take the sky from
+    /// elsewhere).
+    pub include_sky: bool,
 }
 
 impl EnvMapOptions {
@@ -271,6 +274,9 @@ pub fn render(
     opts: &EnvMapOptions,
 ) -> Result<EnvMap, String> {
     opts.check()?;
+    if !opts.include_sky && sun.is_none() {
+        return Err("neither the sky nor the sun is drawn: nothing to write".into());
+    }
     let absolute = sky.zenith().luminance.is_some();
     if sun.is_some() && !absolute {
         return Err(format!(
@@ -288,6 +294,7 @@ pub fn render(
 
     // The sky.
     match opts.layout {
+        _ if !opts.include_sky => {}
         Layout::Equirect => {
             // Rows down to the horizon (a row centred on it included) are sky.
             let sky_rows: Vec<f64> = (0..h)
@@ -346,7 +353,11 @@ pub fn render(
     // The ground.
     let mut ground_note = "black (zero radiance below the horizon)".to_string();
     if let (Ground::Constant(albedo), Layout::Equirect) = (opts.ground, opts.layout) {
-        let e = horizontal_illuminance_xyz(sky, sun, white);
+        let e = if opts.include_sky {
+            horizontal_illuminance_xyz(sky, sun, white)
+        } else {
+            horizontal_illuminance_xyz_sun(sun)
+        };
         let l = [albedo * e[0] / PI, albedo * e[1] / PI, albedo * e[2] / PI];
         let v = to_f32(enc.encode(l));
         let first = (0..h)
@@ -354,9 +365,13 @@ pub fn render(
             .unwrap_or(h);
         pixels[first * w..].fill(v);
         ground_note = format!(
-            "Lambertian, albedo {albedo}, lit by the sky{}: L = albedo E_h / pi with \
+            "Lambertian, albedo {albedo}, lit by {}: L = albedo E_h / pi with \
              E_h = {:.6e} (Y, lx or relative units)",
-            if sun.is_some() { " and the sun" } else { "" },
+            match (opts.include_sky, sun.is_some()) {
+                (true, true) => "the sky and the sun",
+                (true, false) => "the sky",
+                _ => "the sun",
+            },
             e[1]
         );
     } else if let (Ground::Constant(albedo), Layout::Fisheye) = (opts.ground, opts.layout) {
@@ -391,11 +406,19 @@ pub fn render(
         ("model".into(), model_spec.to_string()),
         (
             "sun_zenith_deg".into(),
-            format!("{}", s.zenith().to_degrees()),
+            format!("{:.6}", s.zenith().to_degrees()),
         ),
         (
             "sun_azimuth_deg".into(),
-            format!("{}", s.azimuth().to_degrees()),
+            format!("{:.6}", s.azimuth().to_degrees()),
+        ),
+        (
+            "sky".into(),
+            if opts.include_sky {
+                "drawn".to_string()
+            } else {
+                "not drawn (sun only)".to_string()
+            },
         ),
         ("sun_disc".into(), sun_note),
         ("units".into(), units.to_string()),
@@ -446,14 +469,18 @@ pub fn horizontal_illuminance_xyz(sky: &Sky, sun: Option<&SunDisc>, white: [f64;
             bulk_xyz(&BulkSample::from_sample(&sky.sample(&d)), white)[k]
         });
     }
-    if let Some(disc) = sun {
-        let c = disc.solid_angle() * disc.sun().zenith().cos();
-        let xyz = disc.xyz();
-        for k in 0..3 {
-            e[k] += xyz[k] * c;
-        }
-    }
-    e
+    let s = horizontal_illuminance_xyz_sun(sun);
+    [e[0] + s[0], e[1] + s[1], e[2] + s[2]]
+}
+
+/// The sun's horizontal illuminance (XYZ), `L Omega cos theta_s`; zero without a sun.
+pub fn horizontal_illuminance_xyz_sun(sun: Option<&SunDisc>) -> [f64; 3] {
+    let Some(disc) = sun else {
+        return [0.0; 3];
+    };
+    let c = disc.solid_angle() * disc.sun().zenith().cos();
+    let xyz = disc.xyz();
+    [xyz[0] * c, xyz[1] * c, xyz[2] * c]
 }
 
 /// Solid angle of pixel `(i, j)` of a grid, sr: exact for the equirectangular layout,
@@ -739,6 +766,7 @@ mod tests {
             white: White::D65,
             units: Units::Radiance,
             encoding: Encoding::LinearSrgb,
+            include_sky: true,
         }
     }
 
@@ -929,6 +957,24 @@ mod tests {
             .unwrap();
         let disc = SunDisc::preetham(Sun::from_degrees(30.0, 0.0).unwrap(), 3.0).unwrap();
         assert!(render(&rel, "cie:type=5", Some(&disc), &o).is_err());
+    }
+
+    #[test]
+    fn sun_alone() {
+        let s = Sun::from_degrees(30.0, 0.0).unwrap();
+        let sky = Model::parse("preetham:T=3").unwrap().sky(s).unwrap();
+        let disc = SunDisc::preetham(s, 3.0).unwrap();
+        let mut o = opts(Layout::Equirect, 128, 64);
+        o.include_sky = false;
+        o.ground = Ground::Constant(0.5);
+        assert!(render(&sky, "preetham:T=3", None, &o).is_err());
+        let map = render(&sky, "preetham:T=3", Some(&disc), &o).unwrap();
+        // Zenith black, sun bright, ground lit by the sun alone.
+        assert_eq!(map.at(10, 0), [0.0; 3]);
+        let g = map.at(5, 50)[1] as f64;
+        let want = 0.5 * horizontal_illuminance_xyz_sun(Some(&disc))[1] / PI / LUMINOUS_EFFICACY;
+        // Linear sRGB G of a near-neutral colour is close to Y.
+        assert!((g / want - 1.0).abs() < 0.1, "{g} vs {want}");
     }
 
     #[test]

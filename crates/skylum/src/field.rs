@@ -154,8 +154,13 @@ impl BulkSample {
 /// the zenith-angle work once per row, nothing allocated per sample, and the model matched once
 /// per call so that the inner loop is one concrete model's arithmetic.
 ///
-/// The values equal [`Sky::sample`] in the same directions to rounding (the tests hold them to
-/// 1e-12 relative): the same formulas, in the same order up to the association of products.
+/// The values equal [`Sky::sample`] in the same directions to rounding: the same formulas, in
+/// the same order up to the association of products, with `gamma` from the half-angle form and
+/// `exp`/`atan` from skylum's own branch-free versions (accurate to 1e-15, so that the loop
+/// vectorises; the row loop is compiled for AVX2 and AVX-512 too, chosen at run time, with
+/// bit-identical results). The tests hold every value to 1e-12 relative of [`Sky::sample`],
+/// which the 1e-9 bound contains. Models without a row kernel yet (Perez all-weather,
+/// Hosek-Wilkie) run their own per-direction code here, rows in parallel.
 ///
 /// # Panics
 ///

@@ -21,6 +21,9 @@ pub struct Args {
     /// from a preetham model, or --sun-turbidity).
     #[arg(long = "sun")]
     sun_disc: bool,
+    /// Leave the sky out: the sun alone (needs --sun).
+    #[arg(long)]
+    no_sky: bool,
     /// Turbidity of the sun's atmosphere for models without one (>= 1).
     #[arg(long, value_name = "T")]
     sun_turbidity: Option<f64>,
@@ -133,7 +136,13 @@ pub fn run(args: Args) -> Result<(), CliError> {
         white,
         units,
         encoding,
+        include_sky: !args.no_sky,
     };
+    if args.no_sky && !args.sun_disc {
+        return Err(CliError::input(
+            "--no-sky without --sun: nothing to draw; add --sun for the sun alone",
+        ));
+    }
     opts.check()
         .map_err(|e| CliError::input(format!("--size/--layout: {e}")))?;
     let model = parse_model(&args.model)?;
