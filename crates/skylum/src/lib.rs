@@ -14,6 +14,7 @@
 //! - [`diagnostics`]: where a model leaves its valid domain, as data;
 //! - [`field`]: a sky evaluated over many directions;
 //! - [`integrate`]: integrals over the hemisphere (illuminance from luminance).
+//! - [`measured`]: measured sky scans (directions, luminance, solid angles) and their readers.
 //!
 //! ## Example
 //!
@@ -49,6 +50,7 @@ pub mod diagnostics;
 pub mod error;
 pub mod field;
 pub mod integrate;
+pub mod measured;
 pub mod models;
 pub mod perez;
 pub mod sample;

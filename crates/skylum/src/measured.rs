@@ -1,0 +1,498 @@
+//! Measured sky scans as data: what a luminance meter or a sky scanner gives.
+//!
+//! A [`MeasuredSky`] holds one scan: the directions, the luminance (cd/m^2) in each, optionally
+//! the chromaticity and the spectral radiance, the sun's position, the place and the time, and a
+//! flag for every sample known to be bad. It also holds the solid angle each sample stands for,
+//! so that a sum over samples approximates an integral over the hemisphere (what
+//! fitting and comparing weigh with).
+//!
+//! **Solid angles.** Each usable (not flagged) sample stands for the part of the upper hemisphere
+//! that is nearer to it than to any other usable sample: its spherical Voronoi cell, clipped at
+//! the horizon (a nearest-sample partition). The cells are measured on an equal-area grid of the
+//! hemisphere, [`SOLID_ANGLE_GRID`] bands uniform in `cos Z` times as many azimuth steps, every
+//! grid cell of solid angle `2 pi / cells` going whole to the sample with the smallest angular
+//! distance to its centre. The cells add up to exactly `2 pi`; each one's error is of the order
+//! of a grid cell along its boundary (about 1e-4 sr for the default grid). Flagged samples stand
+//! for no solid angle: their share goes to their neighbours.
+//!
+//! Readers (`csv`, `kider`) parse text handed to them with the name of its source, so that
+//! every complaint names the file and the line ([`Problem`]); opening files is the caller's job.
+
+use crate::angles::{angle_between, SkyDirection, Sun};
+use chrono::{DateTime, FixedOffset};
+use std::f64::consts::{PI, TAU};
+use std::fmt;
+
+/// Spectral radiance of one direction on a regular wavelength grid.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Spectrum {
+    /// Wavelength of the first value, nm.
+    pub start_nm: f64,
+    /// Wavelength step, nm.
+    pub step_nm: f64,
+    /// Spectral radiance, W m^-2 sr^-1 nm^-1.
+    pub values: Vec<f64>,
+}
+
+impl Spectrum {
+    /// The value at an integer wavelength, if the grid holds it.
+    pub fn at_nm(&self, nm: f64) -> Option<f64> {
+        let k = (nm - self.start_nm) / self.step_nm;
+        let i = k.round();
+        if (k - i).abs() > 1e-9 || i < 0.0 {
+            return None;
+        }
+        self.values.get(i as usize).copied()
+    }
+}
+
+/// One measured direction.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MeasuredSample {
+    /// Where the sample looks.
+    pub direction: SkyDirection,
+    /// Luminance, cd/m^2 (finite, `>= 0`).
+    pub luminance: f64,
+    /// CIE 1931 chromaticity `[x, y]`, if measured.
+    pub chromaticity: Option<[f64; 2]>,
+    /// Spectral radiance, if measured.
+    pub spectrum: Option<Spectrum>,
+    /// Why the sample is known to be bad (it is then left out of every fit and statistic).
+    pub bad: Option<String>,
+    /// Where the sample came from, for messages (e.g. `scan.csv:12` or a file name).
+    pub origin: String,
+}
+
+/// Where a scan was taken.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Site {
+    /// Latitude, degrees north (`-90..=90`).
+    pub latitude_deg: f64,
+    /// Longitude, degrees east (`-180..=180`).
+    pub longitude_deg: f64,
+    /// Height above sea level, m.
+    pub elevation_m: f64,
+}
+
+/// One complaint about an input: which source, which line, what is wrong.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Problem {
+    /// The file (or other source) name.
+    pub source: String,
+    /// The 1-based line, if the problem is on one line.
+    pub line: Option<usize>,
+    /// What is wrong, and what is valid.
+    pub message: String,
+}
+
+impl Problem {
+    /// A problem on one line of `source`.
+    pub fn at(source: &str, line: usize, message: impl Into<String>) -> Self {
+        Self {
+            source: source.to_string(),
+            line: Some(line),
+            message: message.into(),
+        }
+    }
+
+    /// A problem with `source` as a whole.
+    pub fn file(source: &str, message: impl Into<String>) -> Self {
+        Self {
+            source: source.to_string(),
+            line: None,
+            message: message.into(),
+        }
+    }
+}
+
+impl fmt::Display for Problem {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.line {
+            Some(l) => write!(f, "{}:{}: {}", self.source, l, self.message),
+            None => write!(f, "{}: {}", self.source, self.message),
+        }
+    }
+}
+
+/// Every problem found in an input (a partly bad file names every bad line).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReadError {
+    /// The problems, in the order found.
+    pub problems: Vec<Problem>,
+}
+
+impl ReadError {
+    /// One problem.
+    pub fn one(p: Problem) -> Self {
+        Self { problems: vec![p] }
+    }
+}
+
+impl fmt::Display for ReadError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let n = self.problems.len();
+        if n == 1 {
+            return write!(f, "{}", self.problems[0]);
+        }
+        write!(f, "{n} problems in the measured sky:")?;
+        for p in &self.problems {
+            write!(f, "\n  {p}")?;
+        }
+        Ok(())
+    }
+}
+
+impl std::error::Error for ReadError {}
+
+/// Two samples closer than this (degrees) are the same direction.
+pub const DUPLICATE_TOLERANCE_DEG: f64 = 1e-3;
+
+/// Bands in `cos Z` of the equal-area grid that measures the samples' solid angles (with 4x as
+/// many azimuth steps): 256 x 1024 cells of `2 pi / 262144` sr each.
+pub const SOLID_ANGLE_GRID: usize = 256;
+
+/// One measured sky scan.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MeasuredSky {
+    /// A name for the scan (a file or directory name).
+    pub name: String,
+    /// The samples, in the order read.
+    pub samples: Vec<MeasuredSample>,
+    /// The sun's position, if known (given, or computed from place and time).
+    pub sun: Option<Sun>,
+    /// Where the scan was taken, if known.
+    pub site: Option<Site>,
+    /// When the scan was taken, if known.
+    pub time: Option<DateTime<FixedOffset>>,
+    /// What a reader did that the user should know (e.g. an estimated azimuth offset).
+    pub notes: Vec<String>,
+    solid_angles: Vec<f64>,
+}
+
+impl MeasuredSky {
+    /// A scan from its samples. Refuses (naming each sample's origin) a negative or non-finite
+    /// luminance, a chromaticity outside `0..1`, two samples in the same direction (closer than
+    /// [`DUPLICATE_TOLERANCE_DEG`]), and a scan without a usable sample. Computes the solid
+    /// angles (module documentation).
+    pub fn new(
+        name: impl Into<String>,
+        samples: Vec<MeasuredSample>,
+        sun: Option<Sun>,
+        site: Option<Site>,
+        time: Option<DateTime<FixedOffset>>,
+    ) -> Result<Self, ReadError> {
+        let name = name.into();
+        let mut problems = Vec::new();
+        for s in &samples {
+            if !(s.luminance.is_finite() && s.luminance >= 0.0) {
+                problems.push(origin_problem(
+                    &s.origin,
+                    format!(
+                        "luminance = {} is not valid: expected a finite value >= 0 cd/m^2",
+                        s.luminance
+                    ),
+                ));
+            }
+            if let Some([x, y]) = s.chromaticity {
+                if !(x.is_finite() && y.is_finite() && x > 0.0 && y > 0.0 && x + y < 1.0) {
+                    problems.push(origin_problem(
+                        &s.origin,
+                        format!("chromaticity x = {x}, y = {y} is not a colour: expected x > 0, y > 0, x + y < 1"),
+                    ));
+                }
+            }
+        }
+        problems.extend(duplicates(&samples));
+        if problems.is_empty() && !samples.iter().any(|s| s.bad.is_none()) {
+            problems.push(Problem::file(
+                &name,
+                "no usable sample (every sample is flagged bad, or there are none)",
+            ));
+        }
+        if !problems.is_empty() {
+            return Err(ReadError { problems });
+        }
+        let dirs: Vec<SkyDirection> = samples.iter().map(|s| s.direction).collect();
+        let usable: Vec<bool> = samples.iter().map(|s| s.bad.is_none()).collect();
+        let solid_angles = nearest_sample_solid_angles(&dirs, &usable, SOLID_ANGLE_GRID);
+        Ok(Self {
+            name,
+            samples,
+            sun,
+            site,
+            time,
+            notes: Vec::new(),
+            solid_angles,
+        })
+    }
+
+    /// The solid angle (sr) each sample stands for, in sample order; 0 for flagged samples. They
+    /// add up to `2 pi`.
+    pub fn solid_angles(&self) -> &[f64] {
+        &self.solid_angles
+    }
+
+    /// The usable samples (not flagged bad) with their solid angles.
+    pub fn usable(&self) -> impl Iterator<Item = (&MeasuredSample, f64)> {
+        self.samples
+            .iter()
+            .zip(&self.solid_angles)
+            .filter(|(s, _)| s.bad.is_none())
+            .map(|(s, w)| (s, *w))
+    }
+
+    /// Number of samples flagged bad.
+    pub fn bad_count(&self) -> usize {
+        self.samples.iter().filter(|s| s.bad.is_some()).count()
+    }
+
+    /// The same scan with a different sun (e.g. given by the user).
+    pub fn with_sun(mut self, sun: Option<Sun>) -> Self {
+        self.sun = sun;
+        self
+    }
+
+    /// Every sample's direction turned by `delta` radians of azimuth (solid angles are kept:
+    /// a rotation does not change the partition).
+    pub fn rotated(mut self, delta: f64) -> Self {
+        for s in &mut self.samples {
+            s.direction = SkyDirection::new(s.direction.zenith(), s.direction.azimuth() + delta)
+                .expect("a rotation keeps a direction in the hemisphere");
+        }
+        self
+    }
+
+    /// The horizontal illuminance of the scan, `E = sum L_i cos Z_i w_i` over usable samples
+    /// (lx), with the nearest-sample weights.
+    pub fn illuminance(&self) -> f64 {
+        self.usable()
+            .map(|(s, w)| s.luminance * s.direction.zenith().cos() * w)
+            .sum()
+    }
+}
+
+fn origin_problem(origin: &str, message: String) -> Problem {
+    // Origins are `source:line` or a file name.
+    match origin.rsplit_once(':') {
+        Some((src, line)) if line.parse::<usize>().is_ok() => {
+            Problem::at(src, line.parse().unwrap_or(0), message)
+        }
+        _ => Problem::file(origin, message),
+    }
+}
+
+/// Every pair of samples closer than [`DUPLICATE_TOLERANCE_DEG`], as problems naming both.
+fn duplicates(samples: &[MeasuredSample]) -> Vec<Problem> {
+    let tol = DUPLICATE_TOLERANCE_DEG.to_radians();
+    let mut idx: Vec<usize> = (0..samples.len()).collect();
+    idx.sort_by(|&a, &b| {
+        samples[a]
+            .direction
+            .zenith()
+            .total_cmp(&samples[b].direction.zenith())
+    });
+    let mut out = Vec::new();
+    for (k, &i) in idx.iter().enumerate() {
+        let di = samples[i].direction;
+        for &j in &idx[k + 1..] {
+            let dj = samples[j].direction;
+            if dj.zenith() - di.zenith() > tol {
+                break;
+            }
+            if angle_between(di.zenith(), di.azimuth(), dj.zenith(), dj.azimuth()) < tol {
+                let (first, second) = if i < j { (i, j) } else { (j, i) };
+                out.push(origin_problem(
+                    &samples[second].origin,
+                    format!(
+                        "duplicate direction: zenith {:.4} deg, azimuth {:.4} deg was already given at {}",
+                        samples[second].direction.zenith().to_degrees(),
+                        samples[second].direction.azimuth().to_degrees(),
+                        samples[first].origin
+                    ),
+                ));
+            }
+        }
+    }
+    out
+}
+
+/// Solid angles of the nearest-sample partition of the upper hemisphere (module documentation):
+/// `bands` bands uniform in `cos Z` times `4 bands` azimuth steps, each grid cell to the nearest
+/// usable direction. Unusable directions get 0.
+pub fn nearest_sample_solid_angles(
+    dirs: &[SkyDirection],
+    usable: &[bool],
+    bands: usize,
+) -> Vec<f64> {
+    let mut out = vec![0.0; dirs.len()];
+    let cand: Vec<usize> = (0..dirs.len()).filter(|&i| usable[i]).collect();
+    if cand.is_empty() {
+        return out;
+    }
+    // Candidates sorted by zenith angle: a sample whose zenith angle differs from a cell's by
+    // more than the best distance so far cannot be nearer (|Z1 - Z2| <= angle between).
+    let mut sorted = cand.clone();
+    sorted.sort_by(|&a, &b| dirs[a].zenith().total_cmp(&dirs[b].zenith()));
+    let zs: Vec<f64> = sorted.iter().map(|&i| dirs[i].zenith()).collect();
+    let vs: Vec<[f64; 3]> = sorted.iter().map(|&i| dirs[i].unit_vector()).collect();
+    let n_mu = bands.max(8);
+    let n_az = 4 * n_mu;
+    let cell = TAU / (n_mu * n_az) as f64;
+    let mut counts = vec![0usize; sorted.len()];
+    let mut guess = 0usize;
+    for i in 0..n_mu {
+        let mu = (i as f64 + 0.5) / n_mu as f64;
+        let z = mu.acos();
+        let sz = (1.0 - mu * mu).sqrt();
+        for k in 0..n_az {
+            let a = (k as f64 + 0.5) * TAU / n_az as f64;
+            let v = [sz * a.sin(), sz * a.cos(), mu];
+            let dot = |j: usize| vs[j][0] * v[0] + vs[j][1] * v[1] + vs[j][2] * v[2];
+            let mut best = guess;
+            let mut best_dot = dot(guess);
+            let reach = best_dot.clamp(-1.0, 1.0).acos() + 1e-12;
+            // Search outward from the first candidate with zenith >= z - reach.
+            let lo = zs.partition_point(|&zj| zj < z - reach);
+            let hi = zs.partition_point(|&zj| zj <= z + reach);
+            for j in lo..hi {
+                let d = dot(j);
+                if d > best_dot {
+                    best_dot = d;
+                    best = j;
+                }
+            }
+            counts[best] += 1;
+            guess = best;
+        }
+    }
+    for (j, &c) in counts.iter().enumerate() {
+        out[sorted[j]] = c as f64 * cell;
+    }
+    out
+}
+
+/// A regular grid over the hemisphere for integrals of analytic skies: `bands` bands uniform in
+/// `cos Z` (equal area) times `4 bands` azimuth steps starting at `azimuth0`, cell centres, each of
+/// solid angle `2 pi / (4 bands^2)`. Returns the directions and that common solid angle. The
+/// centres never lie on the horizon (the lowest has `cos Z = 1 / (2 bands)`).
+pub fn equal_area_grid(bands: usize, azimuth0: f64) -> (Vec<SkyDirection>, f64) {
+    let n_mu = bands.max(1);
+    let n_az = 4 * n_mu;
+    let mut dirs = Vec::with_capacity(n_mu * n_az);
+    for i in 0..n_mu {
+        let mu = (i as f64 + 0.5) / n_mu as f64;
+        let z = mu.acos();
+        for k in 0..n_az {
+            let a = azimuth0 + (k as f64 + 0.5) * TAU / n_az as f64;
+            dirs.push(SkyDirection::new(z, a).expect("grid directions lie in the hemisphere"));
+        }
+    }
+    (dirs, 2.0 * PI / (n_mu * n_az) as f64)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample(z: f64, a: f64, l: f64, origin: &str) -> MeasuredSample {
+        MeasuredSample {
+            direction: SkyDirection::from_degrees(z, a).unwrap(),
+            luminance: l,
+            chromaticity: None,
+            spectrum: None,
+            bad: None,
+            origin: origin.into(),
+        }
+    }
+
+    #[test]
+    fn solid_angles_add_up_and_follow_symmetry() {
+        // Zenith plus four samples at 60 deg: by symmetry the four get equal shares.
+        let mut s = vec![sample(0.0, 0.0, 1.0, "t:1")];
+        for (k, a) in [0.0, 90.0, 180.0, 270.0].iter().enumerate() {
+            s.push(sample(60.0, *a, 1.0, &format!("t:{}", k + 2)));
+        }
+        let sky = MeasuredSky::new("t", s, None, None, None).unwrap();
+        let w = sky.solid_angles();
+        let total: f64 = w.iter().sum();
+        assert!((total - TAU).abs() < 1e-9, "{total}");
+        for k in 2..5 {
+            assert!((w[k] - w[1]).abs() < 1e-3, "{w:?}");
+        }
+    }
+
+    #[test]
+    fn two_samples_split_the_hemisphere_along_their_bisector() {
+        // The zenith and a horizon point: the bisector is the great circle z = y, and the zenith's
+        // cell is a quarter sphere (pi) plus a 45 deg lune (pi / 2).
+        let s = vec![sample(0.0, 0.0, 1.0, "t:1"), sample(90.0, 0.0, 1.0, "t:2")];
+        let sky = MeasuredSky::new("t", s, None, None, None).unwrap();
+        let w = sky.solid_angles();
+        assert!((w[0] - 1.5 * PI).abs() < 2e-3, "{w:?}");
+        assert!((w[1] - 0.5 * PI).abs() < 2e-3, "{w:?}");
+    }
+
+    #[test]
+    fn bad_samples_stand_for_nothing() {
+        let mut s = vec![
+            sample(0.0, 0.0, 1.0, "t:1"),
+            sample(80.0, 0.0, 1.0, "t:2"),
+            sample(80.0, 180.0, 1.0, "t:3"),
+        ];
+        s[1].bad = Some("flagged".into());
+        let sky = MeasuredSky::new("t", s, None, None, None).unwrap();
+        assert_eq!(sky.solid_angles()[1], 0.0);
+        let total: f64 = sky.solid_angles().iter().sum();
+        assert!((total - TAU).abs() < 1e-9);
+        assert_eq!(sky.usable().count(), 2);
+        assert_eq!(sky.bad_count(), 1);
+    }
+
+    #[test]
+    fn uniform_sky_illuminance_is_pi_l() {
+        // Illuminance of a uniform sky of 1000 cd/m^2 is pi * 1000 lx; with a fine regular
+        // sampling the nearest-sample weights give it to about 1 %.
+        let mut s = Vec::new();
+        let mut n = 0;
+        for i in 0..9 {
+            let z = 5.0 + 10.0 * i as f64;
+            let m = (36.0 * (z.to_radians().sin())).ceil().max(1.0) as usize;
+            for k in 0..m {
+                n += 1;
+                s.push(sample(
+                    z,
+                    360.0 * k as f64 / m as f64,
+                    1000.0,
+                    &format!("t:{n}"),
+                ));
+            }
+        }
+        let sky = MeasuredSky::new("t", s, None, None, None).unwrap();
+        let e = sky.illuminance();
+        assert!((e / (PI * 1000.0) - 1.0).abs() < 0.01, "{e}");
+    }
+
+    #[test]
+    fn refuses_duplicates_and_bad_luminance_naming_every_line() {
+        let s = vec![
+            sample(10.0, 20.0, 1.0, "scan.csv:2"),
+            sample(10.0, 20.0, 1.0, "scan.csv:3"),
+            sample(30.0, 20.0, -1.0, "scan.csv:4"),
+            sample(40.0, 20.0, f64::NAN, "scan.csv:5"),
+        ];
+        let e = MeasuredSky::new("scan.csv", s, None, None, None).unwrap_err();
+        let lines: Vec<Option<usize>> = e.problems.iter().map(|p| p.line).collect();
+        assert!(lines.contains(&Some(3)) && lines.contains(&Some(4)) && lines.contains(&Some(5)));
+        let text = e.to_string();
+        assert!(text.contains("scan.csv:3: duplicate direction"), "{text}");
+        assert!(text.contains("scan.csv:2"), "{text}");
+    }
+
+    #[test]
+    fn grid_is_equal_area_and_off_the_horizon() {
+        let (d, w) = equal_area_grid(10, 0.3);
+        assert_eq!(d.len(), 400);
+        assert!((w * 400.0 - TAU).abs() < 1e-12);
+        assert!(d.iter().all(|d| d.zenith() < std::f64::consts::FRAC_PI_2));
+    }
+}
