@@ -32,6 +32,8 @@ enum Command {
     Eval(commands::eval::Args),
     /// The table of the 16 CIE 2003 standard general skies: groups, coefficients, descriptions.
     CieTypes(commands::cie_types::Args),
+    /// The sun's zenith angle and azimuth at a place and time (NREL SPA or Preetham's A.6).
+    Sun(commands::sun::Args),
 }
 
 fn run(cli: Cli) -> Result<(), CliError> {
@@ -40,6 +42,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
         Command::Zenith(a) => commands::zenith::run(a),
         Command::Eval(a) => commands::eval::run(a),
         Command::CieTypes(a) => commands::cie_types::run(a),
+        Command::Sun(a) => commands::sun::run(a),
     }
 }
 

@@ -1,30 +1,148 @@
-//! The sun's position as command-line options.
+//! The sun's position as command-line options: `--sun-zenith DEG [--sun-azimuth DEG]`, or the
+//! place and time it is computed from, `--lat DEG --lon DEG --time RFC3339
+//! [--sun-algorithm spa|preetham]` (east longitude positive; NREL SPA by default).
 
 use clap::Args;
 use skylum::angles::Sun;
+use skylum::sun::{solar_position, SpaConditions, SunAlgorithm};
 
 use crate::cli_error::CliError;
 
-/// `--sun-zenith DEG [--sun-azimuth DEG]`.
+/// `--lat --lon --time [--sun-algorithm]`: where and when, for the sun's position.
+#[derive(Args, Debug, Clone, Default)]
+pub struct PlaceTimeArgs {
+    /// Latitude in degrees north (with --lon and --time instead of --sun-zenith).
+    #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
+    pub lat: Option<f64>,
+    /// Longitude in degrees, east positive (with --lat and --time).
+    #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
+    pub lon: Option<f64>,
+    /// Time, RFC 3339 with its UTC offset, e.g. 2003-10-17T12:30:30-07:00 (with --lat and --lon).
+    #[arg(long, value_name = "RFC3339")]
+    pub time: Option<String>,
+    /// Sun position algorithm for --lat/--lon/--time: spa (NREL SPA) or preetham (Preetham et
+    /// al. 1999, appendix A.6).
+    #[arg(long = "sun-algorithm", value_name = "NAME", default_value = "spa")]
+    pub sun_algorithm: String,
+}
+
+impl PlaceTimeArgs {
+    /// Whether any of --lat, --lon, --time was given.
+    pub fn any(&self) -> bool {
+        self.lat.is_some() || self.lon.is_some() || self.time.is_some()
+    }
+
+    /// The parsed time, if given.
+    pub fn parsed_time(&self) -> Result<Option<chrono::DateTime<chrono::FixedOffset>>, CliError> {
+        self.time
+            .as_deref()
+            .map(|t| {
+                chrono::DateTime::parse_from_rfc3339(t.trim()).map_err(|e| {
+                    CliError::input(format!(
+                        "--time {t}: not an RFC 3339 time with a UTC offset, e.g. 2003-10-17T12:30:30-07:00 ({e})"
+                    ))
+                })
+            })
+            .transpose()
+    }
+
+    /// The algorithm.
+    pub fn algorithm(&self) -> Result<SunAlgorithm, CliError> {
+        SunAlgorithm::parse(&self.sun_algorithm)
+            .map_err(|e| CliError::input(format!("--sun-algorithm: {e}")))
+    }
+
+    /// The sun at the given place and time (SPA at sea level, standard atmosphere, estimated
+    /// Delta T), refusing an incomplete set and a sun below the horizon.
+    pub fn sun(&self) -> Result<Sun, CliError> {
+        let missing: Vec<&str> = [
+            ("--lat", self.lat.is_none()),
+            ("--lon", self.lon.is_none()),
+            ("--time", self.time.is_none()),
+        ]
+        .iter()
+        .filter(|(_, m)| *m)
+        .map(|(n, _)| *n)
+        .collect();
+        if !missing.is_empty() {
+            return Err(CliError::input(format!(
+                "the sun from place and time needs --lat, --lon and --time together: missing {}",
+                missing.join(", ")
+            )));
+        }
+        let t = self.parsed_time()?.expect("checked above");
+        let (lat, lon) = (self.lat.unwrap_or(0.0), self.lon.unwrap_or(0.0));
+        let p = solar_position(lat, lon, &t, self.algorithm()?, &SpaConditions::default())
+            .map_err(|e| CliError::input(format!("--lat/--lon/--time: {e}")))?;
+        p.sun().map_err(|e| {
+            CliError::input(format!(
+                "--lat {lat} --lon {lon} --time {}: {e} (sun zenith {:.4} deg, azimuth {:.4} deg)",
+                self.time.as_deref().unwrap_or(""),
+                p.zenith_deg,
+                p.azimuth_deg
+            ))
+        })
+    }
+}
+
+/// `--sun-zenith DEG [--sun-azimuth DEG]`, or `--lat DEG --lon DEG --time RFC3339`.
 #[derive(Args, Debug, Clone)]
 pub struct SunArgs {
-    /// Solar zenith angle in degrees, 0..=90.
+    /// Solar zenith angle in degrees, 0..=90 (or give --lat, --lon and --time).
     #[arg(long = "sun-zenith", value_name = "DEG", allow_negative_numbers = true)]
-    pub sun_zenith: f64,
-    /// Solar azimuth in degrees, clockwise from north.
+    pub sun_zenith: Option<f64>,
+    /// Solar azimuth in degrees, clockwise from north (default 0; with --sun-zenith).
     #[arg(
         long = "sun-azimuth",
         value_name = "DEG",
-        default_value_t = 0.0,
         allow_negative_numbers = true
     )]
-    pub sun_azimuth: f64,
+    pub sun_azimuth: Option<f64>,
+    #[command(flatten)]
+    pub place: PlaceTimeArgs,
 }
 
 impl SunArgs {
-    /// The validated sun.
-    pub fn sun(&self) -> Result<Sun, CliError> {
-        Sun::from_degrees(self.sun_zenith, self.sun_azimuth)
+    /// Whether any sun option was given.
+    pub fn given(&self) -> bool {
+        self.sun_zenith.is_some() || self.sun_azimuth.is_some() || self.place.any()
+    }
+
+    /// The validated sun, if any option was given: conflicting or incomplete combinations and a
+    /// sun below the horizon are errors.
+    pub fn sun_opt(&self) -> Result<Option<Sun>, CliError> {
+        if !self.given() {
+            return Ok(None);
+        }
+        if self.place.any() {
+            if self.sun_zenith.is_some() || self.sun_azimuth.is_some() {
+                return Err(CliError::input(
+                    "give the sun either as --sun-zenith/--sun-azimuth or as --lat/--lon/--time, not both",
+                ));
+            }
+            return self.place.sun().map(Some);
+        }
+        let Some(z) = self.sun_zenith else {
+            return Err(CliError::input(
+                "--sun-azimuth needs --sun-zenith (or give --lat, --lon and --time)",
+            ));
+        };
+        Sun::from_degrees(z, self.sun_azimuth.unwrap_or(0.0))
+            .map(Some)
             .map_err(|e| CliError::input(format!("--sun-zenith/--sun-azimuth: {e}")))
     }
+
+    /// The validated sun; an error when no sun option was given.
+    pub fn sun(&self) -> Result<Sun, CliError> {
+        self.sun_opt()?.ok_or_else(|| {
+            CliError::input(
+                "the sun's position is needed: give --sun-zenith DEG [--sun-azimuth DEG], or --lat DEG --lon DEG --time RFC3339",
+            )
+        })
+    }
+}
+
+/// Radians to degrees for output, rounded to 1e-9 deg so that a given `30` prints as `30`.
+pub fn degrees(rad: f64) -> f64 {
+    (rad.to_degrees() * 1e9).round() / 1e9
 }

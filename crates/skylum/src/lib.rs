@@ -14,6 +14,7 @@
 //! - [`diagnostics`]: where a model leaves its valid domain, as data;
 //! - [`field`]: a sky evaluated over many directions;
 //! - [`integrate`]: integrals over the hemisphere (illuminance from luminance).
+//! - [`sun`]: the sun's position from place and time (NREL SPA; Preetham 1999 A.6).
 //! - [`measured`]: measured sky scans (directions, luminance, solid angles) and their readers.
 //!
 //! ## Example
@@ -55,5 +56,6 @@ pub mod models;
 pub mod perez;
 pub mod sample;
 pub mod spec;
+pub mod sun;
 
 pub use error::Error;

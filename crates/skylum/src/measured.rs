@@ -15,8 +15,12 @@
 //! of a grid cell along its boundary (about 1e-4 sr for the default grid). Flagged samples stand
 //! for no solid angle: their share goes to their neighbours.
 //!
-//! Readers (`csv`, `kider`) parse text handed to them with the name of its source, so that
+//! Readers ([`csv`], [`kider`]) parse text handed to them with the name of its source, so that
 //! every complaint names the file and the line ([`Problem`]); opening files is the caller's job.
+
+pub mod cmf_interim;
+pub mod csv;
+pub mod kider;
 
 use crate::angles::{angle_between, SkyDirection, Sun};
 use chrono::{DateTime, FixedOffset};

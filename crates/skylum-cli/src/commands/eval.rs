@@ -93,8 +93,8 @@ pub fn run(args: Args) -> Result<(), CliError> {
             let z = sky.zenith();
             let v = serde_json::json!({
                 "model": model.spec(),
-                "sun_zenith_deg": args.sun.sun_zenith,
-                "sun_azimuth_deg": args.sun.sun_azimuth,
+                "sun_zenith_deg": crate::sun_args::degrees(sun.zenith()),
+                "sun_azimuth_deg": crate::sun_args::degrees(sun.azimuth()),
                 "zenith_luminance": z.luminance,
                 "samples": rows,
                 "diagnostics": diagnostics_json(&field.diagnostics),

@@ -3,6 +3,7 @@
 pub mod cie_types;
 pub mod eval;
 pub mod models;
+pub mod sun;
 pub mod zenith;
 
 use skylum::diagnostics::{Diagnostic, DiagnosticLog};

@@ -37,8 +37,8 @@ pub fn run(args: Args) -> Result<(), CliError> {
             let mut s = format!(
                 "model: {}\nsun: zenith {} deg, azimuth {} deg\n",
                 model.spec(),
-                args.sun.sun_zenith,
-                args.sun.sun_azimuth
+                crate::sun_args::degrees(sun.zenith()),
+                crate::sun_args::degrees(sun.azimuth())
             );
             match z.luminance {
                 Some(l) => s.push_str(&format!("zenith luminance: {l} cd/m^2\n")),
@@ -56,8 +56,8 @@ pub fn run(args: Args) -> Result<(), CliError> {
         Format::Json => {
             let v = serde_json::json!({
                 "model": model.spec(),
-                "sun_zenith_deg": args.sun.sun_zenith,
-                "sun_azimuth_deg": args.sun.sun_azimuth,
+                "sun_zenith_deg": crate::sun_args::degrees(sun.zenith()),
+                "sun_azimuth_deg": crate::sun_args::degrees(sun.azimuth()),
                 "luminance": z.luminance,
                 "x": z.chromaticity.map(|c| c[0]),
                 "y": z.chromaticity.map(|c| c[1]),

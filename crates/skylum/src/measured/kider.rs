@@ -1,0 +1,562 @@
+//! The spectral sky-scan format of Kider et al. 2014.
+//!
+//! J. T. Kider Jr., D. Knowlton, J. Newlin, Y. K. Li, D. P. Greenberg, *A Framework for the
+//! Experimental Comparison of Solar and Skydome Illumination*, ACM TOG 33(6), 2014. One capture
+//! is a directory `<YYYY-MM-DD>___<HH.MM.SS>` (local time) holding one file per direction,
+//! `<capture>_-_<index>____<azimuth>___<altitude>.asd.rad.txt`: a header line, then
+//! `wavelength_nm <TAB> radiance` rows in W m^-2 sr^-1 nm^-1.
+//!
+//! Per direction, with the CIE 1931 2-degree colour matching functions at 1 nm
+//! ([`super::cmf_interim`]) and the CIE 15:2004 summation (eq. 7.1, `delta lambda = 1 nm`):
+//! `X = 683 lm/W sum S(lambda) xbar(lambda)`, likewise `Y` (the luminance, cd/m^2) and `Z`, over
+//! 380..=780 nm; chromaticity `x = X / (X + Y + Z)`, `y = Y / (X + Y + Z)`. Every wavelength of
+//! 380..=780 must be present.
+//!
+//! The file azimuth is not skylum's (clockwise from north): the data's README (and its users)
+//! find it running counter-clockwise with an offset of several degrees. [`KiderAzimuth`] sets the
+//! convention, `azimuth = offset + file_azimuth` (clockwise) or `offset - file_azimuth`
+//! (counter-clockwise), with the offset given or estimated ([`AzimuthOffset::Auto`]) so that
+//! the circumsolar peak sits where the sun's position (from place and time) puts it.
+//!
+//! The place and the local time zone default to the published data's: Rhodes Hall, Cornell
+//! University, 42.443449 N, 76.481962 W, EDT = UTC-4 ([`CORNELL`], [`EDT_OFFSET_S`]).
+
+use super::cmf_interim::{cie1931_xyz_bar, END_NM, START_NM};
+use super::{MeasuredSample, MeasuredSky, Problem, ReadError, Site, Spectrum};
+use crate::angles::{SkyDirection, Sun};
+use crate::sun::{solar_position, SpaConditions, SunAlgorithm};
+use chrono::{DateTime, FixedOffset, NaiveDateTime, TimeZone};
+use std::f64::consts::TAU;
+
+/// Maximum luminous efficacy of photopic vision, lm/W (CIE 15:2004, 7.1; rounded from 683.002).
+pub const KM: f64 = 683.0;
+
+/// Where Kider et al. measured: the roof of Rhodes Hall, Cornell University.
+pub const CORNELL: Site = Site {
+    latitude_deg: 42.443449,
+    longitude_deg: -76.481962,
+    elevation_m: 0.0,
+};
+
+/// The data's local time: EDT, UTC-4, in seconds east of UTC.
+pub const EDT_OFFSET_S: i32 = -4 * 3600;
+
+/// How to turn the file azimuth into skylum's.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KiderAzimuth {
+    /// Whether the file azimuth runs counter-clockwise (seen from below, looking up: from north
+    /// towards west).
+    pub counter_clockwise: bool,
+    /// The offset added after the sign.
+    pub offset: AzimuthOffset,
+}
+
+impl Default for KiderAzimuth {
+    /// Counter-clockwise, offset estimated from the circumsolar peak.
+    fn default() -> Self {
+        Self {
+            counter_clockwise: true,
+            offset: AzimuthOffset::Auto,
+        }
+    }
+}
+
+/// The azimuth offset, degrees.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum AzimuthOffset {
+    /// A given offset, degrees.
+    Fixed(f64),
+    /// Estimated so that the circumsolar peak sits at the sun's azimuth ([`peak_azimuth`]).
+    Auto,
+}
+
+/// Options of the Kider reader.
+#[derive(Debug, Clone)]
+pub struct KiderOptions {
+    /// Azimuth convention.
+    pub azimuth: KiderAzimuth,
+    /// Indices (as in the file names) of samples to flag bad (e.g. sample 0, which reads low).
+    pub bad_samples: Vec<usize>,
+    /// The place (default [`CORNELL`]).
+    pub site: Site,
+    /// UTC offset of the capture names' local time, seconds (default [`EDT_OFFSET_S`]).
+    pub utc_offset_s: i32,
+    /// The sun `(zenith_deg, azimuth_deg)`, replacing the position from place and time.
+    pub sun: Option<(f64, f64)>,
+    /// Sun position algorithm.
+    pub algorithm: SunAlgorithm,
+    /// SPA conditions.
+    pub spa: SpaConditions,
+}
+
+impl Default for KiderOptions {
+    fn default() -> Self {
+        Self {
+            azimuth: KiderAzimuth::default(),
+            bad_samples: Vec::new(),
+            site: CORNELL,
+            utc_offset_s: EDT_OFFSET_S,
+            sun: None,
+            algorithm: SunAlgorithm::Spa,
+            spa: SpaConditions::default(),
+        }
+    }
+}
+
+/// One direction's file name, parsed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct KiderFileName {
+    /// The capture, `<YYYY-MM-DD>___<HH.MM.SS>`.
+    pub capture: String,
+    /// Sample index.
+    pub index: usize,
+    /// File azimuth, degrees.
+    pub azimuth_deg: f64,
+    /// Altitude, degrees.
+    pub altitude_deg: f64,
+}
+
+/// Parses `<capture>_-_<index>____<azimuth>___<altitude>.asd.rad.txt`.
+pub fn parse_file_name(name: &str) -> Option<KiderFileName> {
+    let stem = name.strip_suffix(".asd.rad.txt")?;
+    let (capture, rest) = stem.split_once("_-_")?;
+    let (index, rest) = rest.split_once("____")?;
+    let (az, alt) = rest.split_once("___")?;
+    Some(KiderFileName {
+        capture: capture.to_string(),
+        index: index.parse().ok()?,
+        azimuth_deg: az.parse().ok().filter(|v: &f64| v.is_finite())?,
+        altitude_deg: alt.parse().ok().filter(|v: &f64| v.is_finite())?,
+    })
+}
+
+/// The local time of a capture name `<YYYY-MM-DD>___<HH.MM.SS>`, at a UTC offset.
+pub fn capture_time(capture: &str, utc_offset_s: i32) -> Option<DateTime<FixedOffset>> {
+    let naive = NaiveDateTime::parse_from_str(capture, "%Y-%m-%d___%H.%M.%S").ok()?;
+    FixedOffset::east_opt(utc_offset_s)?
+        .from_local_datetime(&naive)
+        .single()
+}
+
+/// Reads one spectrum file: a header line, then `wavelength <TAB or spaces> radiance` rows.
+pub fn parse_spectrum(source: &str, contents: &str) -> Result<Spectrum, ReadError> {
+    let mut problems = Vec::new();
+    let mut rows: Vec<(usize, f64, f64)> = Vec::new();
+    for (i, raw) in contents.lines().enumerate().skip(1) {
+        let line = i + 1;
+        let text = raw.trim();
+        if text.is_empty() {
+            continue;
+        }
+        let mut it = text.split_whitespace();
+        let (Some(a), Some(b)) = (it.next(), it.next()) else {
+            problems.push(Problem::at(
+                source,
+                line,
+                format!("expected 'wavelength radiance', found '{text}'"),
+            ));
+            continue;
+        };
+        match (a.parse::<f64>(), b.parse::<f64>()) {
+            (Ok(w), Ok(r)) if w.is_finite() && r.is_finite() => rows.push((line, w, r)),
+            _ => problems.push(Problem::at(
+                source,
+                line,
+                format!("wavelength '{a}' and radiance '{b}' must be finite numbers"),
+            )),
+        }
+    }
+    if !problems.is_empty() {
+        return Err(ReadError { problems });
+    }
+    if rows.len() < 2 {
+        return Err(ReadError::one(Problem::file(
+            source,
+            "no spectrum: expected a header line and then 'wavelength radiance' rows",
+        )));
+    }
+    let start = rows[0].1;
+    let step = rows[1].1 - rows[0].1;
+    for (k, (line, w, _)) in rows.iter().enumerate() {
+        let expect = start + step * k as f64;
+        if step <= 0.0 || (w - expect).abs() > 1e-6 * step.abs().max(1.0) {
+            problems.push(Problem::at(
+                source,
+                *line,
+                format!("wavelength {w} nm breaks the regular grid (expected {expect} nm, step {step} nm)"),
+            ));
+            break;
+        }
+    }
+    if !problems.is_empty() {
+        return Err(ReadError { problems });
+    }
+    Ok(Spectrum {
+        start_nm: start,
+        step_nm: step,
+        values: rows.iter().map(|r| r.2).collect(),
+    })
+}
+
+/// Luminance (cd/m^2) and chromaticity of a spectral radiance (module documentation). The
+/// spectrum must hold every integer wavelength of 380..=780 nm.
+pub fn luminance_and_chromaticity(
+    source: &str,
+    s: &Spectrum,
+) -> Result<(f64, Option<[f64; 2]>), ReadError> {
+    let mut xyz = [0.0; 3];
+    for nm in START_NM..=END_NM {
+        let Some(v) = s.at_nm(nm as f64) else {
+            return Err(ReadError::one(Problem::file(
+                source,
+                format!(
+                    "the spectrum ({} to {} nm, step {} nm) lacks {nm} nm: luminance needs every nm of 380..=780",
+                    s.start_nm,
+                    s.start_nm + s.step_nm * (s.values.len().saturating_sub(1)) as f64,
+                    s.step_nm
+                ),
+            )));
+        };
+        let bar = cie1931_xyz_bar(nm).expect("inside the table");
+        for k in 0..3 {
+            xyz[k] += KM * v * bar[k];
+        }
+    }
+    let sum = xyz[0] + xyz[1] + xyz[2];
+    let chroma = (sum > 0.0 && xyz.iter().all(|v| *v > 0.0)).then(|| [xyz[0] / sum, xyz[1] / sum]);
+    Ok((xyz[1], chroma))
+}
+
+/// Parses one capture from its directory name and its files `(file name, contents)` (files that
+/// are not `.asd.rad.txt` are ignored). Every bad file is reported.
+pub fn parse_capture(
+    capture: &str,
+    files: &[(String, String)],
+    opts: &KiderOptions,
+) -> Result<MeasuredSky, ReadError> {
+    let mut problems = Vec::new();
+    let mut samples: Vec<(usize, f64, MeasuredSample)> = Vec::new();
+    let convention = |file_az: f64, offset: f64| {
+        if opts.azimuth.counter_clockwise {
+            offset - file_az
+        } else {
+            offset + file_az
+        }
+    };
+    for (name, contents) in files {
+        if !name.ends_with(".asd.rad.txt") {
+            continue;
+        }
+        let source = format!("{capture}/{name}");
+        let Some(fname) = parse_file_name(name) else {
+            problems.push(Problem::file(
+                &source,
+                "file name is not <capture>_-_<index>____<azimuth>___<altitude>.asd.rad.txt",
+            ));
+            continue;
+        };
+        let spectrum = match parse_spectrum(&source, contents) {
+            Ok(s) => s,
+            Err(e) => {
+                problems.extend(e.problems);
+                continue;
+            }
+        };
+        let (luminance, chroma) = match luminance_and_chromaticity(&source, &spectrum) {
+            Ok(v) => v,
+            Err(e) => {
+                problems.extend(e.problems);
+                continue;
+            }
+        };
+        let dir = SkyDirection::from_degrees(
+            90.0 - fname.altitude_deg,
+            convention(fname.azimuth_deg, 0.0),
+        );
+        let direction = match dir {
+            Ok(d) => d,
+            Err(_) => {
+                problems.push(Problem::file(
+                    &source,
+                    format!(
+                        "altitude {} deg is not in the sky: expected 0..=90 deg",
+                        fname.altitude_deg
+                    ),
+                ));
+                continue;
+            }
+        };
+        let bad = opts
+            .bad_samples
+            .contains(&fname.index)
+            .then(|| format!("sample {} flagged bad by the user", fname.index));
+        samples.push((
+            fname.index,
+            fname.azimuth_deg,
+            MeasuredSample {
+                direction,
+                luminance,
+                chromaticity: chroma,
+                spectrum: Some(spectrum),
+                bad,
+                origin: source,
+            },
+        ));
+    }
+    samples.sort_by_key(|s| s.0);
+    let time = capture_time(capture, opts.utc_offset_s);
+    if time.is_none() && opts.sun.is_none() {
+        problems.push(Problem::file(
+            capture,
+            "capture name is not <YYYY-MM-DD>___<HH.MM.SS> (local time), so the time is unknown: give the sun's position",
+        ));
+    }
+    if samples.is_empty() && problems.is_empty() {
+        problems.push(Problem::file(capture, "no .asd.rad.txt files"));
+    }
+    if !problems.is_empty() {
+        return Err(ReadError { problems });
+    }
+    let sun = match opts.sun {
+        Some((z, a)) => Sun::from_degrees(z, a)
+            .map_err(|e| ReadError::one(Problem::file(capture, e.to_string())))?,
+        None => {
+            let t = time.expect("checked above");
+            solar_position(
+                opts.site.latitude_deg,
+                opts.site.longitude_deg,
+                &t,
+                opts.algorithm,
+                &opts.spa,
+            )
+            .and_then(|p| p.sun())
+            .map_err(|e| ReadError::one(Problem::file(capture, e.to_string())))?
+        }
+    };
+    let list: Vec<MeasuredSample> = samples.into_iter().map(|s| s.2).collect();
+    let sky = MeasuredSky::new(capture, list, Some(sun), Some(opts.site), time)?;
+    let (offset, note) = match opts.azimuth.offset {
+        AzimuthOffset::Fixed(o) => (o, format!("azimuth = {o} deg {} file azimuth", sign(opts))),
+        AzimuthOffset::Auto => match peak_azimuth(&sky) {
+            Some(peak) => {
+                let o = (sun.azimuth() - peak).to_degrees();
+                let o = (o + 180.0).rem_euclid(360.0) - 180.0;
+                (
+                    o,
+                    format!(
+                        "azimuth offset estimated from the circumsolar peak: azimuth = {o:.2} deg {} file azimuth",
+                        sign(opts)
+                    ),
+                )
+            }
+            None => (
+                0.0,
+                "azimuth offset could not be estimated (no clear circumsolar peak): offset 0"
+                    .into(),
+            ),
+        },
+    };
+    let mut sky = sky.rotated(offset.to_radians());
+    sky.notes.push(note);
+    Ok(sky)
+}
+
+fn sign(opts: &KiderOptions) -> &'static str {
+    if opts.azimuth.counter_clockwise {
+        "-"
+    } else {
+        "+"
+    }
+}
+
+/// The azimuth (radians) of the circumsolar peak of a ring scan: for every ring of at least 16
+/// equally spaced usable samples, the maximum of `ln L` refined by a parabola through it and its
+/// two neighbours; the circular mean over the rings. `None` without such a ring.
+pub fn peak_azimuth(sky: &MeasuredSky) -> Option<f64> {
+    let mut rings: Vec<(f64, Vec<&MeasuredSample>)> = Vec::new();
+    for s in &sky.samples {
+        let z = s.direction.zenith();
+        match rings.iter_mut().find(|(rz, _)| (rz - z).abs() < 1e-6) {
+            Some((_, v)) => v.push(s),
+            None => rings.push((z, vec![s])),
+        }
+    }
+    let (mut cx, mut cy) = (0.0, 0.0);
+    for (_, mut ring) in rings {
+        if ring.len() < 16 || ring.iter().any(|s| s.bad.is_some() && s.luminance <= 0.0) {
+            continue;
+        }
+        ring.sort_by(|a, b| a.direction.azimuth().total_cmp(&b.direction.azimuth()));
+        let n = ring.len();
+        let step = TAU / n as f64;
+        let usable = |s: &MeasuredSample| s.bad.is_none() && s.luminance > 0.0;
+        let Some(k) = (0..n)
+            .filter(|&k| usable(ring[k]))
+            .max_by(|&a, &b| ring[a].luminance.total_cmp(&ring[b].luminance))
+        else {
+            continue;
+        };
+        let (p, q) = (ring[(k + n - 1) % n], ring[(k + 1) % n]);
+        let mut az = ring[k].direction.azimuth();
+        if usable(p) && usable(q) {
+            let (lm, l0, lp) = (p.luminance.ln(), ring[k].luminance.ln(), q.luminance.ln());
+            let den = lm - 2.0 * l0 + lp;
+            if den < 0.0 {
+                az += 0.5 * (lm - lp) / den * step;
+            }
+        }
+        cx += az.cos();
+        cy += az.sin();
+    }
+    (cx != 0.0 || cy != 0.0).then(|| cy.atan2(cx).rem_euclid(TAU))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A spectrum file with radiance `f(nm)` from `lo` to `hi` nm.
+    fn file(lo: u32, hi: u32, f: impl Fn(f64) -> f64) -> String {
+        let mut s = String::from("Wavelength\tsomething.asd.rad\r\n");
+        for nm in lo..=hi {
+            s.push_str(&format!("{nm}\t {:.15E} \r\n", f(nm as f64)));
+        }
+        s
+    }
+
+    #[test]
+    fn equal_energy_spectrum_integrates_in_closed_form() {
+        // S = c (flat): Y = 683 c sum ybar, and x = y = 1/3 to the table's normalisation. With
+        // sum ybar over 380..780 at 1 nm = 106.856 (the table's own sum, checked independently in
+        // cmf_interim), c = 0.01 gives Y = 683 * 0.01 * 106.856 = 729.8 cd/m^2.
+        let s = parse_spectrum("f", &file(350, 2500, |_| 0.01)).unwrap();
+        let (y, c) = luminance_and_chromaticity("f", &s).unwrap();
+        let ybar_sum: f64 = (380..=780).map(|nm| cie1931_xyz_bar(nm).unwrap()[1]).sum();
+        assert!((y - 683.0 * 0.01 * ybar_sum).abs() < 1e-9, "{y}");
+        assert!((y - 729.8).abs() < 0.1, "{y}");
+        let [x, yc] = c.unwrap();
+        assert!((x - 1.0 / 3.0).abs() < 1e-3 && (yc - 1.0 / 3.0).abs() < 1e-3);
+        // A monochromatic line at 555 nm of 1 W m^-2 sr^-1 nm^-1 (1 nm wide): Y = 683 cd/m^2,
+        // chromaticity = the spectral locus at 555 nm.
+        let s = parse_spectrum(
+            "f",
+            &file(380, 780, |nm| if nm == 555.0 { 1.0 } else { 0.0 }),
+        )
+        .unwrap();
+        let (y, c) = luminance_and_chromaticity("f", &s).unwrap();
+        assert!((y - 683.0).abs() < 1e-9);
+        // The spectral locus at 555 nm: x = 0.3373, y = 0.6589 (CIE 15:2004, table T.4).
+        let [x, yc] = c.unwrap();
+        assert!(
+            (x - 0.3373).abs() < 1e-4 && (yc - 0.6589).abs() < 1e-4,
+            "{x} {yc}"
+        );
+    }
+
+    #[test]
+    fn file_names_and_times() {
+        let f =
+            parse_file_name("2013-05-27___12.00.00_-_10____112.5___12.1151.asd.rad.txt").unwrap();
+        assert_eq!(f.capture, "2013-05-27___12.00.00");
+        assert_eq!(f.index, 10);
+        assert_eq!(f.azimuth_deg, 112.5);
+        assert_eq!(f.altitude_deg, 12.1151);
+        assert!(parse_file_name("notes.txt").is_none());
+        let t = capture_time("2013-05-27___12.00.00", EDT_OFFSET_S).unwrap();
+        assert_eq!(t.to_rfc3339(), "2013-05-27T12:00:00-04:00");
+    }
+
+    fn synthetic_capture(sun_az_deg: f64, true_offset: f64) -> Vec<(String, String)> {
+        // Two rings of 16 and 24 and a zenith, luminance peaked at the sun's azimuth, file
+        // azimuth counter-clockwise: file_az = true_offset - azimuth.
+        let cap = "2013-05-27___12.00.00";
+        let mut files = Vec::new();
+        let mut idx = 0;
+        for (alt, n) in [(30.0, 24usize), (60.0, 16), (90.0, 1)] {
+            for k in 0..n {
+                let file_az = 360.0 * k as f64 / n as f64;
+                let az = true_offset - file_az;
+                let d = ((az - sun_az_deg).to_radians()).cos();
+                let level = 0.01 * (1.0 + 2.0 * (3.0 * d).exp());
+                files.push((
+                    format!("{cap}_-_{idx}____{file_az}___{alt}.asd.rad.txt"),
+                    file(350, 800, |_| level),
+                ));
+                idx += 1;
+            }
+        }
+        files.push(("README".into(), "not a spectrum".into()));
+        files
+    }
+
+    #[test]
+    fn reads_a_capture_and_estimates_the_offset() {
+        // The SPA puts the sun at 12:00 EDT near azimuth 143.6 deg.
+        let t = capture_time("2013-05-27___12.00.00", EDT_OFFSET_S).unwrap();
+        let sun = solar_position(
+            CORNELL.latitude_deg,
+            CORNELL.longitude_deg,
+            &t,
+            SunAlgorithm::Spa,
+            &SpaConditions::default(),
+        )
+        .unwrap();
+        let files = synthetic_capture(sun.azimuth_deg, 7.0);
+        let opts = KiderOptions {
+            bad_samples: vec![0],
+            ..KiderOptions::default()
+        };
+        let sky = parse_capture("2013-05-27___12.00.00", &files, &opts).unwrap();
+        assert_eq!(sky.samples.len(), 41);
+        assert!(sky.samples[0].bad.is_some() && sky.bad_count() == 1);
+        assert!(sky.notes[0].contains("estimated"), "{:?}", sky.notes);
+        // The brightest sample now sits at the sun's azimuth (to a fraction of a ring step).
+        let peak = peak_azimuth(&sky).unwrap().to_degrees();
+        let d = (peak - sun.azimuth_deg + 540.0).rem_euclid(360.0) - 180.0;
+        assert!(d.abs() < 0.5, "{peak} vs {}", sun.azimuth_deg);
+        // A fixed offset: file azimuth 0 at offset 7, counter-clockwise, is azimuth 7.
+        let fixed = KiderOptions {
+            azimuth: KiderAzimuth {
+                counter_clockwise: true,
+                offset: AzimuthOffset::Fixed(7.0),
+            },
+            ..KiderOptions::default()
+        };
+        let sky = parse_capture("2013-05-27___12.00.00", &files, &fixed).unwrap();
+        assert!((sky.samples[0].direction.azimuth().to_degrees() - 7.0).abs() < 1e-9);
+        assert!(
+            (sky.samples[1].direction.azimuth().to_degrees() - (7.0 - 15.0 + 360.0)).abs() < 1e-9
+        );
+    }
+
+    #[test]
+    fn names_every_bad_file() {
+        let cap = "2013-05-27___12.00.00";
+        let files = vec![
+            (
+                format!("{cap}_-_0____0.0___12.1.asd.rad.txt"),
+                file(350, 700, |_| 0.01),
+            ),
+            (
+                format!("{cap}_-_1____10.0___12.1.asd.rad.txt"),
+                "h\n380\tnan\n".to_string(),
+            ),
+            (
+                format!("{cap}_-_2____20.0___-5.asd.rad.txt"),
+                file(350, 800, |_| 0.01),
+            ),
+            ("garbage.asd.rad.txt".to_string(), file(350, 800, |_| 0.01)),
+        ];
+        let e = parse_capture(cap, &files, &KiderOptions::default()).unwrap_err();
+        let t = e.to_string();
+        assert!(
+            t.contains("_-_0____0.0___12.1.asd.rad.txt: the spectrum"),
+            "{t}"
+        );
+        assert!(t.contains("lacks 701 nm"), "{t}");
+        assert!(t.contains("_-_1____10.0___12.1.asd.rad.txt:2:"), "{t}");
+        assert!(t.contains("altitude -5 deg"), "{t}");
+        assert!(t.contains("garbage.asd.rad.txt: file name"), "{t}");
+        assert_eq!(e.problems.len(), 4);
+    }
+}
