@@ -8,6 +8,7 @@
 mod cli_error;
 mod commands;
 mod directions;
+mod measured_io;
 mod sun_args;
 
 use clap::{Parser, Subcommand};
@@ -34,6 +35,10 @@ enum Command {
     CieTypes(commands::cie_types::Args),
     /// The sun's zenith angle and azimuth at a place and time (NREL SPA or Preetham's A.6).
     Sun(commands::sun::Args),
+    /// Statistics of the ratio a/b of two skies over the hemisphere, per sun angle.
+    Compare(commands::compare::Args),
+    /// Fit a model (Preetham T, or the CIE type and Lz) to a measured scan or to another model.
+    Fit(commands::fit::Args),
 }
 
 fn run(cli: Cli) -> Result<(), CliError> {
@@ -43,6 +48,8 @@ fn run(cli: Cli) -> Result<(), CliError> {
         Command::Eval(a) => commands::eval::run(a),
         Command::CieTypes(a) => commands::cie_types::run(a),
         Command::Sun(a) => commands::sun::run(a),
+        Command::Compare(a) => commands::compare::run(a),
+        Command::Fit(a) => commands::fit::run(a),
     }
 }
 

@@ -146,3 +146,84 @@ impl SunArgs {
 pub fn degrees(rad: f64) -> f64 {
     (rad.to_degrees() * 1e9).round() / 1e9
 }
+
+/// `--sun-zenith DEG|FROM..TO[:STEP] [--sun-azimuth DEG]`, or `--lat --lon --time` (one sun).
+#[derive(Args, Debug, Clone)]
+pub struct SunRangeArgs {
+    /// Solar zenith angle in degrees, 0..=90, or a range FROM..TO[:STEP] (step 5 by default;
+    /// TO included when the steps reach it). Or give --lat, --lon and --time.
+    #[arg(
+        long = "sun-zenith",
+        value_name = "DEG|FROM..TO[:STEP]",
+        allow_hyphen_values = true
+    )]
+    pub sun_zenith: Option<String>,
+    /// Solar azimuth in degrees, clockwise from north (default 0; with --sun-zenith).
+    #[arg(
+        long = "sun-azimuth",
+        value_name = "DEG",
+        allow_negative_numbers = true
+    )]
+    pub sun_azimuth: Option<f64>,
+    #[command(flatten)]
+    pub place: PlaceTimeArgs,
+}
+
+impl SunRangeArgs {
+    /// The suns, in order; conflicting, incomplete or empty input is an error.
+    pub fn suns(&self) -> Result<Vec<Sun>, CliError> {
+        if self.place.any() {
+            if self.sun_zenith.is_some() || self.sun_azimuth.is_some() {
+                return Err(CliError::input(
+                    "give the sun either as --sun-zenith/--sun-azimuth or as --lat/--lon/--time, not both",
+                ));
+            }
+            return Ok(vec![self.place.sun()?]);
+        }
+        let Some(text) = self.sun_zenith.as_deref() else {
+            return Err(CliError::input(
+                "the sun's position is needed: give --sun-zenith DEG or FROM..TO[:STEP], or --lat DEG --lon DEG --time RFC3339",
+            ));
+        };
+        let az = self.sun_azimuth.unwrap_or(0.0);
+        let zeniths =
+            parse_range(text).map_err(|m| CliError::input(format!("--sun-zenith {text}: {m}")))?;
+        zeniths
+            .into_iter()
+            .map(|z| {
+                Sun::from_degrees(z, az)
+                    .map_err(|e| CliError::input(format!("--sun-zenith/--sun-azimuth: {e}")))
+            })
+            .collect()
+    }
+}
+
+/// `DEG` or `FROM..TO[:STEP]` (step 5 when not given), at most 10 000 values.
+pub fn parse_range(text: &str) -> Result<Vec<f64>, String> {
+    let num = |s: &str| -> Result<f64, String> {
+        s.trim()
+            .parse::<f64>()
+            .ok()
+            .filter(|v| v.is_finite())
+            .ok_or_else(|| format!("'{s}' is not a number; expected DEG or FROM..TO[:STEP]"))
+    };
+    let Some((from, rest)) = text.split_once("..") else {
+        return Ok(vec![num(text)?]);
+    };
+    let (to, step) = match rest.split_once(':') {
+        Some((t, s)) => (num(t)?, num(s)?),
+        None => (num(rest)?, 5.0),
+    };
+    let from = num(from)?;
+    if step <= 0.0 {
+        return Err(format!("step {step} is not valid: expected > 0"));
+    }
+    if to < from {
+        return Err(format!("FROM {from} is above TO {to}"));
+    }
+    let n = ((to - from) / step + 1e-9).floor() as usize + 1;
+    if n > 10_000 {
+        return Err(format!("{n} values is too many: at most 10000"));
+    }
+    Ok((0..n).map(|k| from + step * k as f64).collect())
+}

@@ -160,3 +160,282 @@ fn sun_options_are_checked() {
         &["--sun-zenith"],
     );
 }
+
+fn tmp_dir(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("skylum-measured-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn tmp_file(name: &str, contents: &str) -> String {
+    let p = tmp_dir(name).join(name);
+    std::fs::write(&p, contents).unwrap();
+    p.to_str().unwrap().to_string()
+}
+
+#[test]
+fn compare_known_ratio_and_formats() {
+    let out = skylum(&[
+        "compare",
+        "--a",
+        "cie:type=12,Lz=5000",
+        "--b",
+        "cie:type=12,Lz=2500",
+        "--sun-zenith",
+        "0..60:30",
+        "--format",
+        "csv",
+    ]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let s = text(&out.stdout);
+    let rows: Vec<&str> = s.lines().skip(1).collect();
+    assert_eq!(rows.len(), 3, "{s}");
+    for r in rows {
+        let f: Vec<&str> = r.split(',').collect();
+        assert_eq!(f[2], "absolute");
+        for v in &f[3..9] {
+            assert!((v.parse::<f64>().unwrap() - 2.0).abs() < 1e-12, "{r}");
+        }
+    }
+    let rel = skylum(&[
+        "compare",
+        "--a",
+        "preetham:T=3",
+        "--b",
+        "cie:type=12",
+        "--sun-zenith",
+        "40",
+    ]);
+    assert!(
+        text(&rel.stdout).contains("relative luminance L/Lz"),
+        "{}",
+        text(&rel.stdout)
+    );
+    let json = skylum(&[
+        "compare",
+        "--a",
+        "cie:type=1",
+        "--b",
+        "cie:type=16",
+        "--lat",
+        "42.44",
+        "--lon",
+        "-76.48",
+        "--time",
+        "2013-05-27T12:00:00-04:00",
+        "--format",
+        "json",
+    ]);
+    let v: serde_json::Value = serde_json::from_slice(&json.stdout).unwrap();
+    assert_eq!(v["rows"].as_array().unwrap().len(), 1);
+    assert_bad(
+        &skylum(&[
+            "compare",
+            "--a",
+            "cie:type=17",
+            "--b",
+            "cie:type=1",
+            "--sun-zenith",
+            "30",
+        ]),
+        &["--a cie:type=17"],
+    );
+    assert_bad(
+        &skylum(&[
+            "compare",
+            "--a",
+            "cie:type=1",
+            "--b",
+            "cie:type=1",
+            "--sun-zenith",
+            "10..x",
+        ]),
+        &["--sun-zenith 10..x"],
+    );
+}
+
+/// A CSV scan of a model: 4 rings and the zenith, values from the library.
+fn model_scan(spec: &str, sun_zenith: f64, sun_azimuth: f64) -> String {
+    use skylum::angles::{SkyDirection, Sun};
+    let sky = skylum::models::Model::parse(spec)
+        .unwrap()
+        .sky(Sun::from_degrees(sun_zenith, sun_azimuth).unwrap())
+        .unwrap();
+    let mut s = format!("# sun_zenith: {sun_zenith}\n# sun_azimuth: {sun_azimuth}\naltitude_deg,azimuth_deg,luminance\n");
+    for (alt, n) in [(12.0, 32), (34.0, 24), (53.0, 16), (72.0, 8), (90.0, 1)] {
+        for k in 0..n {
+            let az = 360.0 * k as f64 / n as f64;
+            let l = sky
+                .sample(&SkyDirection::from_degrees(90.0 - alt, az).unwrap())
+                .luminance
+                .unwrap();
+            s.push_str(&format!("{alt},{az},{l}\n"));
+        }
+    }
+    s
+}
+
+#[test]
+fn fit_recovers_a_model_from_a_csv_scan_and_from_a_spec() {
+    let p = tmp_file("scan.csv", &model_scan("preetham:T=3.1", 40.0, 200.0));
+    let out = skylum(&["fit", "--model", "preetham", "--to", &p, "--format", "json"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let fits = v["targets"][0]["fits"].as_array().unwrap();
+    assert_eq!(fits.len(), 2);
+    for f in fits {
+        assert_eq!(f["best"]["spec"], "preetham:T=3.1", "{f}");
+        assert!(f["best"]["error"].as_f64().unwrap() < 1e-4);
+    }
+    let p = tmp_file("cie.csv", &model_scan("cie:type=7,Lz=4000", 50.0, 90.0));
+    let out = skylum(&["fit", "--model", "cie", "--to", &p]);
+    let s = text(&out.stdout);
+    assert!(s.contains("best:      cie:type=7,Lz=4000 "), "{s}");
+    assert!(s.contains("runner-up: cie:type="), "{s}");
+    // The printed spec is accepted by every command.
+    let out = skylum(&[
+        "fit",
+        "--model",
+        "preetham",
+        "--to",
+        "preetham:T=4.25",
+        "--sun-zenith",
+        "30",
+    ]);
+    let s = text(&out.stdout);
+    assert!(s.contains("best:      preetham:T=4.25 "), "{s}");
+    let out = skylum(&[
+        "fit",
+        "--model",
+        "preetham-cie",
+        "--to",
+        "cie:type=12",
+        "--sun-zenith",
+        "30..60:15",
+        "--grid",
+        "30",
+    ]);
+    let s = text(&out.stdout);
+    assert_eq!(s.matches("relative (k free):").count(), 3, "{s}");
+    assert!(!s.contains("absolute (k = 1)"), "{s}");
+}
+
+#[test]
+fn fit_reads_a_kider_capture() {
+    // Spectra proportional to a CIE type 12 sky (flat spectrum, so Y = 683 c sum ybar).
+    use skylum::angles::{SkyDirection, Sun};
+    let cap = "2013-05-27___12.00.00";
+    let dir = tmp_dir("kider").join(cap);
+    std::fs::create_dir_all(&dir).unwrap();
+    // The sun at 12:00 EDT at Cornell (SPA): azimuth about 143 deg.
+    let sun = Sun::from_degrees(24.84, 142.97).unwrap();
+    let sky = skylum::models::Model::parse("cie:type=12,Lz=4000")
+        .unwrap()
+        .sky(sun)
+        .unwrap();
+    let mut idx = 0;
+    for (alt, n) in [
+        (12.1151, 32usize),
+        (33.749, 24),
+        (53.3665, 16),
+        (71.9187, 8),
+        (90.0, 1),
+    ] {
+        for k in 0..n {
+            let file_az = 360.0 * k as f64 / n as f64;
+            let az = 10.0 - file_az; // counter-clockwise, offset 10
+            let l = sky
+                .sample(&SkyDirection::from_degrees(90.0 - alt, az).unwrap())
+                .luminance
+                .unwrap();
+            let c = l / (683.0 * 106.856_426_277_88);
+            let mut body = String::from("Wavelength\tx.asd.rad\r\n");
+            for nm in 350..=2500 {
+                body.push_str(&format!("{nm}\t {c:.12E} \r\n"));
+            }
+            std::fs::write(
+                dir.join(format!("{cap}_-_{idx}____{file_az}___{alt}.asd.rad.txt")),
+                body,
+            )
+            .unwrap();
+            idx += 1;
+        }
+    }
+    let d = dir.to_str().unwrap();
+    let out = skylum(&[
+        "fit",
+        "--model",
+        "cie",
+        "--to",
+        d,
+        "--kider-azimuth-offset",
+        "10",
+        "--bad",
+        "0",
+    ]);
+    let s = text(&out.stdout);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert!(s.contains("80 samples used, 1 left out"), "{s}");
+    // The sun is the SPA's (zenith 24.8445), a little off the one the test sky was made with,
+    // so Lz and the error are close to, not exactly, 4000 and 0.
+    let best = s.lines().find(|l| l.contains("best:")).unwrap();
+    assert!(
+        best.contains("cie:type=12,Lz=399") || best.contains("cie:type=12,Lz=400"),
+        "{s}"
+    );
+    assert!(best.contains("error 0.000"), "{s}");
+    let auto = skylum(&["fit", "--model", "cie", "--to", d]);
+    let s = text(&auto.stdout);
+    assert!(s.contains("estimated from the circumsolar peak"), "{s}");
+    assert!(s.contains("best:      cie:type=12"), "{s}");
+}
+
+#[test]
+fn bad_measured_input_is_exit_2_with_file_and_line() {
+    assert_bad(
+        &skylum(&["fit", "--model", "cie", "--to", "/nonexistent/scan.csv"]),
+        &["--to /nonexistent/scan.csv", "not a file or directory"],
+    );
+    let p = tmp_file(
+        "nocol.csv",
+        "# sun_zenith: 30\naltitude_deg,luminance\n30,100\n",
+    );
+    assert_bad(
+        &skylum(&["fit", "--model", "cie", "--to", &p]),
+        &["nocol.csv:2: missing column azimuth_deg"],
+    );
+    let p = tmp_file(
+        "bad.csv",
+        "# sun_zenith: 30\naltitude_deg,azimuth_deg,luminance\n30,0,100\n30,10,NaN\n40,0,-2\n-3,0,5\n30,0,7\n",
+    );
+    let out = skylum(&["fit", "--model", "cie", "--to", &p]);
+    assert_bad(
+        &out,
+        &[
+            "bad.csv:4:",
+            "bad.csv:5:",
+            "bad.csv:6:",
+            "bad.csv:7: duplicate",
+        ],
+    );
+    assert!(!text(&out.stderr).contains("bad.csv:3:"));
+    let p = tmp_file(
+        "time.csv",
+        "# time: 2013-05-27T12:00:00-04:00\naltitude_deg,azimuth_deg,luminance\n30,0,100\n",
+    );
+    assert_bad(
+        &skylum(&["fit", "--model", "cie", "--to", &p]),
+        &["time.csv:1: a time needs a place"],
+    );
+    let p = tmp_file(
+        "nosun.csv",
+        "altitude_deg,azimuth_deg,luminance\n30,0,100\n",
+    );
+    assert_bad(
+        &skylum(&["fit", "--model", "cie", "--to", &p]),
+        &["no sun position"],
+    );
+    let ok = skylum(&["fit", "--model", "cie", "--to", &p, "--sun-zenith", "30"]);
+    assert!(ok.status.success(), "{}", text(&ok.stderr));
+}

@@ -14,6 +14,8 @@
 //! - [`diagnostics`]: where a model leaves its valid domain, as data;
 //! - [`field`]: a sky evaluated over many directions;
 //! - [`integrate`]: integrals over the hemisphere (illuminance from luminance).
+//! - [`compare`]: two skies held against each other (statistics of a / b over the hemisphere).
+//! - [`fit`]: the parameters of a model that fit a measured (or another model's) sky best.
 //! - [`sun`]: the sun's position from place and time (NREL SPA; Preetham 1999 A.6).
 //! - [`measured`]: measured sky scans (directions, luminance, solid angles) and their readers.
 //!
@@ -47,9 +49,11 @@
 #![warn(missing_docs)]
 
 pub mod angles;
+pub mod compare;
 pub mod diagnostics;
 pub mod error;
 pub mod field;
+pub mod fit;
 pub mod integrate;
 pub mod measured;
 pub mod models;

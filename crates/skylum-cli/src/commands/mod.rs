@@ -1,7 +1,9 @@
 //! One module per subcommand.
 
 pub mod cie_types;
+pub mod compare;
 pub mod eval;
+pub mod fit;
 pub mod models;
 pub mod sun;
 pub mod zenith;
