@@ -31,6 +31,10 @@ enum Command {
     Zenith(commands::zenith::Args),
     /// Evaluate a model in the directions of a CSV file (zenith_deg,azimuth_deg).
     Eval(commands::eval::Args),
+    /// Regenerate every figure of the review (PNG, SVG, CSV and index.html) into a folder.
+    Figures(commands::figures::Args),
+    /// Draw one sky, or two in a split circle, as a false-colour PNG.
+    Map(commands::map::Args),
     /// The table of the 16 CIE 2003 standard general skies: groups, coefficients, descriptions.
     CieTypes(commands::cie_types::Args),
     /// The sun's zenith angle and azimuth at a place and time (NREL SPA or Preetham's A.6).
@@ -50,6 +54,8 @@ fn run(cli: Cli) -> Result<(), CliError> {
         Command::Sun(a) => commands::sun::run(a),
         Command::Compare(a) => commands::compare::run(a),
         Command::Fit(a) => commands::fit::run(a),
+        Command::Map(a) => commands::map::run(a),
+        Command::Figures(a) => commands::figures::run(a),
     }
 }
 

@@ -3,7 +3,9 @@
 pub mod cie_types;
 pub mod compare;
 pub mod eval;
+pub mod figures;
 pub mod fit;
+pub mod map;
 pub mod models;
 pub mod sun;
 pub mod zenith;
