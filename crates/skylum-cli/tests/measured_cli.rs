@@ -439,3 +439,97 @@ fn bad_measured_input_is_exit_2_with_file_and_line() {
     let ok = skylum(&["fit", "--model", "cie", "--to", &p, "--sun-zenith", "30"]);
     assert!(ok.status.success(), "{}", text(&ok.stderr));
 }
+
+fn png_size(path: &std::path::Path) -> (u32, u32) {
+    let img = image::open(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    (img.width(), img.height())
+}
+
+#[test]
+fn pictures_of_compare_fit_and_measured_maps() {
+    let dir = tmp_dir("pictures");
+    let m = dir.join("ratio.png");
+    let out = skylum(&[
+        "compare",
+        "--a",
+        "preetham:T=2.4",
+        "--b",
+        "cie:type=12",
+        "--sun-zenith",
+        "30..60:30",
+        "--map",
+        m.to_str().unwrap(),
+        "--map-size",
+        "120",
+    ]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    for z in ["30", "60"] {
+        let f = dir.join(format!("ratio-z{z}.png"));
+        let (w, h) = png_size(&f);
+        assert!(w > 120 && h > 120, "{w}x{h}");
+    }
+    let scan = tmp_file("pic.csv", &model_scan("preetham:T=3.1", 40.0, 200.0));
+    let res = dir.join("res.png");
+    let cut = dir.join("cut.svg");
+    let out = skylum(&[
+        "fit",
+        "--model",
+        "cie",
+        "--to",
+        &scan,
+        "--residual-map",
+        res.to_str().unwrap(),
+        "--cut",
+        cut.to_str().unwrap(),
+        "--map-size",
+        "150",
+    ]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert!(png_size(&res).0 > 150);
+    let svg = std::fs::read_to_string(&cut).unwrap();
+    assert!(
+        svg.contains("<svg") && svg.contains("solar vertical"),
+        "{}",
+        &svg[..200.min(svg.len())]
+    );
+    let map = dir.join("scan.png");
+    let out = skylum(&[
+        "map",
+        "--measured",
+        &scan,
+        "--fill",
+        "-o",
+        map.to_str().unwrap(),
+        "--size",
+        "160",
+    ]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert!(
+        text(&out.stderr).contains("81 samples, 0 flagged bad"),
+        "{}",
+        text(&out.stderr)
+    );
+    assert!(png_size(&map).0 > 160);
+    assert_bad(
+        &skylum(&[
+            "map",
+            "--measured",
+            &scan,
+            "-o",
+            dir.join("x.jpg").to_str().unwrap(),
+        ]),
+        &["ending in .png"],
+    );
+    assert_bad(
+        &skylum(&[
+            "fit",
+            "--model",
+            "cie",
+            "--to",
+            &scan,
+            "--cut",
+            dir.join("c.txt").to_str().unwrap(),
+        ]),
+        &[".png or .svg"],
+    );
+}

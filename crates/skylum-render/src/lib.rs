@@ -7,10 +7,12 @@
 //! - [`scale`]: the review's logarithmic decade scale, and a diverging scale for ratios;
 //! - [`canvas`]: an RGB picture with text in the bundled font (Noto Sans), written as PNG;
 //! - [`skymap`]: sky maps, split circles and colour bars;
-//! - [`plot`]: line plots as SVG and PNG.
+//! - [`plot`]: line plots as SVG and PNG;
+//! - [`measured_maps`]: measured scans as dots, ratio and residual maps, solar-vertical cuts.
 
 pub mod canvas;
 pub mod figures;
+pub mod measured_maps;
 pub mod plot;
 pub mod scale;
 pub mod sheet;

@@ -26,6 +26,41 @@ pub struct Args {
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Text)]
     format: Format,
+    /// Also draw the ratio a/b as a stereographic map (sun on the right, diverging scale) to
+    /// this PNG; with several sun angles, one file each, named FILE-z<zenith>.png.
+    #[arg(long, value_name = "FILE.png")]
+    map: Option<std::path::PathBuf>,
+    /// Diameter of the map, pixels.
+    #[arg(long = "map-size", value_name = "PX", default_value_t = 400)]
+    map_size: usize,
+}
+
+/// `FILE.png`, or `FILE-z<zenith>.png` when there are several sun angles.
+pub fn numbered(path: &std::path::Path, many: bool, zenith_deg: f64) -> std::path::PathBuf {
+    if !many {
+        return path.to_path_buf();
+    }
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    path.with_file_name(format!("{stem}-z{zenith_deg}.png"))
+}
+
+/// Checks that an output file name ends in .png.
+pub fn check_png(flag: &str, path: &std::path::Path) -> Result<(), CliError> {
+    if path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(|e| e.to_ascii_lowercase())
+        != Some("png".into())
+    {
+        return Err(CliError::input(format!(
+            "{flag} {}: written as PNG; give a file name ending in .png",
+            path.display()
+        )));
+    }
+    Ok(())
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
@@ -49,6 +84,10 @@ pub fn run(args: Args) -> Result<(), CliError> {
         )));
     }
     let suns = args.sun.suns()?;
+    if let Some(m) = &args.map {
+        check_png("--map", m)?;
+        crate::commands::map::check_size(args.map_size)?;
+    }
     let mut log = DiagnosticLog::new();
     let mut rows: Vec<Comparison> = Vec::new();
     for sun in &suns {
@@ -56,7 +95,41 @@ pub fn run(args: Args) -> Result<(), CliError> {
         let sb = b.sky(*sun)?;
         log.extend(sa.diagnostics());
         log.extend(sb.diagnostics());
-        rows.push(compare_skies(&sa, &sb, args.grid));
+        let c = compare_skies(&sa, &sb, args.grid);
+        if let Some(m) = &args.map {
+            let file = numbered(m, suns.len() > 1, degrees(sun.zenith()));
+            let grid = skylum::grid::PixelGrid::sky_map(
+                skylum::projection::Projection::Stereographic,
+                skylum::projection::Orientation::sun_right(sun.azimuth()),
+                args.map_size,
+            );
+            let fa = skylum_render::skymap::evaluate(&sa, grid);
+            let fb = skylum_render::skymap::evaluate(&sb, grid);
+            let relative = c.quantity == skylum::compare::Quantity::Relative;
+            let title = format!(
+                "{} / {}{}  sun zenith {} deg",
+                a.spec(),
+                b.spec(),
+                if relative { " (relative)" } else { "" },
+                degrees(sun.zenith())
+            );
+            let (canvas, dscale, invalid) =
+                skylum_render::measured_maps::ratio_map(&fa, &fb, relative, 1.0, &title);
+            canvas
+                .save_png(&file)
+                .map_err(|e| CliError::input(e.to_string()))?;
+            eprintln!(
+                "skylum: wrote {} (ratio map, diverging scale 10^-{span}..10^{span}{})",
+                file.display(),
+                if invalid > 0 {
+                    format!("; {invalid} pixels without a ratio, black")
+                } else {
+                    String::new()
+                },
+                span = dscale.span
+            );
+        }
+        rows.push(c);
     }
     let quantity = if rows
         .iter()

@@ -33,6 +33,28 @@ pub struct Args {
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Text)]
     format: Format,
+    /// Draw the residual target / (k model) of the best fit (relative fit when made) as a
+    /// stereographic map to this PNG: dots for a measured scan, pixels for a model target. With
+    /// several sun angles, one file each, named FILE-z<zenith>.png.
+    #[arg(long = "residual-map", value_name = "FILE.png")]
+    residual_map: Option<std::path::PathBuf>,
+    /// Draw the solar-vertical cut of the best fit against the target to this PNG or SVG
+    /// (measured samples within 12 deg of azimuth of the solar vertical).
+    #[arg(long, value_name = "FILE.png|FILE.svg")]
+    cut: Option<std::path::PathBuf>,
+    /// Diameter of the residual map, pixels.
+    #[arg(long = "map-size", value_name = "PX", default_value_t = 400)]
+    map_size: usize,
+}
+
+/// Azimuth tolerance for measured samples on the solar-vertical cut, degrees.
+pub const CUT_TOLERANCE_DEG: f64 = 12.0;
+
+struct TargetInfo {
+    target: Target,
+    note: String,
+    measured: Option<skylum::measured::MeasuredSky>,
+    sky: Option<skylum::models::Sky>,
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
@@ -56,7 +78,7 @@ enum Format {
 }
 
 /// The targets: one per sun for a model spec, one for a measured scan.
-fn targets(args: &Args) -> Result<Vec<(Target, String)>, CliError> {
+fn targets(args: &Args) -> Result<Vec<TargetInfo>, CliError> {
     if measured_io::exists(&args.to) {
         let given: Option<Sun> = if args.sun.sun_zenith.is_some()
             || args.sun.sun_azimuth.is_some()
@@ -89,7 +111,12 @@ fn targets(args: &Args) -> Result<Vec<(Target, String)>, CliError> {
                 t.excluded
             ),
         );
-        return Ok(vec![(t, notes.join("\n  "))]);
+        return Ok(vec![TargetInfo {
+            target: t,
+            note: notes.join("\n  "),
+            measured: Some(sky),
+            sky: None,
+        }]);
     }
     let model = Model::parse(&args.to).map_err(|e| {
         CliError::input(format!(
@@ -114,7 +141,12 @@ fn targets(args: &Args) -> Result<Vec<(Target, String)>, CliError> {
             args.grid,
             if t.absolute { "" } else { "; relative only" }
         );
-        out.push((t, note));
+        out.push(TargetInfo {
+            target: t,
+            note,
+            measured: None,
+            sky: Some(sky),
+        });
     }
     Ok(out)
 }
@@ -148,7 +180,25 @@ pub fn run(args: Args) -> Result<(), CliError> {
             FitModel::Cie => "cie (16 types, Lz by least squares in ln L)",
         }
     );
-    for (target, note) in &targets {
+    if let Some(m) = &args.residual_map {
+        crate::commands::compare::check_png("--residual-map", m)?;
+        crate::commands::map::check_size(args.map_size)?;
+    }
+    if let Some(c) = &args.cut {
+        let ext = c
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(|e| e.to_ascii_lowercase());
+        if ext.as_deref() != Some("png") && ext.as_deref() != Some("svg") {
+            return Err(CliError::input(format!(
+                "--cut {}: give a file name ending in .png or .svg",
+                c.display()
+            )));
+        }
+    }
+    let many = targets.len() > 1;
+    for info in &targets {
+        let (target, note) = (&info.target, &info.note);
         let mut measures = match args.error {
             Which::Relative => vec![Measure::Relative],
             Which::Absolute => vec![Measure::Absolute],
@@ -214,6 +264,9 @@ pub fn run(args: Args) -> Result<(), CliError> {
             }
             fits.push(f);
         }
+        if let Some(f) = fits.last() {
+            pictures(&args, info, f, many)?;
+        }
         json.push(serde_json::json!({
             "target": target.name,
             "sun_zenith_deg": degrees(target.sun.zenith()),
@@ -245,4 +298,165 @@ pub fn run(args: Args) -> Result<(), CliError> {
     std::io::stdout()
         .write_all(out.as_bytes())
         .map_err(|e| CliError::io("writing to standard output", e))
+}
+
+/// `FILE.ext`, or `FILE-z<zenith>.ext` when there are several targets.
+fn numbered(path: &std::path::Path, many: bool, zenith_deg: f64) -> std::path::PathBuf {
+    if !many {
+        return path.to_path_buf();
+    }
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let ext = path
+        .extension()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    path.with_file_name(format!("{stem}-z{zenith_deg}.{ext}"))
+}
+
+/// The residual map and the solar-vertical cut of one fit, as requested.
+fn pictures(args: &Args, info: &TargetInfo, f: &Fit, many: bool) -> Result<(), CliError> {
+    use skylum_render::measured_maps::{
+        ratio_map, residual_map, solar_vertical_angle, solar_vertical_cut, Dot,
+    };
+    if args.residual_map.is_none() && args.cut.is_none() {
+        return Ok(());
+    }
+    let t = &info.target;
+    let z = degrees(t.sun.zenith());
+    let model_sky = f.best.model.sky(t.sun)?;
+    let k = f.best.score.scale;
+    let relative = !t.absolute;
+    let model_value = |s: &skylum::sample::SkySample| {
+        if relative {
+            s.relative
+        } else {
+            s.luminance.unwrap_or(s.relative)
+        }
+    };
+    let title = format!(
+        "{} / ({}{})  sun zenith {z:.2} deg",
+        t.name,
+        if k != 1.0 && k.is_finite() && matches!(f.best.model, Model::Preetham(_)) {
+            format!("{k:.4} x ")
+        } else {
+            String::new()
+        },
+        f.best.model.spec()
+    );
+    let grid = skylum::grid::PixelGrid::sky_map(
+        skylum::projection::Projection::Stereographic,
+        skylum::projection::Orientation::sun_right(t.sun.azimuth()),
+        args.map_size,
+    );
+    // CIE fits carry their Lz in the spec (k is that Lz): their own luminance is already scaled.
+    let k_model = if matches!(f.best.model, Model::Cie(_)) && t.absolute {
+        1.0
+    } else {
+        k
+    };
+    if let Some(path) = &args.residual_map {
+        let file = numbered(path, many, z);
+        let written = if let Some(m) = &info.measured {
+            let dots: Vec<Dot> = m
+                .samples
+                .iter()
+                .map(|s| {
+                    let mv = model_value(&model_sky.sample(&s.direction));
+                    Dot {
+                        zenith: s.direction.zenith(),
+                        azimuth: s.direction.azimuth(),
+                        value: s.luminance / (k_model * mv),
+                        bad: s.bad.is_some() || s.luminance <= 0.0,
+                    }
+                })
+                .collect();
+            let (c, scale) =
+                residual_map(grid, &dots, Some((t.sun.zenith(), t.sun.azimuth())), &title);
+            c.save_png(&file)
+                .map_err(|e| CliError::input(e.to_string()))?;
+            scale.span
+        } else {
+            let target_sky = info.sky.as_ref().expect("a model target has its sky");
+            let fa = skylum_render::skymap::evaluate(target_sky, grid);
+            let fb = skylum_render::skymap::evaluate(&model_sky, grid);
+            let (c, scale, _) = ratio_map(&fa, &fb, relative, k_model, &title);
+            c.save_png(&file)
+                .map_err(|e| CliError::input(e.to_string()))?;
+            scale.span
+        };
+        eprintln!(
+            "skylum: wrote {} (residual map, diverging scale 10^-{written}..10^{written})",
+            file.display()
+        );
+    }
+    if let Some(path) = &args.cut {
+        let file = numbered(path, many, z);
+        let (points, name) = if let Some(m) = &info.measured {
+            let tol = CUT_TOLERANCE_DEG.to_radians();
+            let pts: Vec<(f64, f64)> = m
+                .usable()
+                .filter_map(|(s, _)| {
+                    solar_vertical_angle(&s.direction, t.sun.azimuth(), tol)
+                        .map(|a| (a, s.luminance))
+                })
+                .collect();
+            (
+                pts,
+                format!(
+                    "measured: {} (samples within {CUT_TOLERANCE_DEG} deg of the solar vertical)",
+                    m.name
+                ),
+            )
+        } else {
+            let target_sky = info.sky.as_ref().expect("a model target has its sky");
+            let pts: Vec<(f64, f64)> = (0..=360)
+                .map(|s| {
+                    let a = -90.0 + 0.5 * s as f64;
+                    let az = if a < 0.0 {
+                        t.sun.azimuth() + std::f64::consts::PI
+                    } else {
+                        t.sun.azimuth()
+                    };
+                    let d = skylum::angles::SkyDirection::new(a.abs().to_radians(), az)
+                        .expect("on the hemisphere");
+                    (a, model_value(&target_sky.sample(&d)))
+                })
+                .collect();
+            (pts, format!("target: {}", t.name))
+        };
+        let plot = solar_vertical_cut(
+            &model_sky,
+            &format!(
+                "fit: {}{}",
+                f.best.model.spec(),
+                if k_model != 1.0 {
+                    format!(" x {k_model:.4}")
+                } else {
+                    String::new()
+                }
+            ),
+            k_model,
+            relative,
+            &points,
+            &name,
+            &format!(
+                "solar vertical, sun zenith {z:.2} deg ({} fit)",
+                f.measure.name()
+            ),
+        );
+        let svg = file
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("svg"));
+        if svg {
+            plot.save_svg(&file, (900, 560))
+        } else {
+            plot.save_png(&file, (900, 560))
+        }
+        .map_err(|e| CliError::input(e.to_string()))?;
+        eprintln!("skylum: wrote {} (solar-vertical cut)", file.display());
+    }
+    Ok(())
 }

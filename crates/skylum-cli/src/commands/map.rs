@@ -11,9 +11,24 @@ use std::path::PathBuf;
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// The model, as NAME[:key=value,...] (see `skylum models`).
-    #[arg(long, value_name = "SPEC")]
-    model: String,
+    /// The model, as NAME[:key=value,...] (see `skylum models`); or give --measured.
+    #[arg(
+        long,
+        value_name = "SPEC",
+        required_unless_present = "measured",
+        conflicts_with = "measured"
+    )]
+    model: Option<String>,
+    /// A measured scan (CSV file or Kider et al. 2014 capture directory), drawn as dots on the
+    /// disc instead of a model.
+    #[arg(long, value_name = "PATH")]
+    measured: Option<String>,
+    /// With --measured: fill every pixel with its nearest usable sample (the nearest-sample
+    /// cells that weigh the samples in fits) under the dots.
+    #[arg(long, requires = "measured")]
+    fill: bool,
+    #[command(flatten)]
+    measured_args: crate::measured_io::MeasuredArgs,
     #[command(flatten)]
     sun: SunArgs,
     /// Draw luminance relative to the zenith (% of zenith) rather than cd/m^2.
@@ -67,6 +82,9 @@ pub fn check_size(size: usize) -> Result<(), CliError> {
 pub fn run(args: Args) -> Result<(), CliError> {
     let projection = parse_projection(&args.projection)?;
     check_size(args.size)?;
+    if let Some(path) = args.measured.clone() {
+        return run_measured(&args, &path, projection);
+    }
     let sun = args.sun.sun()?;
     let orientation = match args.orientation.as_str() {
         "sun-right" => Orientation::sun_right(sun.azimuth()),
@@ -94,7 +112,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
     } else {
         Quantity::Luminance
     };
-    let upper_model = parse_model(&args.model)?;
+    let upper_model = parse_model(args.model.as_deref().unwrap_or_default())?;
     let lower_model = args.lower.as_deref().map(parse_model).transpose()?;
     let grid = PixelGrid::sky_map(projection, orientation, args.size);
     let mut fields = Vec::new();
@@ -140,6 +158,87 @@ pub fn run(args: Args) -> Result<(), CliError> {
         canvas.height,
         projection.name(),
         counts.caption()
+    );
+    Ok(())
+}
+
+fn check_png(path: &std::path::Path) -> Result<(), CliError> {
+    if path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(|e| e.to_ascii_lowercase())
+        != Some("png".into())
+    {
+        return Err(CliError::input(format!(
+            "-o {}: the map is written as PNG; give a file name ending in .png",
+            path.display()
+        )));
+    }
+    Ok(())
+}
+
+/// `skylum map --measured PATH`: the scan's samples as dots (decade scale of cd/m^2), the sun
+/// marked, bad samples hollow with a cross.
+fn run_measured(args: &Args, path: &str, projection: Projection) -> Result<(), CliError> {
+    check_png(&args.output)?;
+    if args.lower.is_some() || args.relative {
+        return Err(CliError::input(
+            "--measured draws luminance of one scan: --lower and --relative do not apply",
+        ));
+    }
+    let given = args.sun.sun_opt()?;
+    let sky = crate::measured_io::load(path, &args.measured_args, given, &args.sun.place)?;
+    let sun = sky.sun;
+    let orientation = match args.orientation.as_str() {
+        "sun-right" => Orientation::sun_right(sun.map(|s| s.azimuth()).unwrap_or(0.0)),
+        "north-up" => Orientation::LOOKING_UP_NORTH_UP,
+        o => {
+            return Err(CliError::input(format!(
+                "--orientation {o}: expected sun-right or north-up"
+            )))
+        }
+    };
+    let grid = PixelGrid::sky_map(projection, orientation, args.size);
+    let dots: Vec<skylum_render::measured_maps::Dot> = sky
+        .samples
+        .iter()
+        .map(|s| skylum_render::measured_maps::Dot {
+            zenith: s.direction.zenith(),
+            azimuth: s.direction.azimuth(),
+            value: s.luminance,
+            bad: s.bad.is_some(),
+        })
+        .collect();
+    let title = match sun {
+        Some(s) => format!(
+            "{}  sun zenith {:.2} deg, azimuth {:.2} deg",
+            sky.name,
+            s.zenith().to_degrees(),
+            s.azimuth().to_degrees()
+        ),
+        None => format!("{}  (sun unknown)", sky.name),
+    };
+    let (canvas, _) = skylum_render::measured_maps::measured_map(
+        grid,
+        &dots,
+        args.fill,
+        sun.map(|s| (s.zenith(), s.azimuth())),
+        &title,
+    );
+    canvas
+        .save_png(&args.output)
+        .map_err(|e| CliError::input(e.to_string()))?;
+    for n in &sky.notes {
+        eprintln!("skylum: note: {n}");
+    }
+    eprintln!(
+        "skylum: wrote {} ({}x{} px; {} projection; {} samples, {} flagged bad)",
+        args.output.display(),
+        canvas.width,
+        canvas.height,
+        projection.name(),
+        sky.samples.len(),
+        sky.bad_count()
     );
     Ok(())
 }

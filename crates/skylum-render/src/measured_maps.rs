@@ -1,0 +1,468 @@
+//! Pictures of measured skies and of comparisons: ratio maps on a diverging scale, measured scans
+//! as dots on the sky disc (optionally filled by their nearest-sample cells), residual maps, and
+//! the solar-vertical cut of a model against a measurement.
+
+use crate::canvas::{Align, Canvas};
+use crate::plot::{LinePlot, Series};
+use crate::scale::{DecadeScale, DivergingScale};
+use crate::skymap::{self, Quantity, BACKGROUND, OUTLINE};
+use skylum::angles::{angle_between, SkyDirection};
+use skylum::grid::{GridField, PixelGrid};
+use skylum::models::Sky;
+
+/// One measured direction to draw.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Dot {
+    /// Zenith angle, radians.
+    pub zenith: f64,
+    /// Azimuth, radians clockwise from north.
+    pub azimuth: f64,
+    /// The value (luminance, or a ratio for residual maps).
+    pub value: f64,
+    /// Flagged bad: drawn hollow with a cross, left out of the nearest-sample fill.
+    pub bad: bool,
+}
+
+/// The smallest of 0.05, 0.1, 0.2, 0.3, 0.5, 1, 2 decades that holds `max_abs_log10` (2 at most).
+pub fn span_for(max_abs_log10: f64) -> f64 {
+    [0.05, 0.1, 0.2, 0.3, 0.5, 1.0, 2.0]
+        .into_iter()
+        .find(|s| max_abs_log10 <= *s)
+        .unwrap_or(2.0)
+}
+
+/// A vertical diverging colour bar, `10^span` at the top, 1 in the middle, `10^-span` at the
+/// bottom, labelled at both ends, the middle and the quarter points.
+pub fn diverging_bar(
+    c: &mut Canvas,
+    x: i64,
+    y: i64,
+    w: i64,
+    h: i64,
+    scale: &DivergingScale,
+    label: &str,
+) {
+    for yy in 0..h {
+        let t = 1.0 - 2.0 * (yy as f64 + 0.5) / h as f64; // +1 top, -1 bottom
+        let col = scale.rgb(10f64.powf(t * scale.span));
+        for xx in 0..w {
+            c.set(x + xx, y + yy, col);
+        }
+    }
+    c.stroke_rect(x - 1, y - 1, w + 2, h + 2, OUTLINE);
+    for q in 0..=4 {
+        let t = 1.0 - 0.5 * q as f64; // 1, 0.5, 0, -0.5, -1
+        let yy = y + (q as i64 * h) / 4;
+        for xx in 0..6 {
+            c.set(x + w + xx, yy, [0, 0, 0]);
+        }
+        let v = 10f64.powf(t * scale.span);
+        c.text(
+            &format!("{}", round3(v)),
+            x + w + 8,
+            yy - 7,
+            12.0,
+            Align::Left,
+            [0, 0, 0],
+        );
+    }
+    c.text(label, x, y + h + 6, 12.0, Align::Left, [0, 0, 0]);
+    c.fill_rect(x, y + h + 24, w, 10, [0, 0, 0]);
+    c.text(
+        "invalid",
+        x + w + 8,
+        y + h + 21,
+        12.0,
+        Align::Left,
+        [0, 0, 0],
+    );
+}
+
+fn round3(v: f64) -> f64 {
+    let p = 3 - 1 - v.abs().log10().floor() as i32;
+    let s = 10f64.powi(p);
+    (v * s).round() / s
+}
+
+fn frame(grid: PixelGrid, title: &str) -> (Canvas, i64, i64) {
+    let bar_w = 110;
+    let title_h = if title.is_empty() { 8 } else { 30 };
+    let mut c = Canvas::new(
+        grid.width + bar_w + 16,
+        grid.height + title_h + 8,
+        BACKGROUND,
+    );
+    if !title.is_empty() {
+        c.text(title, 8, 6, 16.0, Align::Left, [0, 0, 0]);
+    }
+    (c, 8, title_h as i64)
+}
+
+fn outline(c: &mut Canvas, grid: PixelGrid, x0: i64, y0: i64) {
+    if grid.projection.is_disc() {
+        let r = grid.width as f64 / 2.0;
+        c.stroke_circle(x0 as f64 + r, y0 as f64 + r, r, OUTLINE);
+    }
+}
+
+/// The ratio `k_a a / (k_b b)` of two fields on one grid (luminance, or relative luminance when
+/// `relative`) on a diverging scale whose span fits the data ([`span_for`]), with its bar.
+/// Returns the canvas, the scale, and the number of sky pixels without a ratio.
+pub fn ratio_map(
+    a: &GridField,
+    b: &GridField,
+    relative: bool,
+    k_b: f64,
+    title: &str,
+) -> (Canvas, DivergingScale, usize) {
+    let g = a.grid;
+    let q = |s: &skylum::sample::SkySample| {
+        if relative {
+            Some(s.relative)
+        } else {
+            s.luminance
+        }
+    };
+    let mut ratios = Vec::with_capacity(g.width * g.height);
+    let mut max_abs: f64 = 0.0;
+    for (sa, sb) in a.samples.iter().zip(&b.samples) {
+        let r = match (sa, sb) {
+            (Some(sa), Some(sb)) => match (q(sa), q(sb)) {
+                (Some(x), Some(y)) => Some(x / (k_b * y)),
+                _ => Some(f64::NAN),
+            },
+            _ => None,
+        };
+        if let Some(r) = r {
+            if r > 0.0 && r.is_finite() {
+                max_abs = max_abs.max(r.log10().abs());
+            }
+        }
+        ratios.push(r);
+    }
+    let scale = DivergingScale {
+        span: span_for(max_abs),
+    };
+    let (mut c, x0, y0) = frame(g, title);
+    let mut invalid = 0;
+    for j in 0..g.height {
+        for i in 0..g.width {
+            if let Some(r) = ratios[j * g.width + i] {
+                if !(r > 0.0 && r.is_finite()) {
+                    invalid += 1;
+                }
+                c.set(x0 + i as i64, y0 + j as i64, scale.rgb(r));
+            }
+        }
+    }
+    outline(&mut c, g, x0, y0);
+    let bar_h = (g.height as i64 - 56).clamp(60, 600);
+    diverging_bar(
+        &mut c,
+        x0 + g.width as i64 + 12,
+        y0 + 10,
+        22,
+        bar_h,
+        &scale,
+        "ratio",
+    );
+    (c, scale, invalid)
+}
+
+fn fill_disc(c: &mut Canvas, cx: f64, cy: f64, r: f64, col: [u8; 3]) {
+    let ri = r.ceil() as i64;
+    for dy in -ri..=ri {
+        for dx in -ri..=ri {
+            if (dx * dx + dy * dy) as f64 <= r * r {
+                c.set(cx.floor() as i64 + dx, cy.floor() as i64 + dy, col);
+            }
+        }
+    }
+}
+
+fn draw_dots(
+    c: &mut Canvas,
+    grid: PixelGrid,
+    x0: i64,
+    y0: i64,
+    dots: &[Dot],
+    colour: &dyn Fn(f64) -> [u8; 3],
+    sun: Option<(f64, f64)>,
+) {
+    let r = (grid.width as f64 / 70.0).clamp(3.0, 12.0);
+    for d in dots {
+        let Some((px, py)) = grid.pixel_of(d.zenith, d.azimuth) else {
+            continue;
+        };
+        let (cx, cy) = (x0 as f64 + px, y0 as f64 + py);
+        if d.bad {
+            c.stroke_circle(cx, cy, r, [0, 0, 0]);
+            for t in -(r as i64)..=(r as i64) {
+                c.set(cx as i64 + t, cy as i64 + t, [0, 0, 0]);
+                c.set(cx as i64 + t, cy as i64 - t, [0, 0, 0]);
+            }
+        } else {
+            fill_disc(c, cx, cy, r, colour(d.value));
+            c.stroke_circle(cx, cy, r + 0.5, [40, 40, 40]);
+        }
+    }
+    if let Some((z, a)) = sun {
+        if let Some((px, py)) = grid.pixel_of(z, a) {
+            let (cx, cy) = (x0 as f64 + px, y0 as f64 + py);
+            c.stroke_circle(cx, cy, r * 0.8, [255, 200, 0]);
+            c.stroke_circle(cx, cy, r * 0.8 + 1.0, [0, 0, 0]);
+        }
+    }
+}
+
+/// The nearest usable dot of every sky pixel (for the filled map).
+fn nearest_fill(grid: PixelGrid, dots: &[Dot]) -> Vec<Option<usize>> {
+    let usable: Vec<usize> = (0..dots.len()).filter(|&i| !dots[i].bad).collect();
+    let mut out = vec![None; grid.width * grid.height];
+    for j in 0..grid.height {
+        for i in 0..grid.width {
+            let Some(d) = grid.direction(i, j) else {
+                continue;
+            };
+            out[j * grid.width + i] = usable.iter().copied().min_by(|&p, &q| {
+                let dp = angle_between(d.zenith(), d.azimuth(), dots[p].zenith, dots[p].azimuth);
+                let dq = angle_between(d.zenith(), d.azimuth(), dots[q].zenith, dots[q].azimuth);
+                dp.total_cmp(&dq)
+            });
+        }
+    }
+    out
+}
+
+/// A measured scan as dots on the sky disc in the decade scale of luminance (cd/m^2), with its
+/// colour bar; `fill` paints every sky pixel with its nearest usable sample first (the
+/// nearest-sample cells that weigh the samples in fits). `sun` is `(zenith, azimuth)`.
+pub fn measured_map(
+    grid: PixelGrid,
+    dots: &[Dot],
+    fill: bool,
+    sun: Option<(f64, f64)>,
+    title: &str,
+) -> (Canvas, DecadeScale) {
+    let scale = DecadeScale::fitting(dots.iter().filter(|d| !d.bad).map(|d| d.value), (0, 1));
+    let (mut c, x0, y0) = frame(grid, title);
+    if fill {
+        let near = nearest_fill(grid, dots);
+        for j in 0..grid.height {
+            for i in 0..grid.width {
+                if let Some(k) = near[j * grid.width + i] {
+                    c.set(x0 + i as i64, y0 + j as i64, scale.rgb(dots[k].value));
+                }
+            }
+        }
+    }
+    outline(&mut c, grid, x0, y0);
+    draw_dots(&mut c, grid, x0, y0, dots, &|v| scale.rgb(v), sun);
+    let bar_h = (grid.height as i64 - 56).clamp(60, 600);
+    skymap::colour_bar(
+        &mut c,
+        x0 + grid.width as i64 + 12,
+        y0 + 10,
+        22,
+        bar_h,
+        &scale,
+        Quantity::Luminance,
+    );
+    (c, scale)
+}
+
+/// Residuals as dots: `value` is the ratio measured / model, on a diverging scale fitting the
+/// data.
+pub fn residual_map(
+    grid: PixelGrid,
+    dots: &[Dot],
+    sun: Option<(f64, f64)>,
+    title: &str,
+) -> (Canvas, DivergingScale) {
+    let max_abs = dots
+        .iter()
+        .filter(|d| !d.bad && d.value > 0.0 && d.value.is_finite())
+        .map(|d| d.value.log10().abs())
+        .fold(0.0, f64::max);
+    let scale = DivergingScale {
+        span: span_for(max_abs),
+    };
+    let (mut c, x0, y0) = frame(grid, title);
+    outline(&mut c, grid, x0, y0);
+    draw_dots(&mut c, grid, x0, y0, dots, &|v| scale.rgb(v), sun);
+    let bar_h = (grid.height as i64 - 56).clamp(60, 600);
+    diverging_bar(
+        &mut c,
+        x0 + grid.width as i64 + 12,
+        y0 + 10,
+        22,
+        bar_h,
+        &scale,
+        "measured/model",
+    );
+    (c, scale)
+}
+
+/// Signed angle along the solar vertical of a direction within `tolerance` (radians of azimuth)
+/// of the solar meridian: `+Z` on the sun's side, `-Z` on the antisolar side, `None` elsewhere
+/// (the zenith counts as 0).
+pub fn solar_vertical_angle(d: &SkyDirection, sun_azimuth: f64, tolerance: f64) -> Option<f64> {
+    let z = d.zenith().to_degrees();
+    if z < 1e-9 {
+        return Some(0.0);
+    }
+    let da = (d.azimuth() - sun_azimuth).rem_euclid(std::f64::consts::TAU);
+    let off = da.min(std::f64::consts::TAU - da);
+    if off <= tolerance {
+        Some(z)
+    } else if std::f64::consts::PI - off <= tolerance {
+        Some(-z)
+    } else {
+        None
+    }
+}
+
+/// The solar-vertical cut: the model's luminance (or, with `relative`, its relative luminance),
+/// times `k`, along the solar vertical every 0.5 deg, against the measured points
+/// `(signed angle deg, value)` (sorted by angle).
+pub fn solar_vertical_cut(
+    model: &Sky,
+    model_name: &str,
+    k: f64,
+    relative: bool,
+    measured: &[(f64, f64)],
+    measured_name: &str,
+    title: &str,
+) -> LinePlot {
+    let sun = model.sun();
+    let mut line = Vec::new();
+    for s in 0..=360 {
+        let a = -90.0 + 0.5 * s as f64;
+        let az = if a < 0.0 {
+            sun.azimuth() + std::f64::consts::PI
+        } else {
+            sun.azimuth()
+        };
+        let d = SkyDirection::new(a.abs().to_radians(), az).expect("on the hemisphere");
+        let smp = model.sample(&d);
+        let v = if relative {
+            smp.relative
+        } else {
+            smp.luminance.unwrap_or(smp.relative)
+        };
+        line.push((a, v * k));
+    }
+    let mut pts = measured.to_vec();
+    pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+    LinePlot {
+        title: title.into(),
+        x_label:
+            "angle from the zenith along the solar vertical [deg] (negative: away from the sun)"
+                .into(),
+        y_label: if relative {
+            "relative luminance L/Lz".into()
+        } else {
+            "luminance [cd/m^2]".into()
+        },
+        log_y: true,
+        x_range: Some((-90.0, 90.0)),
+        series: vec![
+            Series {
+                name: model_name.into(),
+                points: line,
+                colour: [0, 0, 0],
+                dashed: false,
+            },
+            Series {
+                name: measured_name.into(),
+                points: pts,
+                colour: [210, 30, 30],
+                dashed: true,
+            },
+        ],
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use skylum::angles::Sun;
+    use skylum::models::Model;
+    use skylum::projection::{Orientation, Projection};
+
+    #[test]
+    fn ratio_of_equal_skies_is_white_and_of_double_is_orange() {
+        let sun = Sun::from_degrees(40.0, 0.0).unwrap();
+        let grid = PixelGrid::sky_map(Projection::Stereographic, Orientation::sun_right(0.0), 64);
+        let a = GridField::evaluate(
+            &Model::parse("cie:type=12,Lz=2000")
+                .unwrap()
+                .sky(sun)
+                .unwrap(),
+            grid,
+        );
+        let b = GridField::evaluate(
+            &Model::parse("cie:type=12,Lz=1000")
+                .unwrap()
+                .sky(sun)
+                .unwrap(),
+            grid,
+        );
+        let (c, s, invalid) = ratio_map(&a, &a, false, 1.0, "");
+        assert_eq!(invalid, 0);
+        assert_eq!(c.get(8 + 32, 8 + 32), [255, 255, 255]);
+        assert_eq!(s.span, 0.05);
+        let (c, s, _) = ratio_map(&a, &b, false, 1.0, "t");
+        assert_eq!(s.span, 0.5); // log10 2 = 0.301 > 0.3
+        assert_eq!(c.get(8 + 32, 30 + 32), s.rgb(2.0));
+        // With k_b = 2 the ratio is 1 again.
+        let (c, _, _) = ratio_map(&a, &b, false, 2.0, "t");
+        assert_eq!(c.get(8 + 32, 30 + 32), [255, 255, 255]);
+    }
+
+    #[test]
+    fn dots_land_on_their_directions_and_bad_ones_are_hollow() {
+        let grid = PixelGrid::sky_map(Projection::Stereographic, Orientation::sun_right(0.0), 200);
+        let dots = [
+            Dot {
+                zenith: 0.0,
+                azimuth: 0.0,
+                value: 1000.0,
+                bad: false,
+            },
+            Dot {
+                zenith: 1.0,
+                azimuth: 0.0,
+                value: 100.0,
+                bad: false,
+            },
+            Dot {
+                zenith: 1.0,
+                azimuth: 3.0,
+                value: 50.0,
+                bad: true,
+            },
+        ];
+        let (c, scale) = measured_map(grid, &dots, true, None, "");
+        let (px, py) = grid.pixel_of(0.0, 0.0).unwrap();
+        assert_eq!(c.get(8 + px as usize, 8 + py as usize), scale.rgb(1000.0));
+        let (px, py) = grid.pixel_of(1.0, 0.0).unwrap();
+        assert_eq!(c.get(8 + px as usize, 8 + py as usize), scale.rgb(100.0));
+        // The bad dot's centre carries the cross, not its value.
+        let (px, py) = grid.pixel_of(1.0, 3.0).unwrap();
+        assert_eq!(c.get(8 + px as usize, 8 + py as usize), [0, 0, 0]);
+    }
+
+    #[test]
+    fn solar_vertical_angles() {
+        let d = SkyDirection::from_degrees(30.0, 185.0).unwrap();
+        let a = solar_vertical_angle(&d, 0.0, 0.1).unwrap();
+        assert!((a + 30.0).abs() < 1e-9);
+        assert!(solar_vertical_angle(&d, 90f64.to_radians(), 0.1).is_none());
+        assert!((solar_vertical_angle(&d, 180f64.to_radians(), 0.1).unwrap() - 30.0).abs() < 1e-9);
+        assert_eq!(
+            solar_vertical_angle(&SkyDirection::ZENITH, 1.0, 0.0),
+            Some(0.0)
+        );
+    }
+}
