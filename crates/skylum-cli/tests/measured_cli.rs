@@ -533,3 +533,52 @@ fn pictures_of_compare_fit_and_measured_maps() {
         &[".png or .svg"],
     );
 }
+
+#[test]
+fn figures_with_a_measured_scan_add_fig2_and_the_measured_cut() {
+    let dir = tmp_dir("figs");
+    let scan = tmp_file("fig.csv", &model_scan("cie:type=12,Lz=3000", 70.0, 120.0));
+    let out = skylum(&[
+        "figures",
+        "--out",
+        dir.join("out").to_str().unwrap(),
+        "--measured",
+        &scan,
+        "--sun-zeniths",
+        "30",
+        "--turbidities",
+        "2",
+        "--circle-size",
+        "40",
+    ]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let o = dir.join("out");
+    assert!(png_size(&o.join("fig2-measured.png")).0 > 120);
+    let csv = std::fs::read_to_string(o.join("fig2-measured.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 82, "header + 81 samples");
+    let html = std::fs::read_to_string(o.join("index.html")).unwrap();
+    assert!(
+        html.contains("fig2-measured.png"),
+        "index.html lacks Fig. 2"
+    );
+    // Fig. 3 is drawn at the scan's sun zenith, with the measured line.
+    assert!(
+        html.contains("the measured scan"),
+        "Fig. 3 caption lacks the measured line"
+    );
+    assert!(
+        html.contains("sun zenith 70.00 deg") || html.contains("--cut-sun-zenith 70"),
+        "{}",
+        &html[..html.len().min(3000)]
+    );
+    assert_bad(
+        &skylum(&[
+            "figures",
+            "--out",
+            dir.join("o2").to_str().unwrap(),
+            "--measured",
+            "/nonexistent",
+        ]),
+        &["/nonexistent"],
+    );
+}

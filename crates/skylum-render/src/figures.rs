@@ -45,6 +45,9 @@ pub struct FigureOptions {
     pub cie_dv_ev: (f64, f64),
     /// Sun zenith angles of the section-6 table, degrees (the review: 15 < theta_s < 70).
     pub table_sun_zeniths_deg: Vec<f64>,
+    /// Measured scans: with any, Fig. 2 is drawn and Fig. 3 gets the measured line of the scan
+    /// nearest its sun zenith ([`crate::measured_maps`]).
+    pub measured: Vec<skylum::measured::MeasuredSky>,
 }
 
 impl Default for FigureOptions {
@@ -58,6 +61,7 @@ impl Default for FigureOptions {
             cut_sun_zenith_deg: 72.0,
             cie_dv_ev: (0.05, 0.40),
             table_sun_zeniths_deg: (3..=14).map(|k| 5.0 * k as f64).collect(),
+            measured: Vec::new(),
         }
     }
 }
@@ -89,7 +93,13 @@ pub fn render_all(
     progress: &(dyn Fn(usize, usize, &str) + Sync),
 ) -> Result<Vec<Figure>, RenderError> {
     let n_sun = opts.sun_zeniths_deg.len();
-    let total = 1 + 1 + 16 * n_sun + 15 * n_sun + 2 * 2 * opts.turbidities.len() * n_sun + 1;
+    let total = 1
+        + usize::from(!opts.measured.is_empty())
+        + 1
+        + 16 * n_sun
+        + 15 * n_sun
+        + 2 * 2 * opts.turbidities.len() * n_sun
+        + 1;
     let done = std::sync::atomic::AtomicUsize::new(0);
     let tick = |what: &str, n: usize| {
         let d = done.fetch_add(n, std::sync::atomic::Ordering::Relaxed) + n;
@@ -98,6 +108,15 @@ pub fn render_all(
     let mut figs = Vec::new();
     figs.push(fig1(out)?);
     tick("Fig. 1", 1);
+    if !opts.measured.is_empty() {
+        figs.push(crate::measured_maps::fig2(
+            out,
+            &opts.measured,
+            opts.projection,
+            opts.circle_px,
+        )?);
+        tick("Fig. 2", 1);
+    }
     figs.push(fig3(out, opts)?);
     tick("Fig. 3", 1);
     figs.push(fig4(out, opts, &|| tick("Fig. 4", 1))?);
@@ -405,6 +424,28 @@ fn fig3(out: &Path, opts: &FigureOptions) -> Result<Figure, RenderError> {
             },
         ],
     };
+    let mut plot = plot;
+    let mut measured_note = String::new();
+    if let Some(scan) = crate::measured_maps::nearest_scan(&opts.measured, sz) {
+        let pts = crate::measured_maps::measured_cut_points(scan);
+        let msz = scan
+            .sun
+            .map(|s| s.zenith().to_degrees())
+            .unwrap_or(f64::NAN);
+        measured_note = format!(
+            " Blue: the measured scan {} (sun zenith {msz:.2} deg), its {} samples within {} deg of \
+             azimuth of the solar vertical.",
+            scan.name,
+            pts.len(),
+            crate::measured_maps::CUT_TOLERANCE_DEG
+        );
+        plot.series.push(Series {
+            name: format!("measured {} (sun zenith {msz:.1} deg)", scan.name),
+            points: pts,
+            colour: [30, 60, 220],
+            dashed: false,
+        });
+    }
     let size = (900u32, 560u32);
     plot.save_png(&png, size)?;
     plot.save_svg(&svg, size)?;
@@ -420,7 +461,7 @@ fn fig3(out: &Path, opts: &FigureOptions) -> Result<Figure, RenderError> {
              Kittler & Darula eq. 12 at Dv/Ev = {hi} (red, maximum) and {lo} (green, minimum); \
              dashed: Preetham / CIE x 10. Options: --cut-turbidity {t}, --cut-sun-zenith {sz}, \
              --cie-dv-ev {lo}..{hi} (the review's band is Kittler & Darula 2006's recommended \
-             values, whose table skylum does not have). Log scale; step 0.5 deg."
+             values, whose table skylum does not have). Log scale; step 0.5 deg.{measured_note}"
         ),
         size: (size.0 as usize, size.1 as usize),
         diagnostics: collect_diagnostics(&[&log]),

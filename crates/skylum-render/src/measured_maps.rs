@@ -2,13 +2,18 @@
 //! as dots on the sky disc (optionally filled by their nearest-sample cells), residual maps, and
 //! the solar-vertical cut of a model against a measurement.
 
+use crate::canvas::RenderError;
 use crate::canvas::{Align, Canvas};
+use crate::figures::Figure;
 use crate::plot::{LinePlot, Series};
 use crate::scale::{DecadeScale, DivergingScale};
 use crate::skymap::{self, Quantity, BACKGROUND, OUTLINE};
 use skylum::angles::{angle_between, SkyDirection};
 use skylum::grid::{GridField, PixelGrid};
+use skylum::measured::MeasuredSky;
 use skylum::models::Sky;
+use skylum::projection::{Orientation, Projection};
+use std::path::Path;
 
 /// One measured direction to draw.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -381,6 +386,170 @@ pub fn solar_vertical_cut(
             },
         ],
     }
+}
+
+/// The measured samples of a scan on its solar vertical (within [`CUT_TOLERANCE_DEG`] of
+/// azimuth), `(signed angle deg, luminance)` sorted by angle; empty without a sun.
+pub fn measured_cut_points(scan: &MeasuredSky) -> Vec<(f64, f64)> {
+    let Some(sun) = scan.sun else {
+        return Vec::new();
+    };
+    let tol = CUT_TOLERANCE_DEG.to_radians();
+    let mut pts: Vec<(f64, f64)> = scan
+        .usable()
+        .filter_map(|(s, _)| {
+            solar_vertical_angle(&s.direction, sun.azimuth(), tol).map(|a| (a, s.luminance))
+        })
+        .collect();
+    pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+    pts
+}
+
+/// Azimuth tolerance for measured samples on a solar-vertical cut, degrees.
+pub const CUT_TOLERANCE_DEG: f64 = 12.0;
+
+/// The scan whose sun zenith is nearest `sun_zenith_deg`, if any scan has a sun.
+pub fn nearest_scan(scans: &[MeasuredSky], sun_zenith_deg: f64) -> Option<&MeasuredSky> {
+    scans.iter().filter(|s| s.sun.is_some()).min_by(|a, b| {
+        let da = (a.sun.map(|s| s.zenith().to_degrees()).unwrap_or(0.0) - sun_zenith_deg).abs();
+        let db = (b.sun.map(|s| s.zenith().to_degrees()).unwrap_or(0.0) - sun_zenith_deg).abs();
+        da.total_cmp(&db)
+    })
+}
+
+/// The review's Fig. 2: measured sky luminances (cd/m^2), one disc per scan in the order of the
+/// sun zenith, samples as dots on a shared decade scale, sun on the right, the sun marked, bad
+/// samples hollow. Writes `fig2-measured.png` and `fig2-measured.csv` (every sample) in `out`.
+pub fn fig2(
+    out: &Path,
+    scans: &[MeasuredSky],
+    projection: Projection,
+    circle_px: usize,
+) -> Result<Figure, RenderError> {
+    let png = out.join("fig2-measured.png");
+    let csv = out.join("fig2-measured.csv");
+    let mut order: Vec<&MeasuredSky> = scans.iter().collect();
+    order.sort_by(|a, b| {
+        let z = |s: &MeasuredSky| s.sun.map(|s| s.zenith()).unwrap_or(f64::INFINITY);
+        z(a).total_cmp(&z(b))
+    });
+    let px = circle_px.max(120);
+    let scale = DecadeScale::fitting(
+        order
+            .iter()
+            .flat_map(|s| s.usable().map(|(smp, _)| smp.luminance)),
+        (0, 1),
+    );
+    let title_h = 30i64;
+    let label_h = 22i64;
+    let bar_w = 120usize;
+    let w = order.len() * (px + 12) + bar_w + 12;
+    let h = px + (title_h + label_h) as usize + 16;
+    let mut c = Canvas::new(w, h, BACKGROUND);
+    c.text(
+        "Fig. 2: measured sky luminances [cd/m^2]",
+        8,
+        6,
+        16.0,
+        Align::Left,
+        [0, 0, 0],
+    );
+    let mut table = String::from(
+        "scan,sun_zenith_deg,sun_azimuth_deg,zenith_deg,azimuth_deg,luminance_cd_m2,bad,solid_angle_sr\n",
+    );
+    let mut descr = Vec::new();
+    for (k, scan) in order.iter().enumerate() {
+        let sun = scan.sun;
+        let grid = PixelGrid::sky_map(
+            projection,
+            Orientation::sun_right(sun.map(|s| s.azimuth()).unwrap_or(0.0)),
+            px,
+        );
+        let x0 = 8 + (k * (px + 12)) as i64;
+        let y0 = title_h + label_h;
+        let dots: Vec<Dot> = scan
+            .samples
+            .iter()
+            .map(|s| Dot {
+                zenith: s.direction.zenith(),
+                azimuth: s.direction.azimuth(),
+                value: s.luminance,
+                bad: s.bad.is_some(),
+            })
+            .collect();
+        outline(&mut c, grid, x0, y0);
+        draw_dots(
+            &mut c,
+            grid,
+            x0,
+            y0,
+            &dots,
+            &|v| scale.rgb(v),
+            sun.map(|s| (s.zenith(), s.azimuth())),
+        );
+        let label = match sun {
+            Some(s) => format!("sun zenith {:.1} deg", s.zenith().to_degrees()),
+            None => "sun unknown".to_string(),
+        };
+        c.text(&label, x0, title_h, 13.0, Align::Left, [0, 0, 0]);
+        let (sz, sa) = sun
+            .map(|s| {
+                (
+                    s.zenith().to_degrees().to_string(),
+                    s.azimuth().to_degrees().to_string(),
+                )
+            })
+            .unwrap_or_default();
+        for (s, w) in scan.samples.iter().zip(scan.solid_angles()) {
+            table.push_str(&format!(
+                "{},{sz},{sa},{},{},{},{},{w}\n",
+                scan.name,
+                s.direction.zenith().to_degrees(),
+                s.direction.azimuth().to_degrees(),
+                s.luminance,
+                s.bad.is_some()
+            ));
+        }
+        descr.push(format!(
+            "{} ({}; {} samples, {} flagged bad{})",
+            scan.name,
+            label,
+            scan.samples.len(),
+            scan.bad_count(),
+            if scan.notes.is_empty() {
+                String::new()
+            } else {
+                format!("; {}", scan.notes.join("; "))
+            }
+        ));
+    }
+    let bar_h = (px as i64 - 56).clamp(60, 600);
+    skymap::colour_bar(
+        &mut c,
+        (w - bar_w) as i64 + 4,
+        title_h + label_h + 10,
+        22,
+        bar_h,
+        &scale,
+        Quantity::Luminance,
+    );
+    c.save_png(&png)?;
+    crate::canvas::save_text(&csv, &table)?;
+    Ok(Figure {
+        id: "fig2".into(),
+        title: "Fig. 2: measured skies".into(),
+        image: png,
+        files: vec![csv],
+        caption: format!(
+            "Measured sky luminances, one disc per scan ({} projection, sun on the right, the \
+             sun's position ringed), samples as dots on one decade scale, samples flagged bad \
+             hollow with a cross. Scans: {}.",
+            projection.name(),
+            descr.join("; ")
+        ),
+        size: (w, h),
+        diagnostics: Vec::new(),
+    })
 }
 
 #[cfg(test)]

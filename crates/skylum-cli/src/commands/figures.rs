@@ -44,6 +44,71 @@ pub struct Args {
     /// The band of CIE absolute luminance, MIN..MAX of Dv/Ev in Kittler & Darula's eq. 12.
     #[arg(long, value_name = "MIN..MAX")]
     cie_dv_ev: Option<String>,
+    /// Measured scans for Fig. 2 and the measured line of Fig. 3: CSV files or Kider et al. 2014
+    /// capture directories, or a directory holding capture directories (repeatable). Fig. 3 is
+    /// then drawn at the sun zenith of the scan nearest 72 deg unless --cut-sun-zenith is given.
+    #[arg(long, value_name = "PATH")]
+    measured: Vec<String>,
+    #[command(flatten)]
+    measured_args: crate::measured_io::MeasuredArgs,
+}
+
+/// Every scan named by `--measured`: a CSV, a capture directory, or a directory of captures.
+fn load_measured(a: &Args) -> Result<Vec<skylum::measured::MeasuredSky>, CliError> {
+    let place = crate::sun_args::PlaceTimeArgs {
+        sun_algorithm: "spa".into(),
+        ..Default::default()
+    };
+    let mut out = Vec::new();
+    for path in &a.measured {
+        let p = std::path::Path::new(path);
+        let is_capture = p.is_dir()
+            && std::fs::read_dir(p)
+                .map(|r| {
+                    r.flatten()
+                        .any(|e| e.file_name().to_string_lossy().ends_with(".asd.rad.txt"))
+                })
+                .unwrap_or(false);
+        if p.is_dir() && !is_capture {
+            let mut subs: Vec<std::path::PathBuf> = std::fs::read_dir(p)
+                .map_err(|e| CliError::input(format!("--measured {path}: {e}")))?
+                .flatten()
+                .map(|e| e.path())
+                .filter(|q| {
+                    q.is_dir()
+                        && std::fs::read_dir(q)
+                            .map(|r| {
+                                r.flatten().any(|e| {
+                                    e.file_name().to_string_lossy().ends_with(".asd.rad.txt")
+                                })
+                            })
+                            .unwrap_or(false)
+                })
+                .collect();
+            subs.sort();
+            if subs.is_empty() {
+                return Err(CliError::input(format!(
+                    "--measured {path}: no capture (no .asd.rad.txt files) in the folder or its subfolders"
+                )));
+            }
+            for q in subs {
+                out.push(crate::measured_io::load(
+                    &q.to_string_lossy(),
+                    &a.measured_args,
+                    None,
+                    &place,
+                )?);
+            }
+        } else {
+            out.push(crate::measured_io::load(
+                path,
+                &a.measured_args,
+                None,
+                &place,
+            )?);
+        }
+    }
+    Ok(out)
 }
 
 fn options(a: &Args) -> Result<FigureOptions, CliError> {
@@ -112,7 +177,15 @@ fn options(a: &Args) -> Result<FigureOptions, CliError> {
 }
 
 pub fn run(args: Args) -> Result<(), CliError> {
-    let opts = options(&args)?;
+    let mut opts = options(&args)?;
+    opts.measured = load_measured(&args)?;
+    if args.cut_sun_zenith.is_none() {
+        let near =
+            skylum_render::measured_maps::nearest_scan(&opts.measured, opts.cut_sun_zenith_deg);
+        if let Some(z) = near.and_then(|s| s.sun).map(|s| s.zenith().to_degrees()) {
+            opts.cut_sun_zenith_deg = (z * 100.0).round() / 100.0;
+        }
+    }
     if args.out.exists() && !args.out.is_dir() {
         return Err(CliError::input(format!(
             "--out {}: exists and is not a folder",
