@@ -153,6 +153,12 @@ fn targets(args: &Args) -> Result<Vec<TargetInfo>, CliError> {
 
 fn candidate_text(c: &Candidate, measure: Measure, absolute: bool) -> String {
     let mut s = format!("{}  error {:.6}", c.model.spec(), c.score.error);
+    if let Model::Preetham(p) = &c.model {
+        let (lo, hi) = skylum::fit::TURBIDITY_SEARCH;
+        if p.turbidity() <= lo || p.turbidity() >= hi {
+            let _ = write!(s, "  (at the end of the search range {lo}..{hi})");
+        }
+    }
     if absolute && measure == Measure::Relative && matches!(c.model, Model::Preetham(_)) {
         let _ = write!(s, "  (luminance scale k = {:.4})", c.score.scale);
     }
