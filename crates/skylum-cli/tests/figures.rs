@@ -73,8 +73,21 @@ fn figures_writes_every_file_it_lists_and_pngs_have_the_announced_size() {
             images += 1;
         }
     }
-    assert_eq!(images, 7, "Figs. 1, 3, 4, 5, 6, 7 and the table");
-    for id in ["fig1", "fig3", "fig4", "fig5", "fig6", "fig7", "table6"] {
+    assert_eq!(
+        images, 9,
+        "Figs. 1, 3, 4, 5, 6, 7, the table and two model sheets"
+    );
+    for id in [
+        "fig1",
+        "fig3",
+        "fig4",
+        "fig5",
+        "fig6",
+        "fig7",
+        "table6",
+        "models-relative",
+        "models-absolute",
+    ] {
         assert!(html.contains(&format!("id=\"{id}\"")), "{id}");
     }
     // Captions state the choices and count negative pixels (T = 1.6 has them).

@@ -45,6 +45,11 @@ pub struct FigureOptions {
     pub cie_dv_ev: (f64, f64),
     /// Sun zenith angles of the section-6 table, degrees (the review: 15 < theta_s < 70).
     pub table_sun_zeniths_deg: Vec<f64>,
+    /// Turbidity of Preetham and Hosek-Wilkie in the model sheets (the review: CIE type 12 is best
+    /// approximated by Preetham with T = 2.3..2.5).
+    pub models_turbidity: f64,
+    /// Ground albedo of Hosek-Wilkie in the model sheets.
+    pub hosek_albedo: f64,
 }
 
 impl Default for FigureOptions {
@@ -58,6 +63,8 @@ impl Default for FigureOptions {
             cut_sun_zenith_deg: 72.0,
             cie_dv_ev: (0.05, 0.40),
             table_sun_zeniths_deg: (3..=14).map(|k| 5.0 * k as f64).collect(),
+            models_turbidity: 2.4,
+            hosek_albedo: 0.1,
         }
     }
 }
@@ -89,7 +96,8 @@ pub fn render_all(
     progress: &(dyn Fn(usize, usize, &str) + Sync),
 ) -> Result<Vec<Figure>, RenderError> {
     let n_sun = opts.sun_zeniths_deg.len();
-    let total = 1 + 1 + 16 * n_sun + 15 * n_sun + 2 * 2 * opts.turbidities.len() * n_sun + 1;
+    let total =
+        1 + 1 + 16 * n_sun + 15 * n_sun + 2 * 2 * opts.turbidities.len() * n_sun + 1 + 7 * n_sun;
     let done = std::sync::atomic::AtomicUsize::new(0);
     let tick = |what: &str, n: usize| {
         let d = done.fetch_add(n, std::sync::atomic::Ordering::Relaxed) + n;
@@ -106,6 +114,8 @@ pub fn render_all(
     figs.push(fig67(out, opts, true, &|| tick("Fig. 7", 1))?);
     figs.push(table6(out, opts)?);
     tick("table", 1);
+    figs.push(models_sheet(out, opts, false, &|| tick("models", 1))?);
+    figs.push(models_sheet(out, opts, true, &|| tick("models", 1))?);
     write_index(out, opts, &figs)?;
     Ok(figs)
 }
@@ -657,6 +667,90 @@ fn fig67(
         f.id = id.into();
         f
     })
+}
+
+// ---------------------------------------------------------------------------------------------
+// Beyond the review: Preetham, Hosek-Wilkie and the CIE clear sky side by side.
+
+fn models_sheet(
+    out: &Path,
+    opts: &FigureOptions,
+    absolute: bool,
+    tick: &(dyn Fn() + Sync),
+) -> Result<Figure, RenderError> {
+    let t = opts.models_turbidity;
+    let al = opts.hosek_albedo;
+    let (lo, hi) = opts.cie_dv_ev;
+    let mut rows: Vec<(String, Model)> = vec![(
+        format!("Preetham T = {t}"),
+        Model::Preetham(preetham(t, PerezForm::Original)),
+    )];
+    let mut note = String::new();
+    match Model::parse(&format!("hosek:T={t},albedo={al}")) {
+        Ok(m) => rows.push((format!("Hosek-Wilkie T = {t}"), m)),
+        Err(e) => note = format!(" Hosek-Wilkie is not shown: {e}."),
+    }
+    if absolute {
+        rows.push((
+            format!("CIE 12, Dv/Ev {hi}"),
+            Model::Cie(cie(12, ZenithSource::DiffuseRatio(hi))),
+        ));
+        rows.push((
+            format!("CIE 12, Dv/Ev {lo}"),
+            Model::Cie(cie(12, ZenithSource::DiffuseRatio(lo))),
+        ));
+        rows.push((
+            format!("CIE 13, Dv/Ev {hi}"),
+            Model::Cie(cie(13, ZenithSource::DiffuseRatio(hi))),
+        ));
+    } else {
+        rows.push((
+            "CIE 12 (V-4)".into(),
+            Model::Cie(cie(12, ZenithSource::Relative)),
+        ));
+        rows.push((
+            "CIE 13 (V-5)".into(),
+            Model::Cie(cie(13, ZenithSource::Relative)),
+        ));
+    }
+    let (id, stem, quantity, what) = if absolute {
+        (
+            "models-absolute",
+            "models-absolute",
+            Quantity::Luminance,
+            "absolute luminance (cd/m^2)",
+        )
+    } else {
+        (
+            "models-relative",
+            "models-relative",
+            Quantity::RelativePercent,
+            "relative luminance (percent of the zenith)",
+        )
+    };
+    let mut f = render_sheet(
+        out,
+        opts,
+        SheetSpec {
+            id: "models",
+            stem,
+            title: format!("Preetham, Hosek-Wilkie and the CIE clear skies, {what}"),
+            caption: format!(
+                "Beyond the review: the model that replaced Preetham's in rendering (Hosek &                  Wilkie 2012, built to answer the review's findings; RGB data of the hw-skymodel                  crate, luminance = 683 x Rec. 709 Y) next to Preetham at the same turbidity                  T = {t} (option --models-turbidity; Hosek albedo {al}, --hosek-albedo) and the CIE                  clear skies 12 and 13{}.{note}",
+                if absolute {
+                    format!(" with Kittler & Darula eq. 12 at Dv/Ev = {lo}..{hi}")
+                } else {
+                    String::new()
+                }
+            ),
+            quantity,
+            row_labels: rows.iter().map(|(l, _)| l.clone()).collect(),
+            rows: rows.into_iter().map(|(_, m)| (m, None)).collect(),
+        },
+        tick,
+    )?;
+    f.id = id.into();
+    Ok(f)
 }
 
 // ---------------------------------------------------------------------------------------------

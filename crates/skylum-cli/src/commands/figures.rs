@@ -41,6 +41,12 @@ pub struct Args {
     /// Sun zenith angle of Fig. 3, degrees.
     #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
     cut_sun_zenith: Option<f64>,
+    /// Turbidity of Preetham and Hosek-Wilkie in the model comparison sheets.
+    #[arg(long, value_name = "T", allow_negative_numbers = true)]
+    models_turbidity: Option<f64>,
+    /// Ground albedo of Hosek-Wilkie in the model comparison sheets, 0..=1.
+    #[arg(long, value_name = "A", allow_negative_numbers = true)]
+    hosek_albedo: Option<f64>,
     /// The band of CIE absolute luminance, MIN..MAX of Dv/Ev in Kittler & Darula's eq. 12.
     #[arg(long, value_name = "MIN..MAX")]
     cie_dv_ev: Option<String>,
@@ -91,6 +97,22 @@ fn options(a: &Args) -> Result<FigureOptions, CliError> {
             )));
         }
         o.cut_sun_zenith_deg = z;
+    }
+    if let Some(t) = a.models_turbidity {
+        if !(t.is_finite() && (1.0..=10.0).contains(&t)) {
+            return Err(CliError::input(format!(
+                "--models-turbidity {t}: expected 1..=10 (the range of Hosek-Wilkie)"
+            )));
+        }
+        o.models_turbidity = t;
+    }
+    if let Some(al) = a.hosek_albedo {
+        if !(al.is_finite() && (0.0..=1.0).contains(&al)) {
+            return Err(CliError::input(format!(
+                "--hosek-albedo {al}: expected 0..=1"
+            )));
+        }
+        o.hosek_albedo = al;
     }
     if let Some(b) = &a.cie_dv_ev {
         let bad = || {

@@ -39,7 +39,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
                         "    {:<14} unit: {:<8} default: {:<10} valid: {}\n      {}\n",
                         p.key,
                         if p.unit.is_empty() { "-" } else { p.unit },
-                        p.default.unwrap_or("(required)"),
+                        p.default.unwrap_or("none"),
                         p.valid,
                         p.description
                     ));
