@@ -1,26 +1,19 @@
 //! `skylum cie-types`: the table of the 16 CIE standard general skies.
 
 use crate::cli_error::CliError;
-use clap::ValueEnum;
+use crate::commands::{print, TextFormat};
 use skylum::models::cie::CIE_TYPES;
-use std::io::Write;
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
     /// Output format.
-    #[arg(long, value_enum, default_value_t = Format::Text)]
-    format: Format,
-}
-
-#[derive(Clone, Copy, Debug, ValueEnum)]
-enum Format {
-    Text,
-    Json,
+    #[arg(long, value_enum, default_value_t = TextFormat::Text)]
+    format: TextFormat,
 }
 
 pub fn run(args: Args) -> Result<(), CliError> {
     let out = match args.format {
-        Format::Text => {
+        TextFormat::Text => {
             let mut s = String::from(
                 "CIE 2003 standard general skies (ISO 15469:2004 / CIE S 011/E:2003)\n\
                  type group    a      b      c      d      e    | Kittler-Darula eq. 12: B      C     D     E    | eq. 13: A1     A2\n",
@@ -64,7 +57,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
             );
             s
         }
-        Format::Json => {
+        TextFormat::Json => {
             let v: Vec<_> = CIE_TYPES
                 .iter()
                 .map(|t| {
@@ -88,7 +81,5 @@ pub fn run(args: Args) -> Result<(), CliError> {
             serde_json::to_string_pretty(&v).expect("json") + "\n"
         }
     };
-    std::io::stdout()
-        .write_all(out.as_bytes())
-        .map_err(|e| CliError::io("writing to standard output", e))
+    print(&out)
 }

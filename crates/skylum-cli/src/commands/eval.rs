@@ -1,13 +1,12 @@
 //! `skylum eval`: a model in the directions of a CSV file.
 
 use crate::cli_error::CliError;
-use crate::commands::{diagnostics_json, parse_model, warn};
+use crate::commands::{diagnostics_json, parse_model, print, warn};
 use crate::directions::read_directions;
 use crate::sun_args::SunArgs;
 use clap::ValueEnum;
 use skylum::field::SkyField;
 use std::fmt::Write as _;
-use std::io::Write;
 use std::path::PathBuf;
 
 #[derive(clap::Args, Debug)]
@@ -103,7 +102,5 @@ pub fn run(args: Args) -> Result<(), CliError> {
         }
     };
     warn(&field.diagnostics);
-    std::io::stdout()
-        .write_all(out.as_bytes())
-        .map_err(|e| CliError::io("writing to standard output", e))
+    print(&out)
 }

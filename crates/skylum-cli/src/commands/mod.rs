@@ -9,6 +9,23 @@ pub mod zenith;
 
 use skylum::diagnostics::{Diagnostic, DiagnosticLog};
 
+/// Output format of the commands that print a report: human-readable text or JSON.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum TextFormat {
+    /// Text for people.
+    Text,
+    /// JSON for programs.
+    Json,
+}
+
+/// Writes a command's output to standard output.
+pub fn print(out: &str) -> Result<(), crate::cli_error::CliError> {
+    use std::io::Write;
+    std::io::stdout()
+        .write_all(out.as_bytes())
+        .map_err(|e| crate::cli_error::CliError::io("writing to standard output", e))
+}
+
 /// Writes the findings as warnings on standard error.
 pub fn warn(log: &DiagnosticLog) {
     for line in log.lines() {

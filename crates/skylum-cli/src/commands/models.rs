@@ -1,27 +1,20 @@
 //! `skylum models`: every model with its parameters.
 
 use crate::cli_error::CliError;
-use clap::ValueEnum;
+use crate::commands::{print, TextFormat};
 use skylum::models::catalogue;
-use std::io::Write;
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
     /// Output format.
-    #[arg(long, value_enum, default_value_t = Format::Text)]
-    format: Format,
-}
-
-#[derive(Clone, Copy, Debug, ValueEnum)]
-enum Format {
-    Text,
-    Json,
+    #[arg(long, value_enum, default_value_t = TextFormat::Text)]
+    format: TextFormat,
 }
 
 pub fn run(args: Args) -> Result<(), CliError> {
     let mut out = String::new();
     match args.format {
-        Format::Text => {
+        TextFormat::Text => {
             for m in catalogue() {
                 out.push_str(&format!("{}\n  {}\n", m.name, m.summary));
                 out.push_str(&format!("  source: {}\n", m.source));
@@ -50,7 +43,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
                 out.push('\n');
             }
         }
-        Format::Json => {
+        TextFormat::Json => {
             let v: Vec<_> = catalogue()
                 .iter()
                 .map(|m| {
@@ -71,7 +64,5 @@ pub fn run(args: Args) -> Result<(), CliError> {
             out = serde_json::to_string_pretty(&v).expect("json") + "\n";
         }
     }
-    std::io::stdout()
-        .write_all(out.as_bytes())
-        .map_err(|e| CliError::io("writing to standard output", e))
+    print(&out)
 }

@@ -2,10 +2,9 @@
 
 use crate::cli_error::CliError;
 use crate::commands::{diagnostics_json, parse_model, warn};
+use crate::commands::{print, TextFormat};
 use crate::sun_args::SunArgs;
-use clap::ValueEnum;
 use skylum::diagnostics::DiagnosticLog;
-use std::io::Write;
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -15,14 +14,8 @@ pub struct Args {
     #[command(flatten)]
     sun: SunArgs,
     /// Output format.
-    #[arg(long, value_enum, default_value_t = Format::Text)]
-    format: Format,
-}
-
-#[derive(Clone, Copy, Debug, ValueEnum)]
-enum Format {
-    Text,
-    Json,
+    #[arg(long, value_enum, default_value_t = TextFormat::Text)]
+    format: TextFormat,
 }
 
 pub fn run(args: Args) -> Result<(), CliError> {
@@ -33,7 +26,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
     let mut log = DiagnosticLog::new();
     log.extend(sky.diagnostics());
     let out = match args.format {
-        Format::Text => {
+        TextFormat::Text => {
             let mut s = format!(
                 "model: {}\nsun: zenith {} deg, azimuth {} deg\n",
                 model.spec(),
@@ -53,7 +46,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
             }
             s
         }
-        Format::Json => {
+        TextFormat::Json => {
             let v = serde_json::json!({
                 "model": model.spec(),
                 "sun_zenith_deg": args.sun.sun_zenith,
@@ -67,7 +60,5 @@ pub fn run(args: Args) -> Result<(), CliError> {
         }
     };
     warn(&log);
-    std::io::stdout()
-        .write_all(out.as_bytes())
-        .map_err(|e| CliError::io("writing to standard output", e))
+    print(&out)
 }
