@@ -702,6 +702,19 @@ mod tests {
     }
 
     #[test]
+    fn the_horizon_takes_the_gradation_limit_one() {
+        // ISO 15469: phi(Z = 90 deg) = 1. Type 12 (a = -1, b = -0.32; c = 10, d = -3, e = 0.45),
+        // sun at Zs = 30, view on the horizon opposite the sun: chi = 120 deg.
+        let f = |chi: f64| {
+            1.0 + 10.0 * ((-3.0 * chi).exp() - (-3.0 * PI / 2.0).exp()) + 0.45 * chi.cos().powi(2)
+        };
+        let phi0 = 1.0 - (-0.32f64).exp();
+        let want = f(120f64.to_radians()) / (f(30f64.to_radians()) * phi0);
+        let got = rel(12, 30.0, 90.0, 180.0, 0.0);
+        assert!((got - want).abs() < 1e-12, "{got} vs {want}");
+    }
+
+    #[test]
     fn type_16_is_moon_spencer() {
         assert!((rel(16, 40.0, 60.0, 10.0, 0.0) - (1.0 + 2.0 * 0.5) / 3.0).abs() < 1e-15);
         assert!((rel(16, 40.0, 90.0, 10.0, 0.0) - 1.0 / 3.0).abs() < 1e-15);
