@@ -383,7 +383,7 @@ pub fn peak_azimuth(sky: &MeasuredSky) -> Option<f64> {
     }
     let (mut cx, mut cy) = (0.0, 0.0);
     for (_, mut ring) in rings {
-        if ring.len() < 16 || ring.iter().any(|s| s.bad.is_some() && s.luminance <= 0.0) {
+        if ring.len() < 16 {
             continue;
         }
         ring.sort_by(|a, b| a.direction.azimuth().total_cmp(&b.direction.azimuth()));
