@@ -433,7 +433,7 @@ pub fn fig2(
         let z = |s: &MeasuredSky| s.sun.map(|s| s.zenith()).unwrap_or(f64::INFINITY);
         z(a).total_cmp(&z(b))
     });
-    let px = circle_px.max(120);
+    let px = (3 * circle_px).max(320);
     let scale = DecadeScale::fitting(
         order
             .iter()
