@@ -45,6 +45,14 @@ pub struct FigureOptions {
     pub cie_dv_ev: (f64, f64),
     /// Sun zenith angles of the section-6 table, degrees (the review: 15 < theta_s < 70).
     pub table_sun_zeniths_deg: Vec<f64>,
+    /// Measured scans: with any, Fig. 2 is drawn and Fig. 3 gets the measured line of the scan
+    /// nearest its sun zenith ([`crate::measured_maps`]).
+    pub measured: Vec<skylum::measured::MeasuredSky>,
+    /// Turbidity of Preetham and Hosek-Wilkie in the model sheets (the review: CIE type 12 is best
+    /// approximated by Preetham with T = 2.3..2.5).
+    pub models_turbidity: f64,
+    /// Ground albedo of Hosek-Wilkie in the model sheets.
+    pub hosek_albedo: f64,
 }
 
 impl Default for FigureOptions {
@@ -58,6 +66,9 @@ impl Default for FigureOptions {
             cut_sun_zenith_deg: 72.0,
             cie_dv_ev: (0.05, 0.40),
             table_sun_zeniths_deg: (3..=14).map(|k| 5.0 * k as f64).collect(),
+            measured: Vec::new(),
+            models_turbidity: 2.4,
+            hosek_albedo: 0.1,
         }
     }
 }
@@ -89,7 +100,14 @@ pub fn render_all(
     progress: &(dyn Fn(usize, usize, &str) + Sync),
 ) -> Result<Vec<Figure>, RenderError> {
     let n_sun = opts.sun_zeniths_deg.len();
-    let total = 1 + 1 + 16 * n_sun + 15 * n_sun + 2 * 2 * opts.turbidities.len() * n_sun + 1;
+    let total = 1
+        + usize::from(!opts.measured.is_empty())
+        + 1
+        + 16 * n_sun
+        + 15 * n_sun
+        + 2 * 2 * opts.turbidities.len() * n_sun
+        + 1
+        + 7 * n_sun;
     let done = std::sync::atomic::AtomicUsize::new(0);
     let tick = |what: &str, n: usize| {
         let d = done.fetch_add(n, std::sync::atomic::Ordering::Relaxed) + n;
@@ -98,6 +116,15 @@ pub fn render_all(
     let mut figs = Vec::new();
     figs.push(fig1(out)?);
     tick("Fig. 1", 1);
+    if !opts.measured.is_empty() {
+        figs.push(crate::measured_maps::fig2(
+            out,
+            &opts.measured,
+            opts.projection,
+            opts.circle_px,
+        )?);
+        tick("Fig. 2", 1);
+    }
     figs.push(fig3(out, opts)?);
     tick("Fig. 3", 1);
     figs.push(fig4(out, opts, &|| tick("Fig. 4", 1))?);
@@ -106,6 +133,8 @@ pub fn render_all(
     figs.push(fig67(out, opts, true, &|| tick("Fig. 7", 1))?);
     figs.push(table6(out, opts)?);
     tick("table", 1);
+    figs.push(models_sheet(out, opts, false, &|| tick("models", 1))?);
+    figs.push(models_sheet(out, opts, true, &|| tick("models", 1))?);
     write_index(out, opts, &figs)?;
     Ok(figs)
 }
@@ -405,6 +434,28 @@ fn fig3(out: &Path, opts: &FigureOptions) -> Result<Figure, RenderError> {
             },
         ],
     };
+    let mut plot = plot;
+    let mut measured_note = String::new();
+    if let Some(scan) = crate::measured_maps::nearest_scan(&opts.measured, sz) {
+        let pts = crate::measured_maps::measured_cut_points(scan);
+        let msz = scan
+            .sun
+            .map(|s| s.zenith().to_degrees())
+            .unwrap_or(f64::NAN);
+        measured_note = format!(
+            " Blue: the measured scan {} (sun zenith {msz:.2} deg), its {} samples within {} deg of \
+             azimuth of the solar vertical.",
+            scan.name,
+            pts.len(),
+            crate::measured_maps::CUT_TOLERANCE_DEG
+        );
+        plot.series.push(Series {
+            name: format!("measured {} (sun zenith {msz:.1} deg)", scan.name),
+            points: pts,
+            colour: [30, 60, 220],
+            dashed: false,
+        });
+    }
     let size = (900u32, 560u32);
     plot.save_png(&png, size)?;
     plot.save_svg(&svg, size)?;
@@ -420,7 +471,7 @@ fn fig3(out: &Path, opts: &FigureOptions) -> Result<Figure, RenderError> {
              Kittler & Darula eq. 12 at Dv/Ev = {hi} (red, maximum) and {lo} (green, minimum); \
              dashed: Preetham / CIE x 10. Options: --cut-turbidity {t}, --cut-sun-zenith {sz}, \
              --cie-dv-ev {lo}..{hi} (the review's band is Kittler & Darula 2006's recommended \
-             values, whose table skylum does not have). Log scale; step 0.5 deg."
+             values, whose table skylum does not have). Log scale; step 0.5 deg.{measured_note}"
         ),
         size: (size.0 as usize, size.1 as usize),
         diagnostics: collect_diagnostics(&[&log]),
@@ -657,6 +708,90 @@ fn fig67(
         f.id = id.into();
         f
     })
+}
+
+// ---------------------------------------------------------------------------------------------
+// Beyond the review: Preetham, Hosek-Wilkie and the CIE clear sky side by side.
+
+fn models_sheet(
+    out: &Path,
+    opts: &FigureOptions,
+    absolute: bool,
+    tick: &(dyn Fn() + Sync),
+) -> Result<Figure, RenderError> {
+    let t = opts.models_turbidity;
+    let al = opts.hosek_albedo;
+    let (lo, hi) = opts.cie_dv_ev;
+    let mut rows: Vec<(String, Model)> = vec![(
+        format!("Preetham T = {t}"),
+        Model::Preetham(preetham(t, PerezForm::Original)),
+    )];
+    let mut note = String::new();
+    match Model::parse(&format!("hosek:T={t},albedo={al}")) {
+        Ok(m) => rows.push((format!("Hosek-Wilkie T = {t}"), m)),
+        Err(e) => note = format!(" Hosek-Wilkie is not shown: {e}."),
+    }
+    if absolute {
+        rows.push((
+            format!("CIE 12, Dv/Ev {hi}"),
+            Model::Cie(cie(12, ZenithSource::DiffuseRatio(hi))),
+        ));
+        rows.push((
+            format!("CIE 12, Dv/Ev {lo}"),
+            Model::Cie(cie(12, ZenithSource::DiffuseRatio(lo))),
+        ));
+        rows.push((
+            format!("CIE 13, Dv/Ev {hi}"),
+            Model::Cie(cie(13, ZenithSource::DiffuseRatio(hi))),
+        ));
+    } else {
+        rows.push((
+            "CIE 12 (V-4)".into(),
+            Model::Cie(cie(12, ZenithSource::Relative)),
+        ));
+        rows.push((
+            "CIE 13 (V-5)".into(),
+            Model::Cie(cie(13, ZenithSource::Relative)),
+        ));
+    }
+    let (id, stem, quantity, what) = if absolute {
+        (
+            "models-absolute",
+            "models-absolute",
+            Quantity::Luminance,
+            "absolute luminance (cd/m^2)",
+        )
+    } else {
+        (
+            "models-relative",
+            "models-relative",
+            Quantity::RelativePercent,
+            "relative luminance (percent of the zenith)",
+        )
+    };
+    let mut f = render_sheet(
+        out,
+        opts,
+        SheetSpec {
+            id: "models",
+            stem,
+            title: format!("Preetham, Hosek-Wilkie and the CIE clear skies, {what}"),
+            caption: format!(
+                "Beyond the review: the model that replaced Preetham's in rendering (Hosek &                  Wilkie 2012, built to answer the review's findings; RGB data of the hw-skymodel                  crate, luminance = 683 x Rec. 709 Y) next to Preetham at the same turbidity                  T = {t} (option --models-turbidity; Hosek albedo {al}, --hosek-albedo) and the CIE                  clear skies 12 and 13{}.{note}",
+                if absolute {
+                    format!(" with Kittler & Darula eq. 12 at Dv/Ev = {lo}..{hi}")
+                } else {
+                    String::new()
+                }
+            ),
+            quantity,
+            row_labels: rows.iter().map(|(l, _)| l.clone()).collect(),
+            rows: rows.into_iter().map(|(_, m)| (m, None)).collect(),
+        },
+        tick,
+    )?;
+    f.id = id.into();
+    Ok(f)
 }
 
 // ---------------------------------------------------------------------------------------------

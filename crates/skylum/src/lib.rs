@@ -15,7 +15,11 @@
 //! - [`field`]: a sky evaluated over many directions;
 //! - [`grid`]: the directions of an image's pixels in a projection, and a sky evaluated on them;
 //! - [`integrate`]: integrals over the hemisphere (illuminance from luminance);
-//! - [`projection`]: image plane <-> hemisphere (stereographic, equidistant, equisolid, equirectangular).
+//! - [`projection`]: image plane <-> hemisphere (stereographic, equidistant, equisolid, equirectangular);
+//! - [`compare`]: two skies held against each other (statistics of a / b over the hemisphere);
+//! - [`fit`]: the parameters of a model that fit a measured (or another model's) sky best;
+//! - [`sun`]: the sun's position from place and time (NREL SPA; Preetham 1999 A.6);
+//! - [`measured`]: measured sky scans (directions, luminance, solid angles) and their readers.
 //!
 //! ## Example
 //!
@@ -48,17 +52,21 @@
 
 pub mod angles;
 pub mod colour;
+pub mod compare;
 pub mod diagnostics;
 pub mod error;
 pub mod field;
+pub mod fit;
 pub mod grid;
 pub mod integrate;
+pub mod measured;
 pub mod models;
 pub mod perez;
 pub mod projection;
 pub mod sample;
 pub mod spec;
 pub mod spectrum;
+pub mod sun;
 pub mod sunlight;
 
 pub use error::Error;

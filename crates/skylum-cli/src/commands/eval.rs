@@ -1,13 +1,12 @@
 //! `skylum eval`: a model in the directions of a CSV file.
 
 use crate::cli_error::CliError;
-use crate::commands::{diagnostics_json, parse_model, warn};
+use crate::commands::{diagnostics_json, parse_model, print, warn};
 use crate::directions::read_directions;
 use crate::sun_args::SunArgs;
 use clap::ValueEnum;
 use skylum::field::SkyField;
 use std::fmt::Write as _;
-use std::io::Write;
 use std::path::PathBuf;
 
 #[derive(clap::Args, Debug)]
@@ -93,8 +92,8 @@ pub fn run(args: Args) -> Result<(), CliError> {
             let z = sky.zenith();
             let v = serde_json::json!({
                 "model": model.spec(),
-                "sun_zenith_deg": args.sun.sun_zenith,
-                "sun_azimuth_deg": args.sun.sun_azimuth,
+                "sun_zenith_deg": crate::sun_args::degrees(sun.zenith()),
+                "sun_azimuth_deg": crate::sun_args::degrees(sun.azimuth()),
                 "zenith_luminance": z.luminance,
                 "samples": rows,
                 "diagnostics": diagnostics_json(&field.diagnostics),
@@ -103,7 +102,5 @@ pub fn run(args: Args) -> Result<(), CliError> {
         }
     };
     warn(&field.diagnostics);
-    std::io::stdout()
-        .write_all(out.as_bytes())
-        .map_err(|e| CliError::io("writing to standard output", e))
+    print(&out)
 }

@@ -2,10 +2,9 @@
 
 use crate::cli_error::CliError;
 use crate::commands::{diagnostics_json, parse_model, warn};
+use crate::commands::{print, TextFormat};
 use crate::sun_args::SunArgs;
-use clap::ValueEnum;
 use skylum::diagnostics::DiagnosticLog;
-use std::io::Write;
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -15,14 +14,8 @@ pub struct Args {
     #[command(flatten)]
     sun: SunArgs,
     /// Output format.
-    #[arg(long, value_enum, default_value_t = Format::Text)]
-    format: Format,
-}
-
-#[derive(Clone, Copy, Debug, ValueEnum)]
-enum Format {
-    Text,
-    Json,
+    #[arg(long, value_enum, default_value_t = TextFormat::Text)]
+    format: TextFormat,
 }
 
 pub fn run(args: Args) -> Result<(), CliError> {
@@ -33,12 +26,12 @@ pub fn run(args: Args) -> Result<(), CliError> {
     let mut log = DiagnosticLog::new();
     log.extend(sky.diagnostics());
     let out = match args.format {
-        Format::Text => {
+        TextFormat::Text => {
             let mut s = format!(
                 "model: {}\nsun: zenith {} deg, azimuth {} deg\n",
                 model.spec(),
-                args.sun.sun_zenith,
-                args.sun.sun_azimuth
+                crate::sun_args::degrees(sun.zenith()),
+                crate::sun_args::degrees(sun.azimuth())
             );
             match z.luminance {
                 Some(l) => s.push_str(&format!("zenith luminance: {l} cd/m^2\n")),
@@ -53,11 +46,11 @@ pub fn run(args: Args) -> Result<(), CliError> {
             }
             s
         }
-        Format::Json => {
+        TextFormat::Json => {
             let v = serde_json::json!({
                 "model": model.spec(),
-                "sun_zenith_deg": args.sun.sun_zenith,
-                "sun_azimuth_deg": args.sun.sun_azimuth,
+                "sun_zenith_deg": crate::sun_args::degrees(sun.zenith()),
+                "sun_azimuth_deg": crate::sun_args::degrees(sun.azimuth()),
                 "luminance": z.luminance,
                 "x": z.chromaticity.map(|c| c[0]),
                 "y": z.chromaticity.map(|c| c[1]),
@@ -67,7 +60,5 @@ pub fn run(args: Args) -> Result<(), CliError> {
         }
     };
     warn(&log);
-    std::io::stdout()
-        .write_all(out.as_bytes())
-        .map_err(|e| CliError::io("writing to standard output", e))
+    print(&out)
 }
