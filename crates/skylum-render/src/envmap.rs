@@ -524,7 +524,8 @@ fn unit(z: f64, a: f64) -> [f64; 3] {
     [sz * sa, sz * ca, cz]
 }
 
-/// The pixels the disc touches, with their coverage (fraction of subsamples inside the disc).
+/// The pixels the disc touches above the horizon, with their coverage (fraction of subsamples
+/// inside the disc and above the horizon).
 pub fn sun_coverage(grid: &PixelGrid, disc: &SunDisc) -> Vec<(usize, usize, f64)> {
     let s: Sun = disc.sun();
     let sv = s.direction().unit_vector();
@@ -587,7 +588,8 @@ pub fn sun_coverage(grid: &PixelGrid, disc: &SunDisc) -> Vec<(usize, usize, f64)
                     let (x, y) = grid.plane_of_pixel(qx, qy);
                     if let Some((z, az)) = grid.projection.to_sphere(x, y, &grid.orientation) {
                         let v = unit(z, az);
-                        if v[0] * sv[0] + v[1] * sv[1] + v[2] * sv[2] >= cos_r {
+                        // Only the part of the disc above the horizon is seen.
+                        if z <= FRAC_PI_2 && v[0] * sv[0] + v[1] * sv[1] + v[2] * sv[2] >= cos_r {
                             inside += 1;
                         }
                     }
@@ -626,9 +628,38 @@ fn frame(s: [f64; 3]) -> ([f64; 3], [f64; 3]) {
     (e1, e2)
 }
 
+/// The fraction of the disc's solid angle above the horizon (1 unless the sun is within its
+/// radius of the horizon): a 256 x 256 midpoint rule over the disc in polar coordinates about
+/// its centre, weighted by `sin rho`.
+pub fn visible_fraction(disc: &SunDisc) -> f64 {
+    let r = disc.radius();
+    let s = disc.sun();
+    if s.zenith() + r <= FRAC_PI_2 {
+        return 1.0;
+    }
+    let sv = s.direction().unit_vector();
+    let (e1, e2) = frame(sv);
+    let n = 256;
+    let (mut seen, mut all) = (0.0, 0.0);
+    for a in 0..n {
+        let rho = (a as f64 + 0.5) * r / n as f64;
+        let (sr, cr) = rho.sin_cos();
+        for b in 0..n {
+            let t = (b as f64 + 0.5) * TAU / n as f64;
+            let vz = cr * sv[2] + sr * (t.cos() * e1[2] + t.sin() * e2[2]);
+            all += sr;
+            if vz >= 0.0 {
+                seen += sr;
+            }
+        }
+    }
+    seen / all
+}
+
 /// Draws the disc: each touched pixel becomes `(1 - f) sky + f_n L_sun`, where `f` is its
-/// coverage and `f_n = f Omega_sun / sum(f Omega)` the coverage normalised so that the pixels
-/// hold the disc's energy exactly. If no subsample hit the disc, the pixel of its centre takes it.
+/// coverage and `f_n = f Omega_seen / sum(f Omega)` the coverage normalised so that the pixels
+/// hold the energy of the disc's visible part exactly (`Omega_seen` = solid angle times
+/// [`visible_fraction`]). If no subsample hit the disc, the pixel of its centre takes it.
 fn draw_sun(grid: &PixelGrid, disc: &SunDisc, pixels: &mut [[f32; 3]], enc: &Encoder) {
     let mut cov = sun_coverage(grid, disc);
     if cov.is_empty() {
@@ -647,8 +678,9 @@ fn draw_sun(grid: &PixelGrid, disc: &SunDisc, pixels: &mut [[f32; 3]], enc: &Enc
         return;
     }
     let l = enc.encode(disc.xyz());
+    let seen = disc.solid_angle() * visible_fraction(disc);
     for (i, j, f) in cov {
-        let fnorm = f * disc.solid_angle() / weight;
+        let fnorm = f * seen / weight;
         let p = &mut pixels[j * grid.width + i];
         for k in 0..3 {
             p[k] = ((1.0 - f.min(1.0)) * p[k] as f64 + fnorm * l[k]) as f32;
@@ -880,6 +912,47 @@ mod tests {
                 "{w}x{h}: {energy} vs {want}"
             );
         }
+    }
+
+    #[test]
+    fn a_setting_sun_is_cut_by_the_horizon() {
+        // Sun centre 0.1 deg above the horizon, radius 0.2667 deg: part of the disc is below.
+        let s = Sun::from_degrees(89.9, 200.0).unwrap();
+        let sky = Model::parse("preetham:T=3").unwrap().sky(s).unwrap();
+        let disc = SunDisc::preetham(s, 3.0).unwrap();
+        let f = visible_fraction(&disc);
+        // Circular segment: h = 0.1 + 0.2667 of the 0.5334 deg diameter is above.
+        let (r, d) = (0.2667f64, 0.1f64);
+        let seg = (r * r * (d / r).acos() - d * (r * r - d * d).sqrt()) / (PI * r * r);
+        assert!((f - (1.0 - seg)).abs() < 2e-3, "{f} vs {}", 1.0 - seg);
+        let mut o = opts(Layout::Equirect, 4096, 2048);
+        o.encoding = Encoding::Grey;
+        o.units = Units::Luminance;
+        let plain = render(&sky, "preetham:T=3", None, &o).unwrap();
+        let lit = render(&sky, "preetham:T=3", Some(&disc), &o).unwrap();
+        let grid = o.layout.grid(4096, 2048);
+        let mut energy = 0.0;
+        for j in 0..2048 {
+            for i in 0..4096 {
+                let d = lit.at(i, j)[1] as f64 - plain.at(i, j)[1] as f64;
+                if d != 0.0 {
+                    assert!(j < 1024, "sun below the horizon at row {j}");
+                    energy += d * pixel_solid_angle(&grid, i, j);
+                }
+            }
+        }
+        // This dim setting sun (air mass ~36) is only a few times brighter than the sky it
+        // covers, so the sky it replaces counts: add it back.
+        let behind: f64 = sun_coverage(&grid, &disc)
+            .iter()
+            .map(|&(i, j, c)| c * plain.at(i, j)[1] as f64 * pixel_solid_angle(&grid, i, j))
+            .sum();
+        let want = disc.luminance() * disc.solid_angle() * f;
+        let got = energy + behind;
+        assert!(
+            (got / want - 1.0).abs() < 2e-3,
+            "{got} vs {want} (sky behind {behind})"
+        );
     }
 
     #[test]
