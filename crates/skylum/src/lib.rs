@@ -20,6 +20,13 @@
 //! - [`fit`]: the parameters of a model that fit a measured (or another model's) sky best;
 //! - [`sun`]: the sun's position from place and time (NREL SPA; Preetham 1999 A.6);
 //! - [`measured`]: measured sky scans (directions, luminance, solid angles) and their readers.
+//! - [`colour`]: CIE 1931 colour matching functions, spectra, the CIE daylight basis and D
+//!   illuminants, XYZ to linear sRGB and ACES2065-1;
+//! - [`spectrum`]: spectral sky radiance through the daylight basis, and colour for
+//!   luminance-only skies from a stated white;
+//! - [`sunlight`]: Preetham's spectrally attenuated sun and the solar disc;
+//! - bulk evaluation at full speed: [`field::evaluate_rows`] (every core with the default
+//!   feature `parallel`).
 //!
 //! ## Example
 //!
