@@ -805,6 +805,7 @@ mod bulk_tests {
             "cie:type=15,Lz=1",
             "cie:type=16,Lz=2000",
             "perez:dni=600,dhi=150,doy=172",
+            #[cfg(feature = "hosek")]
             "hosek:T=3,albedo=0.1",
         ];
         let g = grid();
