@@ -18,7 +18,6 @@
 //! Readers ([`csv`], [`kider`]) parse text handed to them with the name of its source, so that
 //! every complaint names the file and the line ([`Problem`]); opening files is the caller's job.
 
-pub mod cmf_interim;
 pub mod csv;
 pub mod kider;
 

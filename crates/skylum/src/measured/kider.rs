@@ -7,7 +7,7 @@
 //! `wavelength_nm <TAB> radiance` rows in W m^-2 sr^-1 nm^-1.
 //!
 //! Per direction, with the CIE 1931 2-degree colour matching functions at 1 nm
-//! ([`super::cmf_interim`]) and the CIE 15:2004 summation (eq. 7.1, `delta lambda = 1 nm`):
+//! ([`crate::colour::cmf_table`]) and the CIE 15:2004 summation (eq. 7.1, `delta lambda = 1 nm`):
 //! `X = 683 lm/W sum S(lambda) xbar(lambda)`, likewise `Y` (the luminance, cd/m^2) and `Z`, over
 //! 380..=780 nm; chromaticity `x = X / (X + Y + Z)`, `y = Y / (X + Y + Z)`. Every wavelength of
 //! 380..=780 must be present.
@@ -21,7 +21,18 @@
 //! The place and the local time zone default to the published data's: Rhodes Hall, Cornell
 //! University, 42.443449 N, 76.481962 W, EDT = UTC-4 ([`CORNELL`], [`EDT_OFFSET_S`]).
 
-use super::cmf_interim::{cie1931_xyz_bar, END_NM, START_NM};
+/// First and last wavelength of the luminance integral, nm (Kider et al.'s README: 380..780).
+const START_NM: u32 = 380;
+const END_NM: u32 = 780;
+
+/// `[xbar, ybar, zbar]` of the CIE 1931 2-degree observer at an integer wavelength, from the
+/// project's one table ([`crate::colour::cmf_table`], 360..=830 nm); `None` outside it.
+fn cie1931_xyz_bar(nm: u32) -> Option<[f64; 3]> {
+    let first = crate::colour::CMF_START_NM as u32;
+    crate::colour::cmf_table()
+        .get(nm.checked_sub(first)? as usize)
+        .copied()
+}
 use super::{MeasuredSample, MeasuredSky, Problem, ReadError, Site, Spectrum};
 use crate::angles::{SkyDirection, Sun};
 use crate::sun::{solar_position, SpaConditions, SunAlgorithm};
@@ -428,7 +439,7 @@ mod tests {
     fn equal_energy_spectrum_integrates_in_closed_form() {
         // S = c (flat): Y = 683 c sum ybar, and x = y = 1/3 to the table's normalisation. With
         // sum ybar over 380..780 at 1 nm = 106.856 (the table's own sum, checked independently in
-        // cmf_interim), c = 0.01 gives Y = 683 * 0.01 * 106.856 = 729.8 cd/m^2.
+        // colour::cmf_table), c = 0.01 gives Y = 683 * 0.01 * 106.856 = 729.8 cd/m^2.
         let s = parse_spectrum("f", &file(350, 2500, |_| 0.01)).unwrap();
         let (y, c) = luminance_and_chromaticity("f", &s).unwrap();
         let ybar_sum: f64 = (380..=780).map(|nm| cie1931_xyz_bar(nm).unwrap()[1]).sum();
