@@ -2,13 +2,13 @@
 
 use crate::cli_error::CliError;
 use crate::commands::warn;
+use crate::commands::{check_png, numbered};
 use crate::sun_args::{degrees, SunRangeArgs};
 use clap::ValueEnum;
 use skylum::compare::{compare_skies, Comparison, DEFAULT_BANDS};
 use skylum::diagnostics::DiagnosticLog;
 use skylum::models::Model;
 use std::fmt::Write as _;
-use std::io::Write;
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -33,34 +33,6 @@ pub struct Args {
     /// Diameter of the map, pixels.
     #[arg(long = "map-size", value_name = "PX", default_value_t = 400)]
     map_size: usize,
-}
-
-/// `FILE.png`, or `FILE-z<zenith>.png` when there are several sun angles.
-pub fn numbered(path: &std::path::Path, many: bool, zenith_deg: f64) -> std::path::PathBuf {
-    if !many {
-        return path.to_path_buf();
-    }
-    let stem = path
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    path.with_file_name(format!("{stem}-z{zenith_deg}.png"))
-}
-
-/// Checks that an output file name ends in .png.
-pub fn check_png(flag: &str, path: &std::path::Path) -> Result<(), CliError> {
-    if path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(|e| e.to_ascii_lowercase())
-        != Some("png".into())
-    {
-        return Err(CliError::input(format!(
-            "{flag} {}: written as PNG; give a file name ending in .png",
-            path.display()
-        )));
-    }
-    Ok(())
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
@@ -227,7 +199,5 @@ pub fn run(args: Args) -> Result<(), CliError> {
         }
     };
     warn(&log);
-    std::io::stdout()
-        .write_all(out.as_bytes())
-        .map_err(|e| CliError::io("writing to standard output", e))
+    crate::commands::print(&out)
 }

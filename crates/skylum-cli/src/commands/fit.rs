@@ -1,6 +1,7 @@
 //! `skylum fit`: the parameters of a model that fit a sky best (a measured scan or a model).
 
 use crate::cli_error::CliError;
+use crate::commands::numbered;
 use crate::measured_io::{self, MeasuredArgs};
 use crate::sun_args::{degrees, SunRangeArgs};
 use clap::ValueEnum;
@@ -9,7 +10,6 @@ use skylum::fit::{fit_cie, fit_preetham, Candidate, Fit, Measure, Target};
 use skylum::models::Model;
 use skylum::perez::PerezForm;
 use std::fmt::Write as _;
-use std::io::Write;
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -187,7 +187,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
         }
     );
     if let Some(m) = &args.residual_map {
-        crate::commands::compare::check_png("--residual-map", m)?;
+        crate::commands::check_png("--residual-map", m)?;
         crate::commands::map::check_size(args.map_size)?;
     }
     if let Some(c) = &args.cut {
@@ -301,25 +301,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
         .expect("json")
             + "\n",
     };
-    std::io::stdout()
-        .write_all(out.as_bytes())
-        .map_err(|e| CliError::io("writing to standard output", e))
-}
-
-/// `FILE.ext`, or `FILE-z<zenith>.ext` when there are several targets.
-fn numbered(path: &std::path::Path, many: bool, zenith_deg: f64) -> std::path::PathBuf {
-    if !many {
-        return path.to_path_buf();
-    }
-    let stem = path
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let ext = path
-        .extension()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    path.with_file_name(format!("{stem}-z{zenith_deg}.{ext}"))
+    crate::commands::print(&out)
 }
 
 /// The residual map and the solar-vertical cut of one fit, as requested.

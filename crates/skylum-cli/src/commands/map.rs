@@ -1,6 +1,7 @@
 //! `skylum map`: one sky, or two in a split circle, as a false-colour PNG.
 
 use crate::cli_error::CliError;
+use crate::commands::check_png;
 use crate::commands::{parse_model, warn};
 use crate::sun_args::SunArgs;
 use skylum::grid::PixelGrid;
@@ -95,18 +96,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
             )))
         }
     };
-    if args
-        .output
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(|e| e.to_ascii_lowercase())
-        != Some("png".into())
-    {
-        return Err(CliError::input(format!(
-            "-o {}: the map is written as PNG; give a file name ending in .png",
-            args.output.display()
-        )));
-    }
+    check_png("-o", &args.output)?;
     let quantity = if args.relative {
         Quantity::RelativePercent
     } else {
@@ -162,25 +152,10 @@ pub fn run(args: Args) -> Result<(), CliError> {
     Ok(())
 }
 
-fn check_png(path: &std::path::Path) -> Result<(), CliError> {
-    if path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(|e| e.to_ascii_lowercase())
-        != Some("png".into())
-    {
-        return Err(CliError::input(format!(
-            "-o {}: the map is written as PNG; give a file name ending in .png",
-            path.display()
-        )));
-    }
-    Ok(())
-}
-
 /// `skylum map --measured PATH`: the scan's samples as dots (decade scale of cd/m^2), the sun
 /// marked, bad samples hollow with a cross.
 fn run_measured(args: &Args, path: &str, projection: Projection) -> Result<(), CliError> {
-    check_png(&args.output)?;
+    check_png("-o", &args.output)?;
     if args.lower.is_some() || args.relative {
         return Err(CliError::input(
             "--measured draws luminance of one scan: --lower and --relative do not apply",

@@ -66,3 +66,34 @@ pub fn parse_model(spec: &str) -> Result<skylum::models::Model, crate::cli_error
     skylum::models::Model::parse(spec)
         .map_err(|e| crate::cli_error::CliError::input(format!("--model {spec}: {e}")))
 }
+
+/// Checks that an output file name ends in `.png`; `flag` names the option in the message.
+pub fn check_png(flag: &str, path: &std::path::Path) -> Result<(), crate::cli_error::CliError> {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(|e| e.to_ascii_lowercase());
+    if ext.as_deref() != Some("png") {
+        return Err(crate::cli_error::CliError::input(format!(
+            "{flag} {}: written as PNG; give a file name ending in .png",
+            path.display()
+        )));
+    }
+    Ok(())
+}
+
+/// `FILE.ext`, or `FILE-z<zenith>.ext` when there are several targets.
+pub fn numbered(path: &std::path::Path, many: bool, zenith_deg: f64) -> std::path::PathBuf {
+    if !many {
+        return path.to_path_buf();
+    }
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let ext = path
+        .extension()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    path.with_file_name(format!("{stem}-z{zenith_deg}.{ext}"))
+}

@@ -3,7 +3,6 @@
 use crate::cli_error::CliError;
 use clap::ValueEnum;
 use skylum::sun::{solar_position, SpaConditions, SunAlgorithm};
-use std::io::Write;
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -103,7 +102,5 @@ pub fn run(args: Args) -> Result<(), CliError> {
             serde_json::to_string_pretty(&v).expect("json") + "\n"
         }
     };
-    std::io::stdout()
-        .write_all(out.as_bytes())
-        .map_err(|e| CliError::io("writing to standard output", e))
+    crate::commands::print(&out)
 }
