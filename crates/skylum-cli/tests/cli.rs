@@ -1,41 +1,7 @@
 //! Integration tests: run the `skylum` binary.
 
-use std::io::Write;
-use std::process::{Command, Output, Stdio};
-
-fn skylum(args: &[&str], stdin: Option<&str>) -> Output {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_skylum"))
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("run skylum");
-    {
-        let mut si = child.stdin.take().unwrap();
-        if let Some(s) = stdin {
-            si.write_all(s.as_bytes()).unwrap();
-        }
-    }
-    child.wait_with_output().unwrap()
-}
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
-}
-
-/// Asserts exit status 2, one error message containing every `needle`, and no panic.
-fn assert_bad(out: &Output, needles: &[&str]) {
-    let err = text(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "stderr: {err}");
-    assert!(
-        !err.contains("panicked") && !err.contains("RUST_BACKTRACE"),
-        "{err}"
-    );
-    for n in needles {
-        assert!(err.contains(n), "missing '{n}' in: {err}");
-    }
-}
+mod common;
+use common::*;
 
 const DIRS: &str = "zenith_deg,azimuth_deg\n0,0\n45,180\n60,0\n";
 
@@ -50,7 +16,7 @@ fn tmp(name: &str, contents: &str) -> std::path::PathBuf {
 #[test]
 fn eval_on_a_file_and_on_stdin_agree() {
     let p = tmp("dirs.csv", DIRS);
-    let a = skylum(
+    let a = skylum_in(
         &[
             "eval",
             "--model",
@@ -62,7 +28,7 @@ fn eval_on_a_file_and_on_stdin_agree() {
         ],
         None,
     );
-    let b = skylum(
+    let b = skylum_in(
         &["eval", "--model", "preetham:T=2.4", "--sun-zenith", "30"],
         Some(DIRS),
     );
@@ -96,7 +62,7 @@ fn eval_on_a_file_and_on_stdin_agree() {
 
 #[test]
 fn eval_json_holds_the_same_numbers() {
-    let csv = skylum(
+    let csv = skylum_in(
         &[
             "eval",
             "--model",
@@ -108,7 +74,7 @@ fn eval_json_holds_the_same_numbers() {
         ],
         Some(DIRS),
     );
-    let json = skylum(
+    let json = skylum_in(
         &[
             "eval",
             "--model",
@@ -138,7 +104,7 @@ fn eval_json_holds_the_same_numbers() {
 
 #[test]
 fn diagnostics_are_warnings_and_the_data_still_comes_out() {
-    let out = skylum(
+    let out = skylum_in(
         &["eval", "--model", "preetham:T=12", "--sun-zenith", "90"],
         Some(DIRS),
     );
@@ -148,7 +114,7 @@ fn diagnostics_are_warnings_and_the_data_still_comes_out() {
     assert!(err.contains("non-positive-zenith-luminance"), "{err}");
     assert!(err.contains("haze"), "{err}");
     assert_eq!(text(&out.stdout).lines().count(), 4);
-    let z = skylum(
+    let z = skylum_in(
         &["zenith", "--model", "preetham:T=12", "--sun-zenith", "90"],
         None,
     );
@@ -158,7 +124,7 @@ fn diagnostics_are_warnings_and_the_data_still_comes_out() {
 
 #[test]
 fn zenith_reports_luminance_and_chromaticity() {
-    let out = skylum(
+    let out = skylum_in(
         &[
             "zenith",
             "--model",
@@ -181,7 +147,7 @@ fn zenith_reports_luminance_and_chromaticity() {
 
 #[test]
 fn models_lists_every_model_with_parameters() {
-    let out = skylum(&["models"], None);
+    let out = skylum_in(&["models"], None);
     assert!(out.status.success());
     let s = text(&out.stdout);
     for n in [
@@ -194,14 +160,15 @@ fn models_lists_every_model_with_parameters() {
     ] {
         assert!(s.contains(n), "missing {n}");
     }
-    let j = skylum(&["models", "--format", "json"], None);
+    let j = skylum_in(&["models", "--format", "json"], None);
     let v: serde_json::Value = serde_json::from_slice(&j.stdout).unwrap();
     assert!(v.as_array().unwrap().len() >= 2);
 }
 
 #[test]
 fn bad_models_and_parameters() {
-    let z = |model: &str, sz: &str| skylum(&["zenith", "--model", model, "--sun-zenith", sz], None);
+    let z =
+        |model: &str, sz: &str| skylum_in(&["zenith", "--model", model, "--sun-zenith", sz], None);
     assert_bad(
         &z("nosuch:T=2", "30"),
         &["unknown model 'nosuch'", "preetham"],
@@ -223,7 +190,7 @@ fn bad_models_and_parameters() {
     assert_bad(&z("preetham:T=2", "-1"), &["sun zenith", "0..=90"]);
     assert_bad(&z("preetham:T=2", "nan"), &["sun zenith"]);
     assert_bad(
-        &skylum(&["zenith", "--model", "preetham:T=2"], None),
+        &skylum_in(&["zenith", "--model", "preetham:T=2"], None),
         &["--sun-zenith"],
     );
 }
@@ -234,7 +201,7 @@ fn bad_csv_names_file_and_line() {
         "bad.csv",
         "zenith_deg,azimuth_deg\n10,0\n95,0\nx,1\n20,nan\n",
     );
-    let out = skylum(
+    let out = skylum_in(
         &[
             "eval",
             "--model",
@@ -258,17 +225,17 @@ fn bad_csv_names_file_and_line() {
         ],
     );
     assert!(out.stdout.is_empty(), "nothing written on bad input");
-    let out = skylum(
+    let out = skylum_in(
         &["eval", "--model", "preetham:T=2", "--sun-zenith", "30"],
         Some("zen,az\n1,2\n"),
     );
     assert_bad(&out, &["<stdin>:1", "zenith_deg", "azimuth_deg"]);
-    let out = skylum(
+    let out = skylum_in(
         &["eval", "--model", "preetham:T=2", "--sun-zenith", "30"],
         Some("zenith_deg,azimuth_deg\n1\n"),
     );
     assert_bad(&out, &["<stdin>:2"]);
-    let out = skylum(
+    let out = skylum_in(
         &[
             "eval",
             "--model",
@@ -285,7 +252,7 @@ fn bad_csv_names_file_and_line() {
 
 #[test]
 fn cie_relative_only_leaves_luminance_empty() {
-    let out = skylum(
+    let out = skylum_in(
         &["eval", "--model", "cie:type=12", "--sun-zenith", "30"],
         Some("zenith_deg,azimuth_deg\n45,180\n"),
     );
@@ -300,7 +267,7 @@ fn cie_relative_only_leaves_luminance_empty() {
 #[test]
 fn cie_absolute_from_lz_dv_and_tv() {
     let lum = |spec: &str| -> f64 {
-        let out = skylum(
+        let out = skylum_in(
             &[
                 "zenith",
                 "--model",
@@ -331,13 +298,13 @@ fn cie_absolute_from_lz_dv_and_tv() {
 
 #[test]
 fn cie_types_table() {
-    let out = skylum(&["cie-types"], None);
+    let out = skylum_in(&["cie-types"], None);
     assert!(out.status.success());
     let s = text(&out.stdout);
     assert!(s.contains("V-4") && s.contains("CIE Standard Clear Sky, low luminance turbidity"));
     assert!(s.contains("Moon & Spencer"));
     assert!(s.contains("not sourced"));
-    let j = skylum(&["cie-types", "--format", "json"], None);
+    let j = skylum_in(&["cie-types", "--format", "json"], None);
     let v: serde_json::Value = serde_json::from_slice(&j.stdout).unwrap();
     assert_eq!(v.as_array().unwrap().len(), 16);
     assert_eq!(v[11]["kittler_darula"]["A1"], 1.036);
@@ -345,7 +312,7 @@ fn cie_types_table() {
 
 #[test]
 fn cie_bad_input() {
-    let z = |model: &str| skylum(&["zenith", "--model", model, "--sun-zenith", "30"], None);
+    let z = |model: &str| skylum_in(&["zenith", "--model", model, "--sun-zenith", "30"], None);
     assert_bad(&z("cie:type=0"), &["cie:type", "1..=16"]);
     assert_bad(&z("cie:type=17"), &["cie:type", "1..=16"]);
     assert_bad(&z("cie:type=2.5"), &["cie:type", "integer"]);
@@ -363,7 +330,7 @@ fn cie_bad_input() {
 
 #[test]
 fn cie_kittler_darula_out_of_range_is_a_warning() {
-    let out = skylum(
+    let out = skylum_in(
         &["zenith", "--model", "cie:type=12,Tv=3", "--sun-zenith", "5"],
         None,
     );

@@ -1,27 +1,12 @@
 //! `skylum envmap`: files a renderer can read, and exit status 2 with one message for bad input.
 
-use std::process::{Command, Output};
-
-fn skylum(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_skylum"))
-        .args(args)
-        .output()
-        .expect("run skylum")
-}
+mod common;
+use common::*;
 
 fn tmp(name: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("skylum-envmap-cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     dir.join(name)
-}
-
-fn assert_bad(out: &Output, needles: &[&str]) {
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "stderr: {err}");
-    assert!(!err.contains("panicked"), "{err}");
-    for n in needles {
-        assert!(err.contains(n), "missing '{n}' in: {err}");
-    }
 }
 
 #[test]

@@ -1,14 +1,9 @@
 //! `skylum figures` and `skylum map`: files written, sizes announced, bad input refused.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
+use common::*;
 
-fn skylum(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_skylum"))
-        .args(args)
-        .output()
-        .expect("run skylum")
-}
+use std::path::{Path, PathBuf};
 
 fn tmpdir(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("skylum-fig-test-{}-{name}", std::process::id()));

@@ -1,27 +1,7 @@
 //! Integration tests of `skylum sun`, `compare`, `fit` and the measured-sky readers.
 
-use std::process::{Command, Output};
-
-fn skylum(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_skylum"))
-        .args(args)
-        .output()
-        .expect("run skylum")
-}
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
-}
-
-/// Asserts exit status 2, a message containing every `needle`, and no panic.
-fn assert_bad(out: &Output, needles: &[&str]) {
-    let err = text(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "stderr: {err}");
-    assert!(!err.contains("panicked"), "{err}");
-    for n in needles {
-        assert!(err.contains(n), "missing '{n}' in: {err}");
-    }
-}
+mod common;
+use common::*;
 
 fn value(out: &str, key: &str) -> f64 {
     let line = out

@@ -1,42 +1,11 @@
 //! Integration tests of the Perez all-weather and Hosek-Wilkie models: run the `skylum` binary.
 
-use std::io::Write;
-use std::process::{Command, Output, Stdio};
-
-fn skylum(args: &[&str], stdin: Option<&str>) -> Output {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_skylum"))
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("run skylum");
-    {
-        let mut si = child.stdin.take().unwrap();
-        if let Some(s) = stdin {
-            si.write_all(s.as_bytes()).unwrap();
-        }
-    }
-    child.wait_with_output().unwrap()
-}
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
-}
-
-/// Exit status 2, one error line containing every needle, no panic.
-fn assert_bad(out: &Output, needles: &[&str]) {
-    let err = text(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "stderr: {err}");
-    assert!(!err.contains("panicked"), "{err}");
-    assert_eq!(err.lines().count(), 1, "{err}");
-    for n in needles {
-        assert!(err.contains(n), "missing '{n}' in: {err}");
-    }
-}
+mod common;
+use common::*;
+use std::process::Output;
 
 fn zenith_json(spec: &str, sun_zenith: &str) -> serde_json::Value {
-    let out = skylum(
+    let out = skylum_in(
         &[
             "zenith",
             "--model",
@@ -64,7 +33,7 @@ fn rows(out: &Output) -> Vec<Vec<String>> {
 
 #[test]
 fn perez_relative_only_has_no_luminance() {
-    let out = skylum(
+    let out = skylum_in(
         &[
             "eval",
             "--model",
@@ -92,7 +61,7 @@ fn perez_relative_only_has_no_luminance() {
 
 #[test]
 fn perez_with_dv_is_absolute_and_consistent() {
-    let out = skylum(
+    let out = skylum_in(
         &[
             "eval",
             "--model",
@@ -141,7 +110,7 @@ fn perez_from_irradiance_hand_case() {
 
 #[test]
 fn perez_outside_the_paper_warns_and_radiance_clamps_are_opt_in() {
-    let plain = skylum(
+    let plain = skylum_in(
         &[
             "zenith",
             "--model",
@@ -157,7 +126,7 @@ fn perez_outside_the_paper_warns_and_radiance_clamps_are_opt_in() {
         err.contains("warning") && err.contains("[non-finite]"),
         "{err}"
     );
-    let clamped = skylum(
+    let clamped = skylum_in(
         &[
             "zenith",
             "--model",
@@ -192,7 +161,7 @@ fn hosek_zenith_matches_the_reference_vector() {
 #[test]
 fn hosek_eval_has_colour_and_symmetry() {
     let dirs = "zenith_deg,azimuth_deg\n50,30\n50,-30\n0,0\n";
-    let out = skylum(
+    let out = skylum_in(
         &[
             "eval",
             "--model",
@@ -216,13 +185,13 @@ fn hosek_eval_has_colour_and_symmetry() {
 
 #[test]
 fn models_lists_both_with_the_clamps_option() {
-    let out = skylum(&["models"], None);
+    let out = skylum_in(&["models"], None);
     assert!(out.status.success());
     let s = text(&out.stdout);
     assert!(s.contains("perez\n") && s.contains("hosek\n"), "{s}");
     assert!(s.contains("clamps") && s.contains("radiance"));
     assert!(s.contains("discontinuous"));
-    let out = skylum(&["models", "--format", "json"], None);
+    let out = skylum_in(&["models", "--format", "json"], None);
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let perez = v
         .as_array()
@@ -245,40 +214,40 @@ fn models_lists_both_with_the_clamps_option() {
 
 #[test]
 fn bad_input_is_exit_status_2_with_a_message() {
-    let z = |spec: &str| skylum(&["zenith", "--model", spec, "--sun-zenith", "30"], None);
-    assert_bad(
+    let z = |spec: &str| skylum_in(&["zenith", "--model", spec, "--sun-zenith", "30"], None);
+    assert_bad_one_line(
         &z("perez:epsilon=0.9,delta=0.2"),
         &["perez:epsilon", ">= 1"],
     );
-    assert_bad(&z("perez:epsilon=2,delta=-0.1"), &["perez:delta", "> 0"]);
-    assert_bad(&z("perez:dni=-10,dhi=100,doy=172"), &["perez:dni", "0..="]);
-    assert_bad(&z("perez:dni=100,dhi=-10,doy=172"), &["perez:dhi", "> 0"]);
-    assert_bad(&z("perez:dnv=100,dhv=-10,doy=172"), &["perez:dhv", "> 0"]);
+    assert_bad_one_line(&z("perez:epsilon=2,delta=-0.1"), &["perez:delta", "> 0"]);
+    assert_bad_one_line(&z("perez:dni=-10,dhi=100,doy=172"), &["perez:dni", "0..="]);
+    assert_bad_one_line(&z("perez:dni=100,dhi=-10,doy=172"), &["perez:dhi", "> 0"]);
+    assert_bad_one_line(&z("perez:dnv=100,dhv=-10,doy=172"), &["perez:dhv", "> 0"]);
     // 1367 W/m^2 x E0(172) = 1322.49 W/m^2.
-    assert_bad(
+    assert_bad_one_line(
         &z("perez:dni=1350,dhi=100,doy=172"),
         &["perez:dni", "1322.49", "W/m^2"],
     );
-    assert_bad(&z("perez:dnv=150000,dhv=100,doy=172"), &["perez:dnv", "lx"]);
-    assert_bad(
+    assert_bad_one_line(&z("perez:dnv=150000,dhv=100,doy=172"), &["perez:dnv", "lx"]);
+    assert_bad_one_line(
         &z("perez:epsilon=2,delta=0.2,dni=100,dhi=50"),
         &["describe the sky twice"],
     );
-    assert_bad(&z("perez:epsilon=2,delta=0.2,Td=10"), &["Td="]);
-    assert_bad(&z("perez:dni=100,dhi=50"), &["doy"]);
-    assert_bad(&z("perez:dni=100,dhi=50,doy=0"), &["perez:doy", "1..=366"]);
-    assert_bad(
+    assert_bad_one_line(&z("perez:epsilon=2,delta=0.2,Td=10"), &["Td="]);
+    assert_bad_one_line(&z("perez:dni=100,dhi=50"), &["doy"]);
+    assert_bad_one_line(&z("perez:dni=100,dhi=50,doy=0"), &["perez:doy", "1..=366"]);
+    assert_bad_one_line(
         &z("perez:epsilon=2,delta=0.2,clamps=gendaylit"),
         &["none, radiance"],
     );
-    assert_bad(&z("perez:epsilon=2,delta=0.2,T=3"), &["'T'", "epsilon"]);
-    assert_bad(&z("hosek:T=11,albedo=0.1"), &["hosek:T", "1..=10"]);
-    assert_bad(&z("hosek:T=0.5,albedo=0.1"), &["hosek:T", "1..=10"]);
-    assert_bad(&z("hosek:T=3,albedo=1.5"), &["hosek:albedo", "0..=1"]);
-    assert_bad(&z("hosek:T=3,albedo=nan"), &["hosek:albedo"]);
-    assert_bad(&z("hosek:T=3"), &["albedo"]);
-    assert_bad(
-        &skylum(
+    assert_bad_one_line(&z("perez:epsilon=2,delta=0.2,T=3"), &["'T'", "epsilon"]);
+    assert_bad_one_line(&z("hosek:T=11,albedo=0.1"), &["hosek:T", "1..=10"]);
+    assert_bad_one_line(&z("hosek:T=0.5,albedo=0.1"), &["hosek:T", "1..=10"]);
+    assert_bad_one_line(&z("hosek:T=3,albedo=1.5"), &["hosek:albedo", "0..=1"]);
+    assert_bad_one_line(&z("hosek:T=3,albedo=nan"), &["hosek:albedo"]);
+    assert_bad_one_line(&z("hosek:T=3"), &["albedo"]);
+    assert_bad_one_line(
+        &skylum_in(
             &[
                 "zenith",
                 "--model",
