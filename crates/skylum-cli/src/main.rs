@@ -17,7 +17,12 @@ use std::process::ExitCode;
 
 /// Analytic skylight models, and how far to trust them.
 #[derive(Parser, Debug)]
-#[command(name = "skylum", version, about, long_about = None)]
+#[command(
+    name = "skylum",
+    version,
+    about = "skylum: analytic skylight models (Preetham, CIE 2003, Perez, Hosek-Wilkie) and how far to trust them",
+    long_about = None
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
