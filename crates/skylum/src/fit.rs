@@ -125,15 +125,14 @@ impl Target {
             absolute,
             excluded: 0,
         };
-        for d in dirs {
-            let s = sky.sample(&d);
+        for (d, s) in dirs.iter().zip(bulk_samples(sky, &dirs)) {
             let l = if absolute {
                 s.luminance.unwrap_or(f64::NAN)
             } else {
                 s.relative
             };
             if l.is_finite() && l > 0.0 {
-                t.directions.push(d);
+                t.directions.push(*d);
                 t.luminance.push(l);
                 t.weights.push(w);
             } else {
@@ -160,8 +159,8 @@ pub struct Score {
 pub fn score(target: &Target, sky: &Sky, measure: Measure) -> Score {
     let absolute = measure == Measure::Absolute;
     let mut logs = Vec::with_capacity(target.directions.len());
-    for (d, l) in target.directions.iter().zip(&target.luminance) {
-        let m = model_value(target, &sky.sample(d), measure);
+    for (s, l) in bulk_samples(sky, &target.directions).zip(&target.luminance) {
+        let m = model_value(target, &s, measure);
         if !(m.is_finite() && m > 0.0) {
             return Score {
                 error: f64::INFINITY,
@@ -196,12 +195,22 @@ pub fn score(target: &Target, sky: &Sky, measure: Measure) -> Score {
 /// `measure` (for residual maps and cuts).
 pub fn residuals(target: &Target, sky: &Sky, measure: Measure) -> Vec<f64> {
     let k = score(target, sky, measure).scale;
-    target
-        .directions
-        .iter()
+    bulk_samples(sky, &target.directions)
         .zip(&target.luminance)
-        .map(|(d, l)| (l / (k * model_value(target, &sky.sample(d), measure))).ln())
+        .map(|(s, l)| (l / (k * model_value(target, &s, measure))).ln())
         .collect()
+}
+
+/// A sky in many directions through the bulk path ([`crate::field::evaluate_directions`]: the
+/// model matched once, directions in parallel with feature `parallel`); the same values as
+/// [`Sky::sample`] to rounding.
+fn bulk_samples(
+    sky: &Sky,
+    dirs: &[SkyDirection],
+) -> impl Iterator<Item = crate::sample::SkySample> {
+    let mut out = vec![crate::field::BulkSample::default(); dirs.len()];
+    crate::field::evaluate_directions(sky, dirs, &mut out);
+    out.into_iter().map(|b| b.to_sample())
 }
 
 /// The model value held against the target: absolute luminance for [`Measure::Absolute`];
