@@ -88,6 +88,9 @@ fn figures_writes_every_file_it_lists_and_pngs_have_the_announced_size() {
     // Captions state the choices and count negative pixels (T = 1.6 has them).
     assert!(html.contains("Dv/Ev = 0.05..0.4"));
     assert!(html.contains("negative or invalid (red)"));
+    // Text is escaped: the review's "<~ 1.25" must not open a tag.
+    assert!(html.contains("&lt;~ 1.25") && !html.contains("<~"));
+    assert!(html.contains("Hosek &amp; Wilkie"));
     assert!(
         std::fs::read_to_string(&keep).unwrap() == "mine",
         "existing files are never wiped"

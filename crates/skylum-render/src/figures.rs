@@ -90,6 +90,8 @@ pub struct Figure {
     pub size: (usize, usize),
     /// Findings of the models while making the figure.
     pub diagnostics: Vec<String>,
+    /// A table of numbers shown under the caption (HTML, written by skylum).
+    pub table_html: Option<String>,
 }
 
 /// Renders every figure into `out` (which must exist) and writes `index.html`. `progress` is
@@ -338,6 +340,7 @@ fn fig1(out: &Path) -> Result<Figure, RenderError> {
         ),
         size: (w, h),
         diagnostics: vec![],
+        table_html: None,
     })
 }
 
@@ -475,6 +478,7 @@ fn fig3(out: &Path, opts: &FigureOptions) -> Result<Figure, RenderError> {
         ),
         size: (size.0 as usize, size.1 as usize),
         diagnostics: collect_diagnostics(&[&log]),
+        table_html: None,
     })
 }
 
@@ -582,6 +586,7 @@ fn render_sheet(
         ),
         size: (canvas.width, canvas.height),
         diagnostics: collect_diagnostics(&log_refs),
+        table_html: None,
     })
 }
 
@@ -777,7 +782,11 @@ fn models_sheet(
             stem,
             title: format!("Preetham, Hosek-Wilkie and the CIE clear skies, {what}"),
             caption: format!(
-                "Beyond the review: the model that replaced Preetham's in rendering (Hosek &                  Wilkie 2012, built to answer the review's findings; RGB data of the hw-skymodel                  crate, luminance = 683 x Rec. 709 Y) next to Preetham at the same turbidity                  T = {t} (option --models-turbidity; Hosek albedo {al}, --hosek-albedo) and the CIE                  clear skies 12 and 13{}.{note}",
+                "Beyond the review: the model that replaced Preetham's in rendering (Hosek & \
+                 Wilkie 2012, built to answer the review's findings; RGB data of the hw-skymodel \
+                 crate, luminance = 683 x Rec. 709 Y) next to Preetham at the same turbidity \
+                 T = {t} (option --models-turbidity; Hosek albedo {al}, --hosek-albedo) and the \
+                 CIE clear skies 12 and 13{}.{note}",
                 if absolute {
                     format!(" with Kittler & Darula eq. 12 at Dv/Ev = {lo}..{hi}")
                 } else {
@@ -854,7 +863,8 @@ fn table6(out: &Path, opts: &FigureOptions) -> Result<Figure, RenderError> {
             format!("{a:.2}..{b:.2}")
         };
         summary.push(format!(
-            "<tr><td>{t}</td><td>{ty}</td><td>{review}</td><td>{}</td><td>{}</td></tr>",
+            "<tr><td>{t}</td><td>{ty}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+            html_escape(review),
             range(&all_max),
             range(&all_min)
         ));
@@ -892,11 +902,14 @@ fn table6(out: &Path, opts: &FigureOptions) -> Result<Figure, RenderError> {
              (T = 5, type 7), (T = 2.9, type 10) over sun zenith {} deg. Statistic: for each sun \
              angle, the solid-angle weighted mean over the hemisphere of Y_Preetham / Y_CIE \
              (Gauss-Legendre x trapezoid quadrature, 96 x 180 nodes), against the CIE sky with \
-             Kittler & Darula eq. 12 at Dv/Ev = {hi} (max) and {lo} (min). <table><tr><th>T</th>\
-             <th>CIE type</th><th>review</th><th>range of mean ratio vs max</th><th>vs min</th></tr>{}</table>",
+             Kittler & Darula eq. 12 at Dv/Ev = {hi} (max) and {lo} (min).",
             fmt_list(&opts.table_sun_zeniths_deg),
-            summary.join("")
         ),
+        table_html: Some(format!(
+            "<table><tr><th>T</th><th>CIE type</th><th>review</th><th>range of mean ratio vs \
+             max</th><th>vs min</th></tr>{}</table>",
+            summary.join("")
+        )),
         size: (900, 520),
         diagnostics: vec![],
     })
@@ -953,14 +966,16 @@ fn write_index(out: &Path, opts: &FigureOptions, figs: &[Figure]) -> Result<(), 
             f.size.0,
             f.size.1,
             html_escape(&f.title),
-            // Captions are written by skylum and may hold a table.
-            f.caption,
+            html_escape(&f.caption),
             f.files
                 .iter()
                 .map(|p| format!("<a href=\"{0}\">{0}</a>", file_name(p)))
                 .collect::<Vec<_>>()
                 .join(", ")
         );
+        if let Some(t) = &f.table_html {
+            h.push_str(t);
+        }
         if !f.diagnostics.is_empty() {
             let _ = writeln!(h, "<div class=\"diag\">Model diagnostics:<ul>");
             for d in &f.diagnostics {

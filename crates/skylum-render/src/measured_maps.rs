@@ -549,6 +549,7 @@ pub fn fig2(
         ),
         size: (w, h),
         diagnostics: Vec::new(),
+        table_html: None,
     })
 }
 
