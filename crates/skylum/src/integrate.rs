@@ -68,6 +68,23 @@ impl Quadrature {
     }
 }
 
+impl Quadrature {
+    /// `int f(Z, gamma, cos gamma) cos Z d omega` over the upper hemisphere, with `gamma` the
+    /// angle from each node to `sun` (computed as in [`crate::angles::angle_between`]) and the
+    /// azimuth grid aligned on the sun: the illuminance integral of a sun-relative distribution.
+    pub fn cos_weighted_around(
+        &self,
+        sun: &crate::angles::Sun,
+        mut f: impl FnMut(f64, f64, f64) -> f64,
+    ) -> f64 {
+        let (zs, az) = (sun.zenith(), sun.azimuth());
+        self.cos_weighted(az, |z, a| {
+            let gamma = crate::angles::angle_between(z, a, zs, az);
+            f(z, gamma, gamma.cos())
+        })
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

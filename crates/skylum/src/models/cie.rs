@@ -562,12 +562,7 @@ impl CieSky {
         if let Some(i) = self.relative_integral {
             return i;
         }
-        let sun_vec = self.sun;
-        q.cos_weighted(self.sun.azimuth(), |z, a| {
-            let d = SkyDirection::new(z, a).expect("quadrature nodes lie on the hemisphere");
-            let (chi, c) = sun_vec.gamma_to(&d);
-            self.relative_angles(z, chi, c)
-        })
+        q.cos_weighted_around(&self.sun, |z, g, c| self.relative_angles(z, g, c))
     }
 
     /// Where this sky leaves the stated domain of its zenith formula, or has a non-positive

@@ -762,12 +762,7 @@ impl PerezAllWeatherSky {
         if let Some(i) = self.relative_integral {
             return i;
         }
-        let sun = self.sun;
-        q.cos_weighted(sun.azimuth(), |z, a| {
-            let d = SkyDirection::new(z, a).expect("quadrature nodes lie on the hemisphere");
-            let (g, c) = sun.gamma_to(&d);
-            self.relative_angles(z, g, c)
-        })
+        q.cos_weighted_around(&self.sun, |z, g, c| self.relative_angles(z, g, c))
     }
 
     /// Where this sky leaves the ranges the model is known for, independent of the direction.
