@@ -678,7 +678,7 @@ fn fig67(
         out,
         opts,
         SheetSpec {
-            id: if absolute { "fig7" } else { "fig6" },
+            id,
             stem,
             title: format!(
                 "Fig. {}: Preetham, {what}; upper eq. (4), lower eq. (5)",
@@ -709,10 +709,6 @@ fn fig67(
         },
         tick,
     )
-    .map(|mut f| {
-        f.id = id.into();
-        f
-    })
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -774,11 +770,11 @@ fn models_sheet(
             "relative luminance (percent of the zenith)",
         )
     };
-    let mut f = render_sheet(
+    render_sheet(
         out,
         opts,
         SheetSpec {
-            id: "models",
+            id,
             stem,
             title: format!("Preetham, Hosek-Wilkie and the CIE clear skies, {what}"),
             caption: format!(
@@ -798,9 +794,7 @@ fn models_sheet(
             rows: rows.into_iter().map(|(_, m)| (m, None)).collect(),
         },
         tick,
-    )?;
-    f.id = id.into();
-    Ok(f)
+    )
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -161,7 +161,7 @@ pub fn ratio_map(
         }
     }
     outline(&mut c, g, x0, y0);
-    let bar_h = (g.height as i64 - 56).clamp(60, 600);
+    let bar_h = crate::skymap::colour_bar_height(g.height);
     diverging_bar(
         &mut c,
         x0 + g.width as i64 + 12,
@@ -263,7 +263,7 @@ pub fn measured_map(
     }
     outline(&mut c, grid, x0, y0);
     draw_dots(&mut c, grid, x0, y0, dots, &|v| scale.rgb(v), sun);
-    let bar_h = (grid.height as i64 - 56).clamp(60, 600);
+    let bar_h = crate::skymap::colour_bar_height(grid.height);
     skymap::colour_bar(
         &mut c,
         x0 + grid.width as i64 + 12,
@@ -295,7 +295,7 @@ pub fn residual_map(
     let (mut c, x0, y0) = frame(grid, title);
     outline(&mut c, grid, x0, y0);
     draw_dots(&mut c, grid, x0, y0, dots, &|v| scale.rgb(v), sun);
-    let bar_h = (grid.height as i64 - 56).clamp(60, 600);
+    let bar_h = crate::skymap::colour_bar_height(grid.height);
     diverging_bar(
         &mut c,
         x0 + grid.width as i64 + 12,
@@ -523,7 +523,7 @@ pub fn fig2(
             }
         ));
     }
-    let bar_h = (px as i64 - 56).clamp(60, 600);
+    let bar_h = crate::skymap::colour_bar_height(px);
     skymap::colour_bar(
         &mut c,
         (w - bar_w) as i64 + 4,

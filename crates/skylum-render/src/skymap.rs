@@ -215,7 +215,7 @@ pub fn sky_map(
             ));
         }
     }
-    let bar_h = (g.height as i64 - 56).clamp(60, 600);
+    let bar_h = colour_bar_height(g.height);
     colour_bar(
         &mut c,
         g.width as i64 + 20,
@@ -226,6 +226,12 @@ pub fn sky_map(
         quantity,
     );
     (c, counts)
+}
+
+/// Height of the colour bar beside a map `map_height` pixels high: room below it for the unit and
+/// the invalid-colour key.
+pub fn colour_bar_height(map_height: usize) -> i64 {
+    (map_height as i64 - 56).clamp(60, 600)
 }
 
 /// A vertical colour bar with a label at every decade, lowest at the bottom.
