@@ -9,7 +9,7 @@ use crate::canvas::{save_text, Canvas, RenderError};
 use crate::plot::{LinePlot, Series};
 use crate::scale::DecadeScale;
 use crate::sheet::{Cell, Sheet};
-use crate::skymap::{self, MapCounts, Quantity};
+use crate::skymap::{self, MapCounts, Quantity, ValueField};
 use plotters::prelude::*;
 use skylum::angles::{SkyDirection, Sun};
 use skylum::diagnostics::DiagnosticLog;
@@ -40,8 +40,8 @@ pub struct FigureOptions {
     pub cut_sun_zenith_deg: f64,
     /// The band of CIE absolute luminance (Figs. 3 and 5, the table): Kittler & Darula eq. 12 with
     /// `Dv/Ev` from `.0` (minimum) to `.1` (maximum). The review takes "maximum and minimum
-    /// recommended values" from Kittler & Darula 2006, whose table is not available to skylum; the
-    /// band is therefore a stated choice.
+    /// recommended values" from Kittler & Darula 2006 ([`KD06_NOTE`]), whose values skylum could
+    /// not find; the band is therefore a stated choice.
     pub cie_dv_ev: (f64, f64),
     /// Sun zenith angles of the section-6 table, degrees (the review: 15 < theta_s < 70).
     pub table_sun_zeniths_deg: Vec<f64>,
@@ -73,6 +73,68 @@ impl Default for FigureOptions {
     }
 }
 
+/// Why the CIE absolute band is a stated choice and not the review's values.
+pub const KD06_NOTE: &str = "The review's band is Kittler & Darula 2006 (The method of aperture \
+    meridians, Lighting Res. Technol. 38(2):109-122), its recommended maximum and minimum zenith \
+    luminances per type; that paper is not open access, and no public page, package or code that \
+    tabulates its values (or Lvz/Dv, Lz/Dv per type from CIE 215:2014) was found, so the band \
+    Dv/Ev of Kittler & Darula's eq. 12 is a stated choice (option --cie-dv-ev).";
+
+/// Most memory the sheets of one colour scale may hold at once ([`FigureOptions::check`]).
+pub const SHEET_MEMORY_BUDGET: usize = 1 << 30;
+
+impl FigureOptions {
+    /// Circles the relative and the absolute sheets hold (each group is drawn with one colour
+    /// scale, so all its circles are kept until the scale is known).
+    pub fn circles_per_scale(&self) -> (usize, usize) {
+        let n = self.sun_zeniths_deg.len();
+        let t = self.turbidities.len();
+        let (rel_models, abs_models) = models_sheet_sizes();
+        (n * (16 + 2 * t + rel_models), n * (15 * 2 + 2 * t + abs_models))
+    }
+
+    /// Bytes the larger group of sheets needs.
+    pub fn sheet_memory(&self) -> usize {
+        let g = grid(self);
+        let (r, a) = self.circles_per_scale();
+        r.max(a)
+            .saturating_mul(g.width * g.height)
+            .saturating_mul(ValueField::bytes_per_pixel())
+    }
+
+    /// Checks what can be checked before any work: the lists are not empty, and the sheets of
+    /// one colour scale fit in [`SHEET_MEMORY_BUDGET`]. The message names the option to change.
+    pub fn check(&self) -> Result<(), String> {
+        if self.sun_zeniths_deg.is_empty() {
+            return Err("--sun-zeniths: expected one or more angles in 0..=90 deg".into());
+        }
+        if self.turbidities.is_empty() {
+            return Err("--turbidities: expected one or more turbidities >= 1".into());
+        }
+        let need = self.sheet_memory();
+        if need > SHEET_MEMORY_BUDGET {
+            let per_px = need as f64 / (self.circle_px * self.circle_px) as f64;
+            let max_px = (SHEET_MEMORY_BUDGET as f64 / per_px).sqrt().floor() as usize;
+            return Err(format!(
+                "--circle-size {}: the sheets of one colour scale ({} circles with {} sun \
+                 zeniths and {} turbidities) would need {:.1} GiB, more than the {} GiB skylum \
+                 allows; use --circle-size {} or less, or fewer --sun-zeniths / --turbidities",
+                self.circle_px,
+                {
+                    let (r, a) = self.circles_per_scale();
+                    r.max(a)
+                },
+                self.sun_zeniths_deg.len(),
+                self.turbidities.len(),
+                need as f64 / (1u64 << 30) as f64,
+                SHEET_MEMORY_BUDGET >> 30,
+                max_px.max(1)
+            ));
+        }
+        Ok(())
+    }
+}
+
 /// One figure as written: its files and its caption.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Figure {
@@ -88,57 +150,278 @@ pub struct Figure {
     pub caption: String,
     /// The size of the PNG, pixels.
     pub size: (usize, usize),
-    /// Findings of the models while making the figure.
+    /// Findings of the models while making the figure, each naming the sky (row, half, sun
+    /// zenith) it comes from.
     pub diagnostics: Vec<String>,
+    /// Numbers the figure's files could not hold (non-finite values written as empty CSV
+    /// cells): a caller should show these as warnings, not only in index.html.
+    pub warnings: Vec<String>,
     /// A table of numbers shown under the caption (HTML, written by skylum).
     pub table_html: Option<String>,
 }
 
 /// Renders every figure into `out` (which must exist) and writes `index.html`. `progress` is
 /// called with (done, total, what) as the work proceeds.
+///
+/// All or nothing: every file is written into a fresh folder inside `out`
+/// (`.skylum-figures-PID-N.partial`, unique per run) and moved into `out` only when all are
+/// done, `index.html` last. A run that fails or is killed leaves the files of the previous run
+/// as they were (a killed run's partial folder is removed by the next run).
 pub fn render_all(
     out: &Path,
     opts: &FigureOptions,
     progress: &(dyn Fn(usize, usize, &str) + Sync),
 ) -> Result<Vec<Figure>, RenderError> {
+    opts.check().map_err(|e| RenderError { message: e })?;
+    let stage = Stage::new(out)?;
+    let dir = stage.dir.clone();
     let n_sun = opts.sun_zeniths_deg.len();
-    let total = 1
-        + usize::from(!opts.measured.is_empty())
-        + 1
-        + 16 * n_sun
-        + 15 * n_sun
-        + 2 * 2 * opts.turbidities.len() * n_sun
-        + 1
-        + 7 * n_sun;
+    let (rel, abs) = opts.circles_per_scale();
+    let total = 1 + usize::from(!opts.measured.is_empty()) + 1 + rel + abs + 1 + n_sun;
     let done = std::sync::atomic::AtomicUsize::new(0);
     let tick = |what: &str, n: usize| {
         let d = done.fetch_add(n, std::sync::atomic::Ordering::Relaxed) + n;
         progress(d.min(total), total, what);
     };
     let mut figs = Vec::new();
-    figs.push(fig1(out)?);
+    figs.push(fig1(&dir)?);
     tick("Fig. 1", 1);
     if !opts.measured.is_empty() {
         figs.push(crate::measured_maps::fig2(
-            out,
+            &dir,
             &opts.measured,
             opts.projection,
             opts.circle_px,
         )?);
         tick("Fig. 2", 1);
     }
-    figs.push(fig3(out, opts)?);
+    figs.push(fig3(&dir, opts)?);
     tick("Fig. 3", 1);
-    figs.push(fig4(out, opts, &|| tick("Fig. 4", 1))?);
-    figs.push(fig5(out, opts, &|| tick("Fig. 5", 1))?);
-    figs.push(fig67(out, opts, false, &|| tick("Fig. 6", 1))?);
-    figs.push(fig67(out, opts, true, &|| tick("Fig. 7", 1))?);
-    figs.push(table6(out, opts)?);
-    tick("table", 1);
-    figs.push(models_sheet(out, opts, false, &|| tick("models", 1))?);
-    figs.push(models_sheet(out, opts, true, &|| tick("models", 1))?);
-    write_index(out, opts, &figs)?;
+    // One colour scale for all relative sheets, one for all absolute ones: compute each group,
+    // then draw it.
+    let relative = [
+        compute_sheet(opts, fig4_spec(), &|| tick("Fig. 4", 1)),
+        compute_sheet(opts, fig67_spec(opts, false), &|| tick("Fig. 6", 1)),
+        compute_sheet(opts, models_spec(opts, false), &|| tick("models", 1)),
+    ];
+    let [f4, f6, mr] = finish_group(&dir, opts, relative, "relative")?;
+    let absolute = [
+        compute_sheet(opts, fig5_spec(opts), &|| tick("Fig. 5", 1)),
+        compute_sheet(opts, fig67_spec(opts, true), &|| tick("Fig. 7", 1)),
+        compute_sheet(opts, models_spec(opts, true), &|| tick("models", 1)),
+    ];
+    let [f5, f7, ma] = finish_group(&dir, opts, absolute, "absolute")?;
+    figs.extend([f4, f5, f6, f7]);
+    figs.push(table6(&dir, opts)?);
+    tick("table", n_sun + 1);
+    figs.extend([mr, ma]);
+    write_index(&dir, opts, &figs)?;
+    let mut files: Vec<PathBuf> = figs
+        .iter()
+        .flat_map(|f| std::iter::once(f.image.clone()).chain(f.files.iter().cloned()))
+        .collect();
+    files.push(dir.join("index.html"));
+    stage.commit(&files)?;
+    let moved = |p: &PathBuf| out.join(p.file_name().unwrap_or_default());
+    for f in &mut figs {
+        f.image = moved(&f.image);
+        f.files = f.files.iter().map(moved).collect();
+    }
     Ok(figs)
+}
+
+// ---------------------------------------------------------------------------------------------
+// Writing: the staging folder and the CSV writer.
+
+/// The folder a run writes into before its files are moved to the output folder.
+struct Stage {
+    out: PathBuf,
+    dir: PathBuf,
+    committed: bool,
+}
+
+/// Prefix of staging folders inside the output folder.
+pub const STAGE_PREFIX: &str = ".skylum-figures-";
+
+impl Stage {
+    fn new(out: &Path) -> Result<Self, RenderError> {
+        remove_stale_stages(out);
+        let nanos = std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map(|d| d.as_nanos())
+            .unwrap_or(0);
+        let pid = std::process::id();
+        for k in 0..100u32 {
+            let dir = out.join(format!("{STAGE_PREFIX}{pid}-{nanos}-{k}.partial"));
+            match std::fs::create_dir(&dir) {
+                Ok(()) => {
+                    return Ok(Self {
+                        out: out.to_path_buf(),
+                        dir,
+                        committed: false,
+                    })
+                }
+                Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => continue,
+                Err(e) => return Err(RenderError::at(out, format!("cannot write: {e}"))),
+            }
+        }
+        Err(RenderError::at(out, "cannot create a unique staging folder"))
+    }
+
+    /// Moves `files` (inside the staging folder) into the output folder in order; the caller
+    /// puts index.html last.
+    fn commit(mut self, files: &[PathBuf]) -> Result<(), RenderError> {
+        for f in files {
+            let name = f.file_name().unwrap_or_default();
+            let target = self.out.join(name);
+            std::fs::rename(f, &target)
+                .map_err(|e| RenderError::at(&target, format!("cannot write: {e}")))?;
+        }
+        self.committed = true;
+        let _ = std::fs::remove_dir_all(&self.dir);
+        Ok(())
+    }
+}
+
+impl Drop for Stage {
+    fn drop(&mut self) {
+        if !self.committed {
+            let _ = std::fs::remove_dir_all(&self.dir);
+        }
+    }
+}
+
+/// Removes staging folders that killed runs left in `out`: those whose process no longer runs
+/// (checked through /proc where there is one; elsewhere those older than a day).
+fn remove_stale_stages(out: &Path) {
+    let Ok(entries) = std::fs::read_dir(out) else {
+        return;
+    };
+    let proc = Path::new("/proc/self").exists();
+    for e in entries.flatten() {
+        let name = e.file_name().to_string_lossy().into_owned();
+        let Some(rest) = name.strip_prefix(STAGE_PREFIX) else {
+            continue;
+        };
+        if !name.ends_with(".partial") {
+            continue;
+        }
+        let pid = rest.split('-').next().unwrap_or("");
+        let stale = if proc {
+            pid != std::process::id().to_string() && !Path::new("/proc").join(pid).exists()
+        } else {
+            e.metadata()
+                .and_then(|m| m.modified())
+                .ok()
+                .and_then(|t| t.elapsed().ok())
+                .is_some_and(|age| age.as_secs() > 86_400)
+        };
+        if stale {
+            let _ = std::fs::remove_dir_all(e.path());
+        }
+    }
+}
+
+/// One cell of a CSV row.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum V<'a> {
+    /// Text, quoted when it holds a comma, quote or line break.
+    S(&'a str),
+    /// A number; a non-finite one is written as an empty cell and counted.
+    F(f64),
+    /// A number that may be unavailable (an empty cell).
+    O(Option<f64>),
+}
+
+/// A CSV file being built: one header, every row with as many fields as the header (checked),
+/// text quoted as RFC 4180 says, numbers at full precision, no non-finite number ever written
+/// (an empty cell, counted per column for [`CsvTable::warning`]).
+#[derive(Debug, Clone)]
+pub(crate) struct CsvTable {
+    columns: Vec<&'static str>,
+    text: String,
+    non_finite: Vec<usize>,
+    rows: usize,
+}
+
+/// A CSV field, quoted when needed (RFC 4180: fields with comma, quote, CR or LF are enclosed
+/// in double quotes, quotes doubled).
+pub(crate) fn csv_field(s: &str) -> std::borrow::Cow<'_, str> {
+    if s.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", s.replace('"', "\"\"")).into()
+    } else {
+        s.into()
+    }
+}
+
+impl CsvTable {
+    pub(crate) fn new(columns: &[&'static str]) -> Self {
+        let mut text = columns.join(",");
+        text.push('\n');
+        Self {
+            columns: columns.to_vec(),
+            text,
+            non_finite: vec![0; columns.len()],
+            rows: 0,
+        }
+    }
+
+    pub(crate) fn row(&mut self, cells: &[V]) {
+        assert_eq!(
+            cells.len(),
+            self.columns.len(),
+            "a CSV row must have as many fields as the header {:?}",
+            self.columns
+        );
+        for (k, c) in cells.iter().enumerate() {
+            if k > 0 {
+                self.text.push(',');
+            }
+            let v = match *c {
+                V::S(s) => {
+                    self.text.push_str(&csv_field(s));
+                    continue;
+                }
+                V::F(v) => Some(v),
+                V::O(v) => v,
+            };
+            match v {
+                Some(v) if v.is_finite() => {
+                    let _ = write!(self.text, "{v}");
+                }
+                Some(_) => self.non_finite[k] += 1,
+                None => {}
+            }
+        }
+        self.text.push('\n');
+        self.rows += 1;
+    }
+
+    pub(crate) fn text(&self) -> &str {
+        &self.text
+    }
+
+    /// A warning naming the file and the columns that got non-finite values, if any did.
+    pub(crate) fn warning(&self, file: &Path, why: &str) -> Option<String> {
+        let cols: Vec<String> = self
+            .columns
+            .iter()
+            .zip(&self.non_finite)
+            .filter(|(_, n)| **n > 0)
+            .map(|(c, n)| format!("{c} ({n} of {} rows)", self.rows))
+            .collect();
+        (!cols.is_empty()).then(|| {
+            format!(
+                "{}: non-finite values written as empty cells in {}{why}",
+                file_name(file),
+                cols.join(", ")
+            )
+        })
+    }
+
+    pub(crate) fn save(&self, path: &Path) -> Result<(), RenderError> {
+        save_text(path, &self.text)
+    }
 }
 
 fn sun(z: f64) -> Sun {
@@ -187,44 +470,57 @@ fn csv_directions() -> Vec<SkyDirection> {
     v
 }
 
-fn opt(v: Option<f64>) -> String {
-    v.map(|v| v.to_string()).unwrap_or_default()
+/// Diagnostics of many skies, each line naming its sky: `"{sky}, sun zenith {z} deg: {line}"`,
+/// with the sun zeniths of identical findings of one sky merged into one line.
+#[derive(Debug, Default)]
+struct DiagLines {
+    order: Vec<(String, String)>,
+    zeniths: std::collections::HashMap<(String, String), Vec<f64>>,
 }
 
-fn collect_diagnostics(logs: &[&DiagnosticLog]) -> Vec<String> {
-    let mut all = DiagnosticLog::new();
-    for l in logs {
-        all.merge((*l).clone());
+impl DiagLines {
+    fn add(&mut self, sky: &str, sun_zenith_deg: f64, log: &DiagnosticLog) {
+        for line in log.lines() {
+            let key = (sky.to_string(), line);
+            let z = self.zeniths.entry(key.clone()).or_default();
+            if z.is_empty() {
+                self.order.push(key);
+            }
+            if !z.contains(&sun_zenith_deg) {
+                z.push(sun_zenith_deg);
+            }
+        }
     }
-    let mut lines = all.lines();
-    lines.sort();
-    lines.dedup();
-    lines
+
+    fn lines(self) -> Vec<String> {
+        self.order
+            .iter()
+            .map(|k| {
+                let (sky, line) = k;
+                format!(
+                    "{sky}, sun zenith {} deg: {line}",
+                    fmt_list(&self.zeniths[k])
+                )
+            })
+            .collect()
+    }
 }
 
 // ---------------------------------------------------------------------------------------------
 // Fig. 1: Preetham zenith luminance over sun zenith and turbidity.
 
-fn fig1(out: &Path) -> Result<Figure, RenderError> {
-    let png = out.join("fig1-preetham-zenith-luminance.png");
-    let csv = out.join("fig1-preetham-zenith-luminance.csv");
-    let (nx, ny) = (181usize, 191usize); // sun zenith 0..90 step 0.5; T 1..20 step 0.1
-    let yz = |t: f64, sz: f64| preetham(t, PerezForm::Original).zenith_luminance(sz.to_radians());
-    let mut table = String::from("sun_zenith_deg,T,zenith_luminance_cd_m2\n");
-    let mut values = Vec::with_capacity(nx * ny);
-    for j in 0..ny {
-        let t = 1.0 + 0.1 * j as f64;
-        for i in 0..nx {
-            let sz = 0.5 * i as f64;
-            let v = yz(t, sz);
-            values.push(v);
-            let _ = writeln!(table, "{sz},{t:.1},{v}");
-        }
-    }
-    let negative = values.iter().filter(|v| **v < 0.0).count();
-    let scale = DecadeScale::fitting(values.iter().copied(), (2, 5));
-    // The zero contour: sign changes along both axes, refined by bisection.
-    let mut contour = Vec::new();
+/// Preetham's zenith luminance Yz (eqs. (1)-(2) of the review), paper coefficients.
+fn yz(t: f64, sz_deg: f64) -> f64 {
+    preetham(t, PerezForm::Original).zenith_luminance(sz_deg.to_radians())
+}
+
+/// Points of the zero contour Yz = 0 inside `[x0, x1] x [t0, t1]`: sign changes along both
+/// axes on a grid of `nx x nt` intervals, each refined by bisection.
+fn zero_contour(
+    (x0, x1): (f64, f64),
+    (t0, t1): (f64, f64),
+    (nx, nt): (usize, usize),
+) -> Vec<(f64, f64)> {
     let bisect = |f: &dyn Fn(f64) -> f64, mut a: f64, mut b: f64| {
         for _ in 0..60 {
             let m = 0.5 * (a + b);
@@ -236,27 +532,130 @@ fn fig1(out: &Path) -> Result<Figure, RenderError> {
         }
         0.5 * (a + b)
     };
-    for k in 0..=1900 {
-        let t = 1.0 + 0.01 * k as f64;
+    let (dx, dt) = ((x1 - x0) / nx as f64, (t1 - t0) / nt as f64);
+    let mut contour = Vec::new();
+    for k in 0..=nt {
+        let t = t0 + dt * k as f64;
         let f = |sz: f64| yz(t, sz);
-        for i in 0..900 {
-            let (a, b) = (0.1 * i as f64, 0.1 * (i + 1) as f64);
+        for i in 0..nx {
+            let (a, b) = (x0 + dx * i as f64, x0 + dx * (i + 1) as f64);
             if (f(a) < 0.0) != (f(b) < 0.0) {
                 contour.push((bisect(&f, a, b), t));
             }
         }
     }
-    for i in 0..=900 {
-        let sz = 0.1 * i as f64;
+    for i in 0..=nx {
+        let sz = x0 + dx * i as f64;
         let f = |t: f64| yz(t, sz);
-        for k in 0..190 {
-            let (a, b) = (1.0 + 0.1 * k as f64, 1.0 + 0.1 * (k + 1) as f64);
+        for k in 0..nt {
+            let (a, b) = (t0 + dt * k as f64, t0 + dt * (k + 1) as f64);
             if (f(a) < 0.0) != (f(b) < 0.0) {
                 contour.push((sz, bisect(&f, a, b)));
             }
         }
     }
-    let (w, h) = (820usize, 560usize);
+    contour
+}
+
+/// One panel of Fig. 1: Yz as cells of `(dx, dt)` centred on a grid over the ranges, the zero
+/// contour as single black pixels (so that it never hides the cells it separates).
+#[allow(clippy::too_many_arguments)]
+fn fig1_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    caption: &str,
+    xr: (f64, f64),
+    tr: (f64, f64),
+    (dx, dt): (f64, f64),
+    scale: &DecadeScale,
+    contour: &[(f64, f64)],
+    mark: Option<((f64, f64), (f64, f64))>,
+) -> Result<(), String> {
+    let mut chart = ChartBuilder::on(area)
+        .caption(caption, (crate::canvas::FONT, 16))
+        .margin(10)
+        .x_label_area_size(40)
+        .y_label_area_size(50)
+        .build_cartesian_2d(xr.0..xr.1, tr.0..tr.1)
+        .map_err(|e| e.to_string())?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc("sun zenith angle theta_s [deg]")
+        .y_desc("turbidity T")
+        .label_style((crate::canvas::FONT, 13))
+        .axis_desc_style((crate::canvas::FONT, 14))
+        .draw()
+        .map_err(|e| e.to_string())?;
+    let nx = ((xr.1 - xr.0) / dx).round() as usize;
+    let nt = ((tr.1 - tr.0) / dt).round() as usize;
+    let cells = (0..=nt)
+        .flat_map(|j| (0..=nx).map(move |i| (i, j)))
+        .map(|(i, j)| {
+            let (x, t) = (xr.0 + dx * i as f64, tr.0 + dt * j as f64);
+            let c = scale.rgb(yz(t, x));
+            Rectangle::new(
+                [
+                    ((x - dx / 2.0).max(xr.0), (t - dt / 2.0).max(tr.0)),
+                    ((x + dx / 2.0).min(xr.1), (t + dt / 2.0).min(tr.1)),
+                ],
+                RGBColor(c[0], c[1], c[2]).filled(),
+            )
+        });
+    chart.draw_series(cells).map_err(|e| e.to_string())?;
+    chart
+        .draw_series(contour.iter().map(|&p| Pixel::new(p, BLACK)))
+        .map_err(|e| e.to_string())?;
+    if let Some(((a, b), (c, d))) = mark {
+        chart
+            .draw_series(std::iter::once(Rectangle::new(
+                [(a, c), (b, d)],
+                RGBColor(40, 40, 40).stroke_width(1),
+            )))
+            .map_err(|e| e.to_string())?;
+    }
+    Ok(())
+}
+
+/// The region of Fig. 1 shown enlarged: the review's low-turbidity negative region
+/// (T <= 1.1 at theta_s <= 12.5 deg) is a sliver of the full plot.
+const FIG1_ZOOM: ((f64, f64), (f64, f64)) = ((0.0, 30.0), (1.0, 1.3));
+
+fn fig1(out: &Path) -> Result<Figure, RenderError> {
+    let png = out.join("fig1-preetham-zenith-luminance.png");
+    let csv = out.join("fig1-preetham-zenith-luminance.csv");
+    let (nx, ny) = (181usize, 191usize); // sun zenith 0..90 step 0.5; T 1..20 step 0.1
+    let mut table = CsvTable::new(&["sun_zenith_deg", "turbidity", "zenith_luminance_cd_m2"]);
+    let mut values = Vec::with_capacity(nx * ny);
+    for j in 0..ny {
+        let t = 1.0 + 0.1 * j as f64;
+        for i in 0..nx {
+            let sz = 0.5 * i as f64;
+            let v = yz(t, sz);
+            values.push(v);
+            table.row(&[V::F(sz), V::S(&format!("{t:.1}")), V::F(v)]);
+        }
+    }
+    let negative = values.iter().filter(|v| **v < 0.0).count();
+    let (zx, zt) = FIG1_ZOOM;
+    let (zdx, zdt) = (0.25, 0.0025);
+    let zoom_negative = {
+        let (mut n, mut all) = (0usize, 0usize);
+        let mut x = zx.0;
+        while x <= zx.1 + 1e-9 {
+            let mut t = zt.0;
+            while t <= zt.1 + 1e-9 {
+                all += 1;
+                n += usize::from(yz(t, x) < 0.0);
+                t += zdt;
+            }
+            x += zdx;
+        }
+        (n, all)
+    };
+    let scale = DecadeScale::fitting(values.iter().copied(), (2, 5));
+    let contour = zero_contour((0.0, 90.0), (1.0, 20.0), (900, 1900));
+    let zoom_contour = zero_contour(zx, zt, (600, 300));
+    let (w, h) = (820usize, 880usize);
     let mut rgb = vec![255u8; w * h * 3];
     {
         crate::canvas::ensure_font();
@@ -264,49 +663,29 @@ fn fig1(out: &Path) -> Result<Figure, RenderError> {
             crate::text::TextBackend(BitMapBackend::with_buffer(&mut rgb, (w as u32, h as u32)))
                 .into_drawing_area();
         let (left, _) = root.split_horizontally(w as u32 - 150);
-        let mut chart = ChartBuilder::on(&left)
-            .caption(
-                "Fig. 1: Preetham zenith luminance Yz (eq. 1), negative in red",
-                (crate::canvas::FONT, 17),
-            )
-            .margin(12)
-            .x_label_area_size(42)
-            .y_label_area_size(50)
-            .build_cartesian_2d(0.0..90.0f64, 1.0..20.0f64)
-            .map_err(|e| RenderError::at(&png, e))?;
-        chart
-            .configure_mesh()
-            .disable_mesh()
-            .x_desc("sun zenith angle theta_s [deg]")
-            .y_desc("turbidity T")
-            .label_style((crate::canvas::FONT, 13))
-            .axis_desc_style((crate::canvas::FONT, 14))
-            .draw()
-            .map_err(|e| RenderError::at(&png, e))?;
-        let cells = (0..ny)
-            .flat_map(|j| (0..nx).map(move |i| (i, j)))
-            .map(|(i, j)| {
-                let v = values[j * nx + i];
-                let c = scale.rgb(v);
-                let (x0, y0) = (0.5 * i as f64 - 0.25, 1.0 + 0.1 * j as f64 - 0.05);
-                Rectangle::new(
-                    [
-                        (x0.max(0.0), y0.max(1.0)),
-                        ((x0 + 0.5).min(90.0), (y0 + 0.1).min(20.0)),
-                    ],
-                    RGBColor(c[0], c[1], c[2]).filled(),
-                )
-            });
-        chart
-            .draw_series(cells)
-            .map_err(|e| RenderError::at(&png, e))?;
-        chart
-            .draw_series(
-                contour
-                    .iter()
-                    .map(|&(x, y)| Circle::new((x, y), 1, BLACK.filled())),
-            )
-            .map_err(|e| RenderError::at(&png, e))?;
+        let (top, bottom) = left.split_vertically(560);
+        fig1_panel(
+            &top,
+            "Fig. 1: Preetham zenith luminance Yz (eq. 1), negative in red",
+            (0.0, 90.0),
+            (1.0, 20.0),
+            (0.5, 0.1),
+            &scale,
+            &contour,
+            Some(FIG1_ZOOM),
+        )
+        .map_err(|e| RenderError::at(&png, e))?;
+        fig1_panel(
+            &bottom,
+            "enlarged: T 1..1.3, theta_s 0..30 deg (the box above)",
+            zx,
+            zt,
+            (zdx, zdt),
+            &scale,
+            &zoom_contour,
+            None,
+        )
+        .map_err(|e| RenderError::at(&png, e))?;
         root.present().map_err(|e| RenderError::at(&png, e))?;
     }
     let mut canvas = Canvas {
@@ -324,22 +703,31 @@ fn fig1(out: &Path) -> Result<Figure, RenderError> {
         Quantity::Luminance,
     );
     canvas.save_png(&png)?;
-    save_text(&csv, &table)?;
+    table.save(&csv)?;
     Ok(Figure {
         id: "fig1".into(),
         title: "Fig. 1: Preetham zenith luminance".into(),
         image: png,
-        files: vec![csv],
+        files: vec![csv.clone()],
         caption: format!(
             "Zenith luminance Yz of Preetham et al. (1999), eqs. (1)-(2) of the review, in cd/m^2 \
              (paper coefficients), over sun zenith 0..90 deg (step 0.5) and turbidity 1..20 \
              (step 0.1). Logarithmic decade scale; negative values in red ({negative} of {} grid \
-             cells); the black line is the zero contour Yz = 0 (sign changes refined by bisection). \
-             The model was fitted for T = 2..6 only.",
-            nx * ny
+             cells); the black line is the zero contour Yz = 0 (sign changes refined by bisection, \
+             drawn one pixel wide). The lower panel enlarges T 1..1.3 at theta_s 0..30 deg (steps \
+             0.0025 and 0.25), where the review's low-turbidity negative region (T <= 1.1, \
+             theta_s <= 12.5 deg) lies: {} of its {} cells are negative. The model was fitted for \
+             T = 2..6 only.",
+            nx * ny,
+            zoom_negative.0,
+            zoom_negative.1
         ),
         size: (w, h),
         diagnostics: vec![],
+        warnings: table
+            .warning(&csv, "")
+            .into_iter()
+            .collect(),
         table_html: None,
     })
 }
@@ -361,12 +749,25 @@ fn fig3(out: &Path, opts: &FigureOptions) -> Result<Figure, RenderError> {
     let (lo, hi) = opts.cie_dv_ev;
     let cmax = cie(12, ZenithSource::DiffuseRatio(hi)).at(s);
     let cmin = cie(12, ZenithSource::DiffuseRatio(lo)).at(s);
-    let mut table = String::from(
-        "angle_deg,zenith_deg,azimuth_from_sun_deg,preetham_cd_m2,cie12_max_cd_m2,cie12_min_cd_m2,ratio_to_max,ratio_to_min\n",
-    );
+    let mut table = CsvTable::new(&[
+        "angle_deg",
+        "zenith_deg",
+        "azimuth_from_sun_deg",
+        "preetham_cd_m2",
+        "cie12_max_cd_m2",
+        "cie12_min_cd_m2",
+        "preetham_over_cie12_max_ratio",
+        "preetham_over_cie12_min_ratio",
+    ]);
     let mut lines: [Vec<(f64, f64)>; 5] = Default::default();
     let mut log = DiagnosticLog::new();
     log.extend(pr.diagnostics());
+    let mut cie_log = DiagnosticLog::new();
+    for dv_ev in [hi, lo] {
+        if let Ok(sky) = Model::Cie(cie(12, ZenithSource::DiffuseRatio(dv_ev))).sky(s) {
+            cie_log.extend(sky.diagnostics());
+        }
+    }
     for k in 0..=360 {
         let a = -90.0 + 0.5 * k as f64;
         let d = vertical_direction(a);
@@ -378,14 +779,16 @@ fn fig3(out: &Path, opts: &FigureOptions) -> Result<Figure, RenderError> {
             &d,
             &pr.sample(&d),
         ));
-        let _ = writeln!(
-            table,
-            "{a},{},{},{p},{mx},{mn},{},{}",
-            a.abs(),
-            if a < 0.0 { 180 } else { 0 },
-            p / mx,
-            p / mn
-        );
+        table.row(&[
+            V::F(a),
+            V::F(a.abs()),
+            V::F(if a < 0.0 { 180.0 } else { 0.0 }),
+            V::F(p),
+            V::F(mx),
+            V::F(mn),
+            V::F(p / mx),
+            V::F(p / mn),
+        ]);
         for (l, v) in lines
             .iter_mut()
             .zip([p, mx, mn, 10.0 * p / mx, 10.0 * p / mn])
@@ -462,7 +865,16 @@ fn fig3(out: &Path, opts: &FigureOptions) -> Result<Figure, RenderError> {
     let size = (900u32, 560u32);
     plot.save_png(&png, size)?;
     plot.save_svg(&svg, size)?;
-    save_text(&csv, &table)?;
+    table.save(&csv)?;
+    let why = format!(
+        " (the CIE 12 zenith luminance from Kittler & Darula eq. 12 at sun zenith {sz} deg is {} \
+         cd/m^2, so the ratios to it are not finite)",
+        cmax.zenith_luminance().unwrap_or(f64::NAN)
+    );
+    let warnings: Vec<String> = table.warning(&csv, &why).into_iter().collect();
+    let mut diags = DiagLines::default();
+    diags.add(&format!("Preetham T = {t}"), sz, &log);
+    diags.add("CIE 12", sz, &cie_log);
     Ok(Figure {
         id: "fig3".into(),
         title: "Fig. 3: a cut through the solar vertical".into(),
@@ -473,17 +885,17 @@ fn fig3(out: &Path, opts: &FigureOptions) -> Result<Figure, RenderError> {
              sky: Preetham T = {t} (black), and CIE type 12 with its zenith luminance from \
              Kittler & Darula eq. 12 at Dv/Ev = {hi} (red, maximum) and {lo} (green, minimum); \
              dashed: Preetham / CIE x 10. Options: --cut-turbidity {t}, --cut-sun-zenith {sz}, \
-             --cie-dv-ev {lo}..{hi} (the review's band is Kittler & Darula 2006's recommended \
-             values, whose table skylum does not have). Log scale; step 0.5 deg.{measured_note}"
+             --cie-dv-ev {lo}..{hi}. {KD06_NOTE} Log scale; step 0.5 deg.{measured_note}"
         ),
         size: (size.0 as usize, size.1 as usize),
-        diagnostics: collect_diagnostics(&[&log]),
+        diagnostics: diags.lines(),
+        warnings,
         table_html: None,
     })
 }
 
 // ---------------------------------------------------------------------------------------------
-// Sheets: Figs. 4-7.
+// Sheets: Figs. 4-7 and the model sheets.
 
 struct SheetSpec {
     id: &'static str,
@@ -492,60 +904,83 @@ struct SheetSpec {
     caption: String,
     quantity: Quantity,
     row_labels: Vec<String>,
+    /// What the halves of a split circle show (upper, lower), for diagnostics and the CSV.
+    half_labels: (String, String),
     /// Per row: (upper model, lower model), evaluated at each sun zenith.
     rows: Vec<(Model, Option<Model>)>,
 }
 
-fn render_sheet(
-    out: &Path,
+/// A sheet computed but not yet drawn (its colour scale is chosen over its group).
+struct SheetData {
+    spec: SheetSpec,
+    sheet: Sheet,
+    table: CsvTable,
+    diagnostics: Vec<String>,
+}
+
+fn compute_sheet(
     opts: &FigureOptions,
     spec: SheetSpec,
     tick: &(dyn Fn() + Sync),
-) -> Result<Figure, RenderError> {
-    let png = out.join(format!("{}.png", spec.stem));
-    let csv = out.join(format!("{}.csv", spec.stem));
+) -> Result<SheetData, RenderError> {
     let g = grid(opts);
     let dirs = csv_directions();
-    let mut table = String::from(
-        "row,sun_zenith_deg,half,model,zenith_deg,azimuth_from_sun_deg,luminance_cd_m2,relative\n",
-    );
-    let mut logs = Vec::new();
+    let mut table = CsvTable::new(&[
+        "row",
+        "sun_zenith_deg",
+        "half",
+        "model",
+        "zenith_deg",
+        "azimuth_from_sun_deg",
+        "luminance_cd_m2",
+        "relative_to_zenith_ratio",
+    ]);
+    let mut diags = DiagLines::default();
     let mut cells = Vec::new();
     for (label, (upper, lower)) in spec.row_labels.iter().zip(&spec.rows) {
         let mut row = Vec::new();
         for &sz in &opts.sun_zeniths_deg {
-            let mut fields: Vec<GridField> = Vec::new();
-            for (half, m) in [("upper", Some(upper)), ("lower", lower.as_ref())] {
+            let mut fields: Vec<ValueField> = Vec::new();
+            for (half, m) in [
+                (&spec.half_labels.0, Some(upper)),
+                (&spec.half_labels.1, lower.as_ref()),
+            ] {
                 let Some(m) = m else { continue };
-                let sky: Sky = m.sky(sun(sz)).expect("figure skies are valid");
+                let sky: Sky = m.sky(sun(sz)).map_err(|e| RenderError {
+                    message: format!("{} ({label}, sun zenith {sz} deg): {e}", spec.id),
+                })?;
+                let spec_text = m.spec();
                 for d in &dirs {
-                    let s = sky.sample(d);
-                    let _ = writeln!(
-                        table,
-                        "{label},{sz},{half},{},{},{},{},{}",
-                        m.spec(),
-                        d.zenith().to_degrees().round(),
-                        d.azimuth().to_degrees().round(),
-                        opt(s.luminance),
-                        s.relative
-                    );
+                    let smp = sky.sample(d);
+                    table.row(&[
+                        V::S(label),
+                        V::F(sz),
+                        V::S(half),
+                        V::S(&spec_text),
+                        V::F(d.zenith().to_degrees().round()),
+                        V::F(d.azimuth().to_degrees().round()),
+                        V::O(smp.luminance),
+                        V::F(smp.relative),
+                    ]);
                 }
-                fields.push(skymap::evaluate(&sky, g));
+                let field: GridField = skymap::evaluate(&sky, g);
+                let sky_name = if lower.is_some() {
+                    format!("{label}, {half}")
+                } else {
+                    label.clone()
+                };
+                diags.add(&sky_name, sz, &field.diagnostics);
+                fields.push(ValueField::of(&field, spec.quantity));
+                tick();
             }
             let lower_f = if fields.len() > 1 { fields.pop() } else { None };
-            let upper_f = fields.pop().expect("upper field");
-            logs.push(upper_f.diagnostics.clone());
-            if let Some(l) = &lower_f {
-                logs.push(l.diagnostics.clone());
-            }
+            let Some(upper_f) = fields.pop() else {
+                continue;
+            };
             row.push(Cell {
                 upper: upper_f,
                 lower: lower_f,
             });
-            tick();
-            if lower.is_some() {
-                tick();
-            }
         }
         cells.push(row);
     }
@@ -560,21 +995,61 @@ fn render_sheet(
         cells,
         quantity: spec.quantity,
     };
-    let scale = sheet.fitting_scale();
-    let (canvas, counts): (Canvas, MapCounts) = sheet.draw(&scale);
+    Ok(SheetData {
+        spec,
+        sheet,
+        table,
+        diagnostics: diags.lines(),
+    })
+}
+
+/// Draws a group of sheets with one colour scale, the smallest that holds every value of all
+/// of them (so that the same colour means the same value on every sheet of the group).
+fn finish_group<const N: usize>(
+    out: &Path,
+    opts: &FigureOptions,
+    group: [Result<SheetData, RenderError>; N],
+    what: &str,
+) -> Result<[Figure; N], RenderError> {
+    let mut data = Vec::with_capacity(N);
+    for d in group {
+        data.push(d?);
+    }
+    let scale = Sheet::common_scale(data.iter().map(|d| &d.sheet));
+    let members: Vec<String> = data.iter().map(|d| d.spec.id.to_string()).collect();
+    let figs = data
+        .into_iter()
+        .map(|d| finish_sheet(out, opts, d, &scale, what, &members))
+        .collect::<Result<Vec<_>, _>>()?;
+    figs.try_into()
+        .map_err(|_| RenderError::at(out, "sheet group of the wrong size"))
+}
+
+fn finish_sheet(
+    out: &Path,
+    opts: &FigureOptions,
+    data: SheetData,
+    scale: &DecadeScale,
+    what: &str,
+    members: &[String],
+) -> Result<Figure, RenderError> {
+    let spec = data.spec;
+    let png = out.join(format!("{}.png", spec.stem));
+    let csv = out.join(format!("{}.csv", spec.stem));
+    let (canvas, counts): (Canvas, MapCounts) = data.sheet.draw(scale);
     canvas.save_png(&png)?;
-    save_text(&csv, &table)?;
-    let log_refs: Vec<&DiagnosticLog> = logs.iter().collect();
+    data.table.save(&csv)?;
     Ok(Figure {
         id: spec.id.into(),
         title: spec.title,
         image: png,
-        files: vec![csv],
+        files: vec![csv.clone()],
         caption: format!(
             "{} {} projection, sun on the right horizon, looking up; circles {} px; columns: sun \
-             zenith {} deg; logarithmic decade scale {} from 10^{} to 10^{}; {}. The CSV holds \
-             every circle's values at zenith 0..90 deg step 5 and azimuth from the sun 0..180 deg \
-             step 10.",
+             zenith {} deg; logarithmic decade scale {} from 10^{} to 10^{}, the one scale of \
+             every {what} sheet ({}), so equal colours are equal values across them; {}. The CSV \
+             holds every circle's values at zenith 0..90 deg step 5 and azimuth from the sun \
+             0..180 deg step 10.",
             spec.caption,
             opts.projection.name(),
             opts.circle_px,
@@ -582,10 +1057,12 @@ fn render_sheet(
             spec.quantity.unit(),
             scale.lo,
             scale.hi,
+            members.join(", "),
             counts.caption()
         ),
         size: (canvas.width, canvas.height),
-        diagnostics: collect_diagnostics(&log_refs),
+        diagnostics: data.diagnostics,
+        warnings: data.table.warning(&csv, "").into_iter().collect(),
         table_html: None,
     })
 }
@@ -594,71 +1071,59 @@ fn cie_row_label(t: &CieType) -> String {
     format!("type {} ({})", t.number, t.group_label())
 }
 
-fn fig4(out: &Path, opts: &FigureOptions, tick: &(dyn Fn() + Sync)) -> Result<Figure, RenderError> {
+fn fig4_spec() -> SheetSpec {
     let types = &skylum::models::cie::CIE_TYPES;
-    render_sheet(
-        out,
-        opts,
-        SheetSpec {
-            id: "fig4",
-            stem: "fig4-cie-relative",
-            title: "Fig. 4: the 16 CIE 2003 standard general skies, relative luminance".into(),
-            caption: "Relative luminance (percent of the zenith) of the 16 CIE 2003 / ISO 15469 \
-                      standard general skies, one row per type (16: Moon & Spencer)."
-                .into(),
-            quantity: Quantity::RelativePercent,
-            row_labels: types.iter().map(cie_row_label).collect(),
-            rows: types
-                .iter()
-                .map(|t| (Model::Cie(cie(t.number, ZenithSource::Relative)), None))
-                .collect(),
-        },
-        tick,
-    )
+    SheetSpec {
+        id: "fig4",
+        stem: "fig4-cie-relative",
+        title: "Fig. 4: the 16 CIE 2003 standard general skies, relative luminance".into(),
+        caption: "Relative luminance (percent of the zenith) of the 16 CIE 2003 / ISO 15469 \
+                  standard general skies, one row per type (16: Moon & Spencer)."
+            .into(),
+        quantity: Quantity::RelativePercent,
+        row_labels: types.iter().map(cie_row_label).collect(),
+        half_labels: ("whole".into(), String::new()),
+        rows: types
+            .iter()
+            .map(|t| (Model::Cie(cie(t.number, ZenithSource::Relative)), None))
+            .collect(),
+    }
 }
 
-fn fig5(out: &Path, opts: &FigureOptions, tick: &(dyn Fn() + Sync)) -> Result<Figure, RenderError> {
+fn fig5_spec(opts: &FigureOptions) -> SheetSpec {
     let types = &skylum::models::cie::CIE_TYPES[..15];
     let (lo, hi) = opts.cie_dv_ev;
-    render_sheet(
-        out,
-        opts,
-        SheetSpec {
-            id: "fig5",
-            stem: "fig5-cie-absolute",
-            title: format!(
-                "Fig. 5: CIE skies 1-15, absolute luminance (upper: Dv/Ev = {hi}, lower: {lo})"
-            ),
-            caption: format!(
-                "Absolute luminance (cd/m^2) of CIE types 1-15; the zenith luminance is Kittler & \
-                 Darula's eq. 12 with Dv/Ev = {hi} in each upper half (maximum) and {lo} in each \
-                 lower half (minimum) (option --cie-dv-ev {lo}..{hi}; the review's maxima and \
-                 minima are Kittler & Darula 2006's recommended values, whose table skylum does \
-                 not have; several of the eq. 12 coefficients are themselves not sourced, see \
-                 `skylum cie-types`)."
-            ),
-            quantity: Quantity::Luminance,
-            row_labels: types.iter().map(cie_row_label).collect(),
-            rows: types
-                .iter()
-                .map(|t| {
-                    (
-                        Model::Cie(cie(t.number, ZenithSource::DiffuseRatio(hi))),
-                        Some(Model::Cie(cie(t.number, ZenithSource::DiffuseRatio(lo)))),
-                    )
-                })
-                .collect(),
-        },
-        tick,
-    )
+    SheetSpec {
+        id: "fig5",
+        stem: "fig5-cie-absolute",
+        title: format!(
+            "Fig. 5: CIE skies 1-15, absolute luminance (upper: Dv/Ev = {hi}, lower: {lo})"
+        ),
+        caption: format!(
+            "Absolute luminance (cd/m^2) of CIE types 1-15; the zenith luminance is Kittler & \
+             Darula's eq. 12 with Dv/Ev = {hi} in each upper half (maximum) and {lo} in each \
+             lower half (minimum) (option --cie-dv-ev {lo}..{hi}). {KD06_NOTE} Several of the \
+             eq. 12 coefficients are themselves not sourced, see `skylum cie-types`."
+        ),
+        quantity: Quantity::Luminance,
+        row_labels: types.iter().map(cie_row_label).collect(),
+        half_labels: (
+            format!("upper half (Dv/Ev = {hi})"),
+            format!("lower half (Dv/Ev = {lo})"),
+        ),
+        rows: types
+            .iter()
+            .map(|t| {
+                (
+                    Model::Cie(cie(t.number, ZenithSource::DiffuseRatio(hi))),
+                    Some(Model::Cie(cie(t.number, ZenithSource::DiffuseRatio(lo)))),
+                )
+            })
+            .collect(),
+    }
 }
 
-fn fig67(
-    out: &Path,
-    opts: &FigureOptions,
-    absolute: bool,
-    tick: &(dyn Fn() + Sync),
-) -> Result<Figure, RenderError> {
+fn fig67_spec(opts: &FigureOptions, absolute: bool) -> SheetSpec {
     let (id, stem, what, quantity) = if absolute {
         (
             "fig7",
@@ -674,52 +1139,49 @@ fn fig67(
             Quantity::RelativePercent,
         )
     };
-    render_sheet(
-        out,
-        opts,
-        SheetSpec {
-            id,
-            stem,
-            title: format!(
-                "Fig. {}: Preetham, {what}; upper eq. (4), lower eq. (5)",
-                if absolute { 7 } else { 6 }
-            ),
-            caption: format!(
-                "Preetham et al. (1999) {what}, one row per turbidity T = {} (paper coefficients); \
-                 each upper half uses the Perez function eq. (4) as published, each lower half the \
-                 review's trial variant with the CIE form eq. (5).",
-                fmt_list(&opts.turbidities)
-            ),
-            quantity,
-            row_labels: opts
-                .turbidities
-                .iter()
-                .map(|t| format!("T = {t}"))
-                .collect(),
-            rows: opts
-                .turbidities
-                .iter()
-                .map(|&t| {
-                    (
-                        Model::Preetham(preetham(t, PerezForm::Original)),
-                        Some(Model::Preetham(preetham(t, PerezForm::Cie2003))),
-                    )
-                })
-                .collect(),
-        },
-        tick,
-    )
+    SheetSpec {
+        id,
+        stem,
+        title: format!(
+            "Fig. {}: Preetham, {what}; upper eq. (4), lower eq. (5)",
+            if absolute { 7 } else { 6 }
+        ),
+        caption: format!(
+            "Preetham et al. (1999) {what}, one row per turbidity T = {} (paper coefficients); \
+             each upper half uses the Perez function eq. (4) as published, each lower half the \
+             review's trial variant with the CIE form eq. (5).",
+            fmt_list(&opts.turbidities)
+        ),
+        quantity,
+        row_labels: opts
+            .turbidities
+            .iter()
+            .map(|t| format!("T = {t}"))
+            .collect(),
+        half_labels: (
+            "upper half (eq. 4)".into(),
+            "lower half (eq. 5, CIE form)".into(),
+        ),
+        rows: opts
+            .turbidities
+            .iter()
+            .map(|&t| {
+                (
+                    Model::Preetham(preetham(t, PerezForm::Original)),
+                    Some(Model::Preetham(preetham(t, PerezForm::Cie2003))),
+                )
+            })
+            .collect(),
+    }
 }
 
 // ---------------------------------------------------------------------------------------------
 // Beyond the review: Preetham, Hosek-Wilkie and the CIE clear sky side by side.
 
-fn models_sheet(
-    out: &Path,
-    opts: &FigureOptions,
-    absolute: bool,
-    tick: &(dyn Fn() + Sync),
-) -> Result<Figure, RenderError> {
+/// The rows of the model sheets, `(label, model)`: one more model is one more entry here (its
+/// count goes into [`models_sheet_sizes`] through this same list). A model that cannot be built
+/// (e.g. Hosek-Wilkie without the `hosek` feature) is left out with a note.
+fn models_rows(opts: &FigureOptions, absolute: bool) -> (Vec<(String, Model)>, String) {
     let t = opts.models_turbidity;
     let al = opts.hosek_albedo;
     let (lo, hi) = opts.cie_dv_ev;
@@ -755,6 +1217,20 @@ fn models_sheet(
             Model::Cie(cie(13, ZenithSource::Relative)),
         ));
     }
+    (rows, note)
+}
+
+/// Rows of the relative and the absolute model sheet.
+fn models_sheet_sizes() -> (usize, usize) {
+    let o = FigureOptions::default();
+    (models_rows(&o, false).0.len(), models_rows(&o, true).0.len())
+}
+
+fn models_spec(opts: &FigureOptions, absolute: bool) -> SheetSpec {
+    let t = opts.models_turbidity;
+    let al = opts.hosek_albedo;
+    let (lo, hi) = opts.cie_dv_ev;
+    let (rows, note) = models_rows(opts, absolute);
     let (id, stem, quantity, what) = if absolute {
         (
             "models-absolute",
@@ -770,31 +1246,27 @@ fn models_sheet(
             "relative luminance (percent of the zenith)",
         )
     };
-    render_sheet(
-        out,
-        opts,
-        SheetSpec {
-            id,
-            stem,
-            title: format!("Preetham, Hosek-Wilkie and the CIE clear skies, {what}"),
-            caption: format!(
-                "Beyond the review: the model that replaced Preetham's in rendering (Hosek & \
-                 Wilkie 2012, built to answer the review's findings; RGB data of the hw-skymodel \
-                 crate, luminance = 683 x Rec. 709 Y) next to Preetham at the same turbidity \
-                 T = {t} (option --models-turbidity; Hosek albedo {al}, --hosek-albedo) and the \
-                 CIE clear skies 12 and 13{}.{note}",
-                if absolute {
-                    format!(" with Kittler & Darula eq. 12 at Dv/Ev = {lo}..{hi}")
-                } else {
-                    String::new()
-                }
-            ),
-            quantity,
-            row_labels: rows.iter().map(|(l, _)| l.clone()).collect(),
-            rows: rows.into_iter().map(|(_, m)| (m, None)).collect(),
-        },
-        tick,
-    )
+    SheetSpec {
+        id,
+        stem,
+        title: format!("Preetham, Hosek-Wilkie and the CIE clear skies, {what}"),
+        caption: format!(
+            "Beyond the review: the model that replaced Preetham's in rendering (Hosek & \
+             Wilkie 2012, built to answer the review's findings; RGB data of the hw-skymodel \
+             crate, luminance = 683 x Rec. 709 Y) next to Preetham at the same turbidity \
+             T = {t} (option --models-turbidity; Hosek albedo {al}, --hosek-albedo) and the \
+             CIE clear skies 12 and 13{}.{note}",
+            if absolute {
+                format!(" with Kittler & Darula eq. 12 at Dv/Ev = {lo}..{hi}")
+            } else {
+                String::new()
+            }
+        ),
+        quantity,
+        row_labels: rows.iter().map(|(l, _)| l.clone()).collect(),
+        half_labels: ("whole".into(), String::new()),
+        rows: rows.into_iter().map(|(_, m)| (m, None)).collect(),
+    }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -810,7 +1282,15 @@ fn table6(out: &Path, opts: &FigureOptions) -> Result<Figure, RenderError> {
         zenith_panels: 12,
         azimuth_steps: 180,
     };
-    let mut table = String::from("T,cie_type,sun_zenith_deg,mean_ratio_to_cie_max,mean_ratio_to_cie_min,zenith_ratio_to_cie_max,zenith_ratio_to_cie_min\n");
+    let mut table = CsvTable::new(&[
+        "turbidity",
+        "cie_type",
+        "sun_zenith_deg",
+        "mean_preetham_over_cie_max_ratio",
+        "mean_preetham_over_cie_min_ratio",
+        "zenith_preetham_over_cie_max_ratio",
+        "zenith_preetham_over_cie_min_ratio",
+    ]);
     let mut series = Vec::new();
     let mut summary = Vec::new();
     let colours = [[200, 30, 30], [30, 110, 200], [30, 150, 30]];
@@ -837,12 +1317,15 @@ fn table6(out: &Path, opts: &FigureOptions) -> Result<Figure, RenderError> {
             let z = |c: &skylum::models::cie::CieSky| {
                 p.zenith_luminance() / c.zenith_luminance().unwrap_or(f64::NAN)
             };
-            let _ = writeln!(
-                table,
-                "{t},{ty},{sz},{mmax},{mmin},{},{}",
-                z(&cmax),
-                z(&cmin)
-            );
+            table.row(&[
+                V::F(*t),
+                V::F(f64::from(*ty)),
+                V::F(sz),
+                V::F(mmax),
+                V::F(mmin),
+                V::F(z(&cmax)),
+                V::F(z(&cmin)),
+            ]);
             pmax.push((sz, mmax));
             pmin.push((sz, mmin));
             all_max.push(mmax);
@@ -885,18 +1368,20 @@ fn table6(out: &Path, opts: &FigureOptions) -> Result<Figure, RenderError> {
     };
     plot.save_png(&png, (900, 520))?;
     plot.save_svg(&svg, (900, 520))?;
-    save_text(&csv, &table)?;
+    table.save(&csv)?;
     Ok(Figure {
         id: "table6".into(),
         title: "Table of section 6: Preetham / CIE luminance ratio".into(),
         image: png,
-        files: vec![svg, csv],
+        files: vec![svg, csv.clone()],
         caption: format!(
             "The review's comparison of Preetham with CIE skies of similar shape: (T = 10, type 6), \
              (T = 5, type 7), (T = 2.9, type 10) over sun zenith {} deg. Statistic: for each sun \
              angle, the solid-angle weighted mean over the hemisphere of Y_Preetham / Y_CIE \
              (Gauss-Legendre x trapezoid quadrature, 96 x 180 nodes), against the CIE sky with \
-             Kittler & Darula eq. 12 at Dv/Ev = {hi} (max) and {lo} (min).",
+             Kittler & Darula eq. 12 at Dv/Ev = {hi} (max) and {lo} (min). {KD06_NOTE} With \
+             the Dv/Ev = {hi} end of the band the ratios for (T = 10, type 6) stay below the \
+             review's \"> 2\": its own values came from that unavailable table.",
             fmt_list(&opts.table_sun_zeniths_deg),
         ),
         table_html: Some(format!(
@@ -906,6 +1391,7 @@ fn table6(out: &Path, opts: &FigureOptions) -> Result<Figure, RenderError> {
         )),
         size: (900, 520),
         diagnostics: vec![],
+        warnings: table.warning(&csv, "").into_iter().collect(),
     })
 }
 
@@ -929,7 +1415,7 @@ fn write_index(out: &Path, opts: &FigureOptions, figs: &[Figure]) -> Result<(), 
         "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\
          <title>skylum: the figures of A Critical Review of the Preetham Skylight Model</title>\
          <style>body{font-family:sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222}\
-         figure{margin:2em 0;border-top:1px solid #ccc;padding-top:1em}img{max-width:100%}\
+         figure{margin:2em 0;border-top:1px solid #ccc;padding-top:1em}img{max-width:100%;height:auto}\
          figcaption{margin-top:.5em;line-height:1.4}table{border-collapse:collapse;margin:.5em 0}\
          td,th{border:1px solid #bbb;padding:2px 8px}.diag{color:#8a4b00;font-size:90%}</style>\
          </head><body>\n<h1>The figures of <i>A Critical Review of the Preetham Skylight Model</i></h1>\n",
@@ -949,6 +1435,19 @@ fn write_index(out: &Path, opts: &FigureOptions, figs: &[Figure]) -> Result<(), 
         opts.cie_dv_ev.0,
         opts.cie_dv_ev.1
     );
+    if !figs.iter().any(|f| f.id == "fig2") {
+        let _ = writeln!(
+            h,
+            "<p id=\"fig2-skipped\" class=\"diag\">Fig. 2 (measured skies) and the measured line \
+             of Fig. 3 are not drawn: no measured skies were given. The review's measurements are \
+             not public; the measured clear skies of Kider et al. 2014 are (spectral sky \
+             radiance, Cornell University, Apache-2.0: https://github.com/spectralskylight/\
+             sky-measurements-2014). Download a capture, e.g. \
+             data/2013-05-27/RADIANCE/2013-05-27___12.00.00.7z, extract it (<code>7z x</code>) \
+             and run <code>skylum figures --out DIR --measured PATH</code> with the capture \
+             folder, or a folder of capture folders, as PATH.</p>"
+        );
+    }
     for f in figs {
         let _ = writeln!(
             h,
@@ -969,6 +1468,13 @@ fn write_index(out: &Path, opts: &FigureOptions, figs: &[Figure]) -> Result<(), 
         );
         if let Some(t) = &f.table_html {
             h.push_str(t);
+        }
+        if !f.warnings.is_empty() {
+            let _ = writeln!(h, "<div class=\"diag\">Warnings:<ul>");
+            for d in &f.warnings {
+                let _ = writeln!(h, "<li>{}</li>", html_escape(d));
+            }
+            let _ = writeln!(h, "</ul></div>");
         }
         if !f.diagnostics.is_empty() {
             let _ = writeln!(h, "<div class=\"diag\">Model diagnostics:<ul>");

@@ -441,7 +441,7 @@ pub fn fig2(
         (0, 1),
     );
     let title_h = 30i64;
-    let label_h = 22i64;
+    let label_h = 40i64;
     let bar_w = 120usize;
     let w = order.len() * (px + 12) + bar_w + 12;
     let h = px + (title_h + label_h) as usize + 16;
@@ -454,9 +454,16 @@ pub fn fig2(
         Align::Left,
         [0, 0, 0],
     );
-    let mut table = String::from(
-        "scan,sun_zenith_deg,sun_azimuth_deg,zenith_deg,azimuth_deg,luminance_cd_m2,bad,solid_angle_sr\n",
-    );
+    let mut table = crate::figures::CsvTable::new(&[
+        "scan",
+        "sun_zenith_deg",
+        "sun_azimuth_deg",
+        "zenith_deg",
+        "azimuth_deg",
+        "luminance_cd_m2",
+        "bad",
+        "solid_angle_sr",
+    ]);
     let mut descr = Vec::new();
     for (k, scan) in order.iter().enumerate() {
         let sun = scan.sun;
@@ -491,24 +498,25 @@ pub fn fig2(
             Some(s) => format!("sun zenith {:.1} deg", s.zenith().to_degrees()),
             None => "sun unknown".to_string(),
         };
-        c.text(&label, x0, title_h, 13.0, Align::Left, [0, 0, 0]);
-        let (sz, sa) = sun
-            .map(|s| {
-                (
-                    s.zenith().to_degrees().to_string(),
-                    s.azimuth().to_degrees().to_string(),
-                )
-            })
-            .unwrap_or_default();
+        // Each disc names its capture (the scan's name) above its sun zenith.
+        c.text(&scan.name, x0, title_h, 13.0, Align::Left, [0, 0, 0]);
+        c.text(&label, x0, title_h + 18, 13.0, Align::Left, [0, 0, 0]);
+        let (sz, sa) = (
+            sun.map(|s| s.zenith().to_degrees()),
+            sun.map(|s| s.azimuth().to_degrees()),
+        );
+        use crate::figures::V;
         for (s, w) in scan.samples.iter().zip(scan.solid_angles()) {
-            table.push_str(&format!(
-                "{},{sz},{sa},{},{},{},{},{w}\n",
-                scan.name,
-                s.direction.zenith().to_degrees(),
-                s.direction.azimuth().to_degrees(),
-                s.luminance,
-                s.bad.is_some()
-            ));
+            table.row(&[
+                V::S(&scan.name),
+                V::O(sz),
+                V::O(sa),
+                V::F(s.direction.zenith().to_degrees()),
+                V::F(s.direction.azimuth().to_degrees()),
+                V::F(s.luminance),
+                V::S(if s.bad.is_some() { "true" } else { "false" }),
+                V::F(*w),
+            ]);
         }
         descr.push(format!(
             "{} ({}; {} samples, {} flagged bad{})",
@@ -534,7 +542,8 @@ pub fn fig2(
         Quantity::Luminance,
     );
     c.save_png(&png)?;
-    crate::canvas::save_text(&csv, &table)?;
+    table.save(&csv)?;
+    let warnings = table.warning(&csv, "").into_iter().collect();
     Ok(Figure {
         id: "fig2".into(),
         title: "Fig. 2: measured skies".into(),
@@ -549,6 +558,7 @@ pub fn fig2(
         ),
         size: (w, h),
         diagnostics: Vec::new(),
+        warnings,
         table_html: None,
     })
 }

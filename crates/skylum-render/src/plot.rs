@@ -159,13 +159,20 @@ impl LinePlot {
         area.present().map_err(|e| e.to_string())
     }
 
-    /// Writes the plot as SVG.
-    pub fn save_svg(&self, path: &Path, size: (u32, u32)) -> Result<(), RenderError> {
+    /// The plot as SVG text. Every text element carries the width skylum laid it out with
+    /// (`textLength`, see [`fit_svg_text`]), so legends fit their boxes in any viewer's font.
+    pub fn svg(&self, size: (u32, u32)) -> Result<String, String> {
         let mut svg = String::new();
         {
             let area = SVGBackend::with_string(&mut svg, size).into_drawing_area();
-            self.draw(&area).map_err(|e| RenderError::at(path, e))?;
+            self.draw(&area)?;
         }
+        Ok(fit_svg_text(&svg))
+    }
+
+    /// Writes the plot as SVG ([`Self::svg`]).
+    pub fn save_svg(&self, path: &Path, size: (u32, u32)) -> Result<(), RenderError> {
+        let svg = self.svg(size).map_err(|e| RenderError::at(path, e))?;
         crate::canvas::save_text(path, &svg)
     }
 
@@ -184,6 +191,77 @@ impl LinePlot {
         }
         .save_png(path)
     }
+}
+
+/// plotters lays text out (legend boxes, label areas) with the bundled font at pixel height `S`
+/// but writes `font-size = S / 1.24` into the SVG, and a viewer then draws it in whatever
+/// "sans-serif" it has: text ran 10-20 % wider than the legend box drawn around it. This rewrites
+/// every `<text>` element to the bundled font's em size for `S` (Noto Sans first in the family
+/// list) and adds `textLength` = the width of the layout with `lengthAdjust="spacingAndGlyphs"`,
+/// so a viewer stretches or squeezes its own font to exactly the laid-out width.
+pub fn fit_svg_text(svg: &str) -> String {
+    use ab_glyph::Font;
+    let font = ab_glyph::FontRef::try_from_slice(ttf_noto_sans::REGULAR).ok();
+    // Pixel height (ascent - descent) per em of the bundled font.
+    let height_per_em = font
+        .as_ref()
+        .and_then(|f| Some(f.height_unscaled() / f.units_per_em()?))
+        .unwrap_or(1.0) as f64;
+    let mut out = String::with_capacity(svg.len() + svg.len() / 8);
+    let mut rest = svg;
+    while let Some(start) = rest.find("<text ") {
+        out.push_str(&rest[..start]);
+        rest = &rest[start..];
+        let (Some(open_end), Some(close)) = (rest.find('>'), rest.find("</text>")) else {
+            break;
+        };
+        if close < open_end {
+            break;
+        }
+        let tag = &rest[..open_end];
+        let content = &rest[open_end + 1..close];
+        let text = svg_unescape(content.trim());
+        let size = tag
+            .split("font-size=\"")
+            .nth(1)
+            .and_then(|r| r.split('"').next())
+            .and_then(|v| v.parse::<f64>().ok());
+        match size {
+            Some(css) if !text.is_empty() && !tag.contains("textLength") => {
+                let px = css * 1.24;
+                let width = crate::text::measure(&text, px).0;
+                let em = px / height_per_em;
+                let new_tag = tag
+                    .replace(
+                        &format!("font-size=\"{css}\""),
+                        &format!("font-size=\"{em:.3}\""),
+                    )
+                    .replace(
+                        "font-family=\"sans-serif\"",
+                        "font-family=\"Noto Sans, sans-serif\"",
+                    );
+                out.push_str(&new_tag);
+                out.push_str(&format!(
+                    " textLength=\"{width:.1}\" lengthAdjust=\"spacingAndGlyphs\""
+                ));
+            }
+            _ => out.push_str(tag),
+        }
+        out.push('>');
+        out.push_str(content);
+        rest = &rest[close..];
+    }
+    out.push_str(rest);
+    out
+}
+
+fn svg_unescape(s: &str) -> String {
+    s.replace("&lt;", "<")
+        .replace("&gt;", ">")
+        .replace("&quot;", "\"")
+        .replace("&apos;", "'")
+        .replace("&#39;", "'")
+        .replace("&amp;", "&")
 }
 
 #[cfg(test)]

@@ -1,18 +1,20 @@
 //! Figure sheets: a grid of sky circles with row and column labels and one colour bar, as in the
 //! review's Figs. 4-7.
+//!
+//! A sheet holds only the values it shows ([`ValueField`]), so several sheets can be computed
+//! first and drawn with one scale: [`DecadeScale::fitting`] over [`Sheet::values`] of all of them.
 
 use crate::canvas::{Align, Canvas};
 use crate::scale::DecadeScale;
-use crate::skymap::{colour_bar, draw_field, Half, MapCounts, Quantity, BACKGROUND};
-use skylum::grid::GridField;
+use crate::skymap::{colour_bar, draw_values, Half, MapCounts, Quantity, ValueField, BACKGROUND};
 
 /// One circle of a sheet: a full sky, or a split circle (upper half, lower half).
 #[derive(Debug, Clone)]
 pub struct Cell {
     /// The sky of the upper half (or the whole circle).
-    pub upper: GridField,
+    pub upper: ValueField,
     /// The sky of the lower half, for a split circle.
-    pub lower: Option<GridField>,
+    pub lower: Option<ValueField>,
 }
 
 /// A sheet of circles: `rows x columns` cells.
@@ -31,15 +33,25 @@ pub struct Sheet {
 }
 
 impl Sheet {
-    /// The smallest decade scale that holds every value of every cell.
-    pub fn fitting_scale(&self) -> DecadeScale {
-        let q = self.quantity;
-        let values = self.cells.iter().flatten().flat_map(|c| {
+    /// Every value of every sky pixel of every cell (the halves a split circle shows and the
+    /// ones it hides alike).
+    pub fn values(&self) -> impl Iterator<Item = f64> + '_ {
+        self.cells.iter().flatten().flat_map(|c| {
             std::iter::once(&c.upper)
                 .chain(c.lower.as_ref())
-                .flat_map(move |f| f.samples.iter().flatten().filter_map(move |s| q.of(s)))
-        });
-        DecadeScale::fitting(values, (0, 1))
+                .flat_map(|f| f.sky_values())
+        })
+    }
+
+    /// The smallest decade scale that holds every value of every cell.
+    pub fn fitting_scale(&self) -> DecadeScale {
+        DecadeScale::fitting(self.values(), (0, 1))
+    }
+
+    /// The smallest decade scale that holds every value of every cell of every sheet: one scale
+    /// for sheets whose colours are to be compared.
+    pub fn common_scale<'a>(sheets: impl IntoIterator<Item = &'a Sheet>) -> DecadeScale {
+        DecadeScale::fitting(sheets.into_iter().flat_map(|s| s.values()), (0, 1))
     }
 
     /// Draws the sheet with `scale`.
@@ -54,7 +66,9 @@ impl Sheet {
         let (label_w, head_h, title_h, bar_w) = (120usize, 26usize, 34usize, 150usize);
         let rows = self.cells.len();
         let cols = self.cells.iter().map(|r| r.len()).max().unwrap_or(0);
-        let w = label_w + cols * (px + gap) + bar_w;
+        // Wide enough for the title: a sheet of few or small circles must not clip it.
+        let title_w = crate::text::measure(&self.title, 17.0).0.ceil() as usize + 20;
+        let w = (label_w + cols * (px + gap) + bar_w).max(title_w);
         let h = (title_h + head_h + rows * (px + gap) + gap).max(title_h + 300);
         let mut c = Canvas::new(w, h, BACKGROUND);
         c.text(&self.title, 10, 8, 17.0, Align::Left, [0, 0, 0]);
@@ -85,34 +99,24 @@ impl Sheet {
             for (k, cell) in row.iter().enumerate() {
                 let x = (label_w + k * (px + gap)) as i64;
                 match &cell.lower {
-                    None => counts.add(draw_field(
+                    None => counts.add(draw_values(
                         &mut c,
                         x,
                         y as i64,
                         &cell.upper,
-                        self.quantity,
                         scale,
                         Half::Full,
                     )),
                     Some(lower) => {
-                        counts.add(draw_field(
+                        counts.add(draw_values(
                             &mut c,
                             x,
                             y as i64,
                             &cell.upper,
-                            self.quantity,
                             scale,
                             Half::Upper,
                         ));
-                        counts.add(draw_field(
-                            &mut c,
-                            x,
-                            y as i64,
-                            lower,
-                            self.quantity,
-                            scale,
-                            Half::Lower,
-                        ));
+                        counts.add(draw_values(&mut c, x, y as i64, lower, scale, Half::Lower));
                     }
                 }
             }

@@ -118,6 +118,45 @@ pub const BACKGROUND: [u8; 3] = [255, 255, 255];
 /// Outline of the horizon.
 pub const OUTLINE: [u8; 3] = [90, 90, 90];
 
+/// One quantity of a field, compactly: per pixel `None` where it shows no sky, else the value
+/// (`NaN` where the sample has none, e.g. absolute luminance of a relative-only sky). A sheet of
+/// many circles keeps these (4 bytes a pixel) instead of whole samples, so that one colour scale
+/// can be chosen over several sheets before any is drawn.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ValueField {
+    /// The grid.
+    pub grid: PixelGrid,
+    /// `width x height` values, row-major.
+    pub values: Vec<Option<f32>>,
+}
+
+impl ValueField {
+    /// The `quantity` of every pixel of `field`.
+    pub fn of(field: &GridField, quantity: Quantity) -> Self {
+        Self {
+            grid: field.grid,
+            values: field
+                .samples
+                .iter()
+                .map(|s| {
+                    s.as_ref()
+                        .map(|s| quantity.of(s).map(|v| v as f32).unwrap_or(f32::NAN))
+                })
+                .collect(),
+        }
+    }
+
+    /// Every value of a sky pixel, as f64.
+    pub fn sky_values(&self) -> impl Iterator<Item = f64> + '_ {
+        self.values.iter().flatten().map(|v| *v as f64)
+    }
+
+    /// Bytes one field of `width x height` pixels holds.
+    pub const fn bytes_per_pixel() -> usize {
+        std::mem::size_of::<Option<f32>>()
+    }
+}
+
 /// Draws a field's pixels (of `half` of its rows) on `canvas` with their top left at `(x0, y0)`.
 /// A relative-only sky drawn as [`Quantity::Luminance`] counts as invalid everywhere: callers
 /// should refuse that before drawing.
@@ -130,7 +169,37 @@ pub fn draw_field(
     scale: &DecadeScale,
     half: Half,
 ) -> MapCounts {
-    let g = &field.grid;
+    draw_pixels(canvas, x0, y0, &field.grid, scale, half, |i, j| {
+        field.at(i, j).map(|s| quantity.of(s))
+    })
+}
+
+/// [`draw_field`] for a [`ValueField`].
+pub fn draw_values(
+    canvas: &mut Canvas,
+    x0: i64,
+    y0: i64,
+    field: &ValueField,
+    scale: &DecadeScale,
+    half: Half,
+) -> MapCounts {
+    let w = field.grid.width;
+    draw_pixels(canvas, x0, y0, &field.grid, scale, half, |i, j| {
+        field.values[j * w + i].map(|v| v.is_finite().then_some(v as f64))
+    })
+}
+
+/// Draws pixels given `value(i, j)`: `None` outside the sky, `Some(None)` a sky pixel without a
+/// value (drawn as invalid).
+fn draw_pixels(
+    canvas: &mut Canvas,
+    x0: i64,
+    y0: i64,
+    g: &PixelGrid,
+    scale: &DecadeScale,
+    half: Half,
+    value: impl Fn(usize, usize) -> Option<Option<f64>>,
+) -> MapCounts {
     let mid = g.height.div_ceil(2);
     let rows = match half {
         Half::Full => 0..g.height,
@@ -140,9 +209,9 @@ pub fn draw_field(
     let mut counts = MapCounts::default();
     for j in rows {
         for i in 0..g.width {
-            let Some(s) = field.at(i, j) else { continue };
+            let Some(v) = value(i, j) else { continue };
             counts.sky += 1;
-            let c = match quantity.of(s) {
+            let c = match v {
                 Some(v) => scale.classify(v),
                 None => Classified::Invalid,
             };
