@@ -21,7 +21,8 @@ use std::process::ExitCode;
     name = "skylum",
     version,
     about = "skylum: analytic skylight models (Preetham, CIE 2003, Perez, Hosek-Wilkie) and how far to trust them",
-    long_about = None
+    long_about = None,
+    after_help = cli_error::EXIT_STATUS_HELP
 )]
 struct Cli {
     #[command(subcommand)]
@@ -68,11 +69,20 @@ fn run(cli: Cli) -> Result<(), CliError> {
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            // Help and version go to standard output (status 0), usage errors to standard error
+            // (status 2). A closed or full stream is ignored: never a panic on a stream.
+            let _ = e.print();
+            return ExitCode::from(e.exit_code().clamp(0, 255) as u8);
+        }
+    };
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
+        Err(e) if e.is_quiet() => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("skylum: error: {e}");
+            crate::say!("error: {e}");
             ExitCode::from(e.status())
         }
     }

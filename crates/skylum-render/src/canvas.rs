@@ -181,33 +181,8 @@ impl Canvas {
     }
 }
 
-/// Writes a file through `write(tmp_path)` then renames it over `path`.
-pub fn write_atomically(
-    path: &Path,
-    write: impl FnOnce(&Path) -> Result<(), String>,
-) -> Result<(), RenderError> {
-    let name = path
-        .file_name()
-        .ok_or_else(|| RenderError::at(path, "not a file name"))?
-        .to_string_lossy()
-        .into_owned();
-    let tmp = path.with_file_name(format!(".{name}.skylum-tmp"));
-    if let Err(e) = write(&tmp) {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(RenderError::at(path, format!("cannot write: {e}")));
-    }
-    std::fs::rename(&tmp, path).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        RenderError::at(path, format!("cannot write: {e}"))
-    })
-}
-
-/// Writes text to a file atomically.
-pub fn save_text(path: &Path, contents: &str) -> Result<(), RenderError> {
-    write_atomically(path, |tmp| {
-        std::fs::write(tmp, contents).map_err(|e| e.to_string())
-    })
-}
+// The one home of atomic writes is `crate::output`; these names stay for the callers here.
+pub use crate::output::{save_text, write_atomically};
 
 #[cfg(test)]
 mod tests {

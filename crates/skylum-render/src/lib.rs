@@ -9,12 +9,15 @@
 //! - [`canvas`]: an RGB picture with text in the bundled font (Noto Sans), written as PNG;
 //! - [`skymap`]: sky maps, split circles and colour bars;
 //! - [`plot`]: line plots as SVG and PNG;
-//! - [`measured_maps`]: measured scans as dots, ratio and residual maps, solar-vertical cuts.
+//! - [`measured_maps`]: measured scans as dots, ratio and residual maps, solar-vertical cuts;
+//! - [`output`]: how every output reaches the disk: atomic files, all-or-nothing sets, the one
+//!   CSV writer, numbers at a stated precision.
 
 pub mod canvas;
 pub mod envmap;
 pub mod figures;
 pub mod measured_maps;
+pub mod output;
 pub mod plot;
 pub mod scale;
 pub mod sheet;

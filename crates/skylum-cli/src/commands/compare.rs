@@ -90,8 +90,8 @@ pub fn run(args: Args) -> Result<(), CliError> {
             canvas
                 .save_png(&file)
                 .map_err(|e| CliError::input(e.to_string()))?;
-            eprintln!(
-                "skylum: wrote {} (ratio map, diverging scale 10^-{span}..10^{span}{})",
+            crate::say!(
+                "wrote {} (ratio map, diverging scale 10^-{span}..10^{span}{})",
                 file.display(),
                 if invalid > 0 {
                     format!("; {invalid} pixels without a ratio, black")

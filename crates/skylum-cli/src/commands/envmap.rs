@@ -175,8 +175,8 @@ pub fn run(args: Args) -> Result<(), CliError> {
         Format::Hdr => envmap::write_hdr(&map, &args.output),
     };
     written.map_err(|e| CliError::io("writing the map", std::io::Error::other(e.to_string())))?;
-    eprintln!(
-        "skylum: wrote {} ({width}x{height} {}, {})",
+    crate::say!(
+        "wrote {} ({width}x{height} {}, {})",
         args.output.display(),
         args.layout,
         map.metadata

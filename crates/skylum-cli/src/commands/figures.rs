@@ -235,8 +235,8 @@ pub fn run(args: Args) -> Result<(), CliError> {
     .map_err(|e| CliError::input(e.to_string()))?;
     bar.finish_and_clear();
     let n_files: usize = figs.iter().map(|f| 1 + f.files.len()).sum();
-    eprintln!(
-        "skylum: wrote {} figures ({} files) and index.html to {} in {:.2} s",
+    crate::say!(
+        "wrote {} figures ({} files) and index.html to {} in {:.2} s",
         figs.len(),
         n_files,
         args.out.display(),

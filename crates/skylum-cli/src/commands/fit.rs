@@ -375,8 +375,8 @@ fn pictures(args: &Args, info: &TargetInfo, f: &Fit, many: bool) -> Result<(), C
                 .map_err(|e| CliError::input(e.to_string()))?;
             scale.span
         };
-        eprintln!(
-            "skylum: wrote {} (residual map, diverging scale 10^-{written}..10^{written})",
+        crate::say!(
+            "wrote {} (residual map, diverging scale 10^-{written}..10^{written})",
             file.display()
         );
     }
@@ -444,7 +444,7 @@ fn pictures(args: &Args, info: &TargetInfo, f: &Fit, many: bool) -> Result<(), C
             plot.save_png(&file, (900, 560))
         }
         .map_err(|e| CliError::input(e.to_string()))?;
-        eprintln!("skylum: wrote {} (solar-vertical cut)", file.display());
+        crate::say!("wrote {} (solar-vertical cut)", file.display());
     }
     Ok(())
 }

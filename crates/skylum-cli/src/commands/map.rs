@@ -141,8 +141,8 @@ pub fn run(args: Args) -> Result<(), CliError> {
     canvas
         .save_png(&args.output)
         .map_err(|e| CliError::input(e.to_string()))?;
-    eprintln!(
-        "skylum: wrote {} ({}x{} px; {} projection; {})",
+    crate::say!(
+        "wrote {} ({}x{} px; {} projection; {})",
         args.output.display(),
         canvas.width,
         canvas.height,
@@ -204,10 +204,10 @@ fn run_measured(args: &Args, path: &str, projection: Projection) -> Result<(), C
         .save_png(&args.output)
         .map_err(|e| CliError::input(e.to_string()))?;
     for n in &sky.notes {
-        eprintln!("skylum: note: {n}");
+        crate::say!("note: {n}");
     }
-    eprintln!(
-        "skylum: wrote {} ({}x{} px; {} projection; {} samples, {} flagged bad)",
+    crate::say!(
+        "wrote {} ({}x{} px; {} projection; {} samples, {} flagged bad)",
         args.output.display(),
         canvas.width,
         canvas.height,

@@ -33,7 +33,7 @@ pub fn print(out: &str) -> Result<(), crate::cli_error::CliError> {
 /// Writes the findings as warnings on standard error.
 pub fn warn(log: &DiagnosticLog) {
     for line in log.lines() {
-        eprintln!("skylum: warning: {line}");
+        crate::say!("warning: {line}");
     }
 }
 
