@@ -6,6 +6,7 @@
 //! in the caption of each figure that uses it.
 
 use crate::canvas::{save_text, Canvas, RenderError};
+use crate::output::{format_optional, CsvWriter, Precision};
 use crate::plot::{LinePlot, Series};
 use crate::scale::DecadeScale;
 use crate::sheet::{Cell, Sheet};
@@ -90,7 +91,10 @@ impl FigureOptions {
         let n = self.sun_zeniths_deg.len();
         let t = self.turbidities.len();
         let (rel_models, abs_models) = models_sheet_sizes();
-        (n * (16 + 2 * t + rel_models), n * (15 * 2 + 2 * t + abs_models))
+        (
+            n * (16 + 2 * t + rel_models),
+            n * (15 * 2 + 2 * t + abs_models),
+        )
     }
 
     /// Bytes the larger group of sheets needs.
@@ -265,7 +269,10 @@ impl Stage {
                 Err(e) => return Err(RenderError::at(out, format!("cannot write: {e}"))),
             }
         }
-        Err(RenderError::at(out, "cannot create a unique staging folder"))
+        Err(RenderError::at(
+            out,
+            "cannot create a unique staging folder",
+        ))
     }
 
     /// Moves `files` (inside the staging folder) into the output folder in order; the caller
@@ -325,80 +332,66 @@ fn remove_stale_stages(out: &Path) {
 /// One cell of a CSV row.
 #[derive(Debug, Clone, Copy)]
 pub(crate) enum V<'a> {
-    /// Text, quoted when it holds a comma, quote or line break.
+    /// Text (quoted by the writer when it holds a comma, quote or line break).
     S(&'a str),
-    /// A number; a non-finite one is written as an empty cell and counted.
+    /// A number; a non-finite one is counted.
     F(f64),
     /// A number that may be unavailable (an empty cell).
     O(Option<f64>),
 }
 
-/// A CSV file being built: one header, every row with as many fields as the header (checked),
-/// text quoted as RFC 4180 says, numbers at full precision, no non-finite number ever written
-/// (an empty cell, counted per column for [`CsvTable::warning`]).
-#[derive(Debug, Clone)]
+/// A CSV file of the figures, through the one CSV writer ([`crate::output::CsvWriter`]: RFC 4180
+/// quoting, every row the width of the header). Numbers are written at full precision
+/// ([`Precision::Full`]); an unavailable value is an empty cell; a non-finite one is spelled out
+/// (`inf`, `NaN`, as [`crate::output::format_number`] does) and counted per column, so that
+/// [`CsvTable::warning`] can say so on standard error and in index.html.
 pub(crate) struct CsvTable {
     columns: Vec<&'static str>,
-    text: String,
+    writer: Option<CsvWriter<Vec<u8>>>,
+    error: Option<String>,
     non_finite: Vec<usize>,
     rows: usize,
 }
 
-/// A CSV field, quoted when needed (RFC 4180: fields with comma, quote, CR or LF are enclosed
-/// in double quotes, quotes doubled).
-pub(crate) fn csv_field(s: &str) -> std::borrow::Cow<'_, str> {
-    if s.contains([',', '"', '\n', '\r']) {
-        format!("\"{}\"", s.replace('"', "\"\"")).into()
-    } else {
-        s.into()
-    }
-}
-
 impl CsvTable {
     pub(crate) fn new(columns: &[&'static str]) -> Self {
-        let mut text = columns.join(",");
-        text.push('\n');
+        let (writer, error) = match CsvWriter::new(Vec::new(), columns) {
+            Ok(w) => (Some(w), None),
+            Err(e) => (None, Some(e.to_string())),
+        };
         Self {
             columns: columns.to_vec(),
-            text,
+            writer,
+            error,
             non_finite: vec![0; columns.len()],
             rows: 0,
         }
     }
 
     pub(crate) fn row(&mut self, cells: &[V]) {
-        assert_eq!(
-            cells.len(),
-            self.columns.len(),
-            "a CSV row must have as many fields as the header {:?}",
-            self.columns
-        );
+        let mut fields = Vec::with_capacity(cells.len());
         for (k, c) in cells.iter().enumerate() {
-            if k > 0 {
-                self.text.push(',');
-            }
             let v = match *c {
                 V::S(s) => {
-                    self.text.push_str(&csv_field(s));
+                    fields.push(s.to_string());
                     continue;
                 }
                 V::F(v) => Some(v),
                 V::O(v) => v,
             };
-            match v {
-                Some(v) if v.is_finite() => {
-                    let _ = write!(self.text, "{v}");
+            if let (Some(v), Some(n)) = (v, self.non_finite.get_mut(k)) {
+                if !v.is_finite() {
+                    *n += 1;
                 }
-                Some(_) => self.non_finite[k] += 1,
-                None => {}
+            }
+            fields.push(format_optional(v, Precision::Full));
+        }
+        if let Some(w) = self.writer.as_mut() {
+            if let Err(e) = w.row(&fields) {
+                self.error.get_or_insert(e.to_string());
             }
         }
-        self.text.push('\n');
         self.rows += 1;
-    }
-
-    pub(crate) fn text(&self) -> &str {
-        &self.text
     }
 
     /// A warning naming the file and the columns that got non-finite values, if any did.
@@ -412,15 +405,25 @@ impl CsvTable {
             .collect();
         (!cols.is_empty()).then(|| {
             format!(
-                "{}: non-finite values written as empty cells in {}{why}",
+                "{}: non-finite values (written as inf or NaN) in {}{why}",
                 file_name(file),
                 cols.join(", ")
             )
         })
     }
 
-    pub(crate) fn save(&self, path: &Path) -> Result<(), RenderError> {
-        save_text(path, &self.text)
+    /// Writes the table to `path` (atomically).
+    pub(crate) fn save(&mut self, path: &Path) -> Result<(), RenderError> {
+        if let Some(e) = &self.error {
+            return Err(RenderError::at(path, e));
+        }
+        let bytes = self
+            .writer
+            .take()
+            .ok_or_else(|| RenderError::at(path, "the table was already written"))?
+            .finish()
+            .map_err(|e| RenderError::at(path, e))?;
+        crate::output::save_bytes(path, &bytes)
     }
 }
 
@@ -724,10 +727,7 @@ fn fig1(out: &Path) -> Result<Figure, RenderError> {
         ),
         size: (w, h),
         diagnostics: vec![],
-        warnings: table
-            .warning(&csv, "")
-            .into_iter()
-            .collect(),
+        warnings: table.warning(&csv, "").into_iter().collect(),
         table_html: None,
     })
 }
@@ -1028,7 +1028,7 @@ fn finish_group<const N: usize>(
 fn finish_sheet(
     out: &Path,
     opts: &FigureOptions,
-    data: SheetData,
+    mut data: SheetData,
     scale: &DecadeScale,
     what: &str,
     members: &[String],
@@ -1223,7 +1223,10 @@ fn models_rows(opts: &FigureOptions, absolute: bool) -> (Vec<(String, Model)>, S
 /// Rows of the relative and the absolute model sheet.
 fn models_sheet_sizes() -> (usize, usize) {
     let o = FigureOptions::default();
-    (models_rows(&o, false).0.len(), models_rows(&o, true).0.len())
+    (
+        models_rows(&o, false).0.len(),
+        models_rows(&o, true).0.len(),
+    )
 }
 
 fn models_spec(opts: &FigureOptions, absolute: bool) -> SheetSpec {

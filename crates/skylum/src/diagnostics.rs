@@ -185,13 +185,52 @@ impl DiagnosticLog {
     pub fn lines(&self) -> Vec<String> {
         self.entries
             .iter()
-            .map(|(d, n)| {
-                if *n > 1 {
-                    format!("{d} (and {} more directions)", n - 1)
-                } else {
-                    d.to_string()
-                }
+            .map(|(d, n)| match (*n, d.direction.is_some()) {
+                (1, _) => d.to_string(),
+                (2, true) => format!("{d} (and 1 more direction)"),
+                (n, true) => format!("{d} (and {} more directions)", n - 1),
+                (n, false) => format!("{d} ({n} times)"),
             })
             .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn at(z: f64) -> Diagnostic {
+        Diagnostic {
+            kind: DiagnosticKind::NegativeLuminance,
+            model: "m",
+            message: "negative".into(),
+            direction: Some(SkyDirection::from_degrees(z, 0.0).unwrap()),
+        }
+    }
+
+    #[test]
+    fn counts_read_as_english() {
+        let mut log = DiagnosticLog::new();
+        log.push(at(10.0));
+        assert!(!log.lines()[0].contains("more"));
+        log.push(at(20.0));
+        assert!(
+            log.lines()[0].ends_with("(and 1 more direction)"),
+            "{:?}",
+            log.lines()
+        );
+        log.push(at(30.0));
+        assert!(log.lines()[0].ends_with("(and 2 more directions)"));
+        // A finding about the whole sky, merged from several skies, has no directions to count.
+        let mut sky = DiagnosticLog::new();
+        for _ in 0..3 {
+            sky.push(Diagnostic {
+                kind: DiagnosticKind::Haze,
+                model: "m",
+                message: "haze".into(),
+                direction: None,
+            });
+        }
+        assert_eq!(sky.lines(), ["m: haze [haze] (3 times)"]);
     }
 }
