@@ -53,7 +53,12 @@ pub fn run(args: Args) -> Result<(), CliError> {
             }
             s.push_str(
                 "\nType 16: L/Lz = (1 + 2 cos Z) / 3 (Moon & Spencer 1942; the review's eq. (6)).\n\
-                 Kittler-Darula A1, A2 are published for types 11-13 only, so Tv= works for those.\n",
+                 Kittler-Darula A1, A2 are published for types 11-13 only, so Tv= works for those.\n\
+                 Status tags: [S] quoted from a source (Darula & Kittler, CIE General Sky Standard\n\
+                 Defining Luminance Distributions, eSim 2002, table 2); [R] no primary source\n\
+                 found, checked against the exact integral of the ISO relative distribution\n\
+                 (Lz/Dv = 1 / integral of (L/Lz) cos Z over the sky), which `cie:type=N,Dv=...`\n\
+                 uses by default.\n",
             );
             s
         }

@@ -22,7 +22,8 @@
 //!
 //! Sources: groups and types from colour-science `colour/phenomena/sky/cie2003.py` and
 //! Frudawski/LightingToolbox `cietable` (identical); Kittler & Darula, *CIE General Sky Standard
-//! Defining Luminance Distributions*, eSim 2002 (as quoted in `references/models.md` section 1).
+//! Defining Luminance Distributions*, eSim 2002, table 2 (as quoted by a public research note; the
+//! status of each value is in [`KittlerDarula::status`]).
 
 use crate::angles::{SkyDirection, Sun};
 use crate::diagnostics::{Diagnostic, DiagnosticKind};
@@ -145,7 +146,9 @@ pub struct KittlerDarula {
     pub e: f64,
     /// `(A1, A2)` of eq. 13, where published.
     pub a1_a2: Option<(f64, f64)>,
-    /// How the values are sourced (models.md section 1 status tags).
+    /// How the values are sourced: `[S]` quoted from a source (Darula & Kittler, eSim 2002,
+    /// table 2), `[R]` without a primary source but checked against the exact hemispherical
+    /// integral of the ISO relative distribution, `Lz/Dv = 1 / int (L/Lz) cos Z d omega`.
     pub status: &'static str,
 }
 
@@ -193,7 +196,7 @@ const fn kd_tv(
 }
 
 const UNSOURCED: &str = "not sourced: no primary table reachable; B..E cross-checked against \
-                         the integral of the ISO distribution (models.md section 1, [R])";
+                         the integral of the ISO distribution [R]";
 
 /// All 16 types (ISO 15469:2004 table 3; Kittler & Darula eSim 2002 table 2 for B..E, A1, A2).
 pub const CIE_TYPES: [CieType; 16] = [
@@ -258,7 +261,7 @@ impl CieType {
 /// Valid sky types.
 pub const TYPE_RANGE: Range = Range::closed(1.0, 16.0, "");
 
-/// The luminous solar constant, klx: sources disagree (models.md section 1).
+/// The luminous solar constant, klx: sources disagree.
 pub mod solar_constant {
     /// 133.8 klx: used in Kittler & Darula's eSim 2002 equations, credited to CIE 85 (default).
     pub const CIE85_KLX: f64 = 133.8;
