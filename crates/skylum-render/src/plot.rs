@@ -269,6 +269,27 @@ mod tests {
     use super::*;
 
     #[test]
+    fn svg_text_gets_the_width_it_was_laid_out_with() {
+        let svg = "<text x=\"1\" font-family=\"sans-serif\" font-size=\"10.483870967741936\">\nA &amp; B\n</text><rect/>";
+        let out = fit_svg_text(svg);
+        let w = crate::text::measure("A & B", 13.0).0;
+        assert!(out.contains(&format!("textLength=\"{w:.1}\"")), "{out}");
+        assert!(out.contains("lengthAdjust=\"spacingAndGlyphs\""));
+        assert!(out.contains("font-family=\"Noto Sans, sans-serif\""));
+        assert!(out.contains(">\nA &amp; B\n</text><rect/>"), "{out}");
+        // The em size of the bundled font for a 13 px line box is smaller than 13 / 1.24.
+        let em: f64 = out
+            .split("font-size=\"")
+            .nth(1)
+            .and_then(|r| r.split('"').next())
+            .unwrap()
+            .parse()
+            .unwrap();
+        assert!(em < 10.4 && em > 9.0, "{em}");
+        assert_eq!(fit_svg_text(&out), out, "applied once");
+    }
+
+    #[test]
     fn writes_svg_and_png() {
         let dir = std::env::temp_dir().join(format!("skylum-plot-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
@@ -299,6 +320,12 @@ mod tests {
         p.save_png(&dir.join("p.png"), (640, 400)).unwrap();
         let svg = std::fs::read_to_string(dir.join("p.svg")).unwrap();
         assert!(svg.contains("<svg") && svg.contains("test"));
+        // Every text carries its laid-out width, in the bundled font's em size.
+        assert_eq!(
+            svg.matches("<text").count(),
+            svg.matches("textLength=").count()
+        );
+        assert!(!svg.contains("font-family=\"sans-serif\""));
         let png = image::open(dir.join("p.png")).unwrap();
         assert_eq!((png.width(), png.height()), (640, 400));
     }

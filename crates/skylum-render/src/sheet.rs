@@ -135,3 +135,70 @@ impl Sheet {
         (c, counts)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use skylum::angles::Sun;
+    use skylum::grid::PixelGrid;
+    use skylum::models::Model;
+    use skylum::projection::{Orientation, Projection};
+
+    fn sheet(spec: &str, title: &str) -> Sheet {
+        let sky = Model::parse(spec)
+            .unwrap()
+            .sky(Sun::from_degrees(40.0, 0.0).unwrap())
+            .unwrap();
+        let g = PixelGrid::sky_map(Projection::Stereographic, Orientation::sun_right(0.0), 16);
+        let f = crate::skymap::evaluate(&sky, g);
+        Sheet {
+            title: title.into(),
+            row_labels: vec!["r".into()],
+            column_labels: vec!["c".into()],
+            cells: vec![vec![Cell {
+                upper: ValueField::of(&f, Quantity::RelativePercent),
+                lower: None,
+            }]],
+            quantity: Quantity::RelativePercent,
+        }
+    }
+
+    #[test]
+    fn a_common_scale_holds_every_sheet_and_draws_them_alike() {
+        let a = sheet("cie:type=1", "a");
+        let b = sheet("cie:type=15", "b");
+        let (sa, sb) = (a.fitting_scale(), b.fitting_scale());
+        assert_ne!(sa, sb, "the two skies span different decades");
+        let s = Sheet::common_scale([&a, &b]);
+        assert!(s.lo <= sa.lo.min(sb.lo) && s.hi >= sa.hi.max(sb.hi));
+        // Drawn with the common scale, both sheets carry the same colour bar.
+        let (ca, _) = a.draw(&s);
+        let (cb, _) = b.draw(&s);
+        let bar = |c: &Canvas| {
+            let x = c.width - 150 + 16 + 10;
+            (0..c.height)
+                .map(|y| c.get(x.min(c.width - 1), y))
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(bar(&ca), bar(&cb));
+        // A sheet drawn with its own scale (where that differs) has another bar.
+        let (own, common) = if sa != s {
+            (a.draw(&sa).0, ca)
+        } else {
+            (b.draw(&sb).0, cb)
+        };
+        assert_ne!(bar(&own), bar(&common), "its own scale would differ");
+    }
+
+    #[test]
+    fn a_narrow_sheet_is_as_wide_as_its_title() {
+        let title = "Fig. 6: Preetham, relative luminance (percent of the zenith); upper eq. (4), \
+                     lower eq. (5)";
+        let s = sheet("cie:type=12", title);
+        let (c, _) = s.draw(&s.fitting_scale());
+        assert!(c.width as f64 >= crate::text::measure(title, 17.0).0 + 10.0);
+        // Nothing of the title touches the right edge.
+        let right: usize = (0..30).filter(|&y| c.get(c.width - 2, y)[0] < 200).count();
+        assert_eq!(right, 0);
+    }
+}
