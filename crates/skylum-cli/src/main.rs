@@ -8,6 +8,7 @@
 mod cli_error;
 mod commands;
 mod directions;
+mod limits;
 mod measured_io;
 mod sun_args;
 
@@ -27,6 +28,8 @@ use std::process::ExitCode;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    #[arg(long = "memory-limit", value_name = "SIZE", global = true, help = limits::MEMORY_LIMIT_HELP)]
+    memory_limit: Option<String>,
 }
 
 #[derive(Subcommand, Debug)]
@@ -54,6 +57,7 @@ enum Command {
 }
 
 fn run(cli: Cli) -> Result<(), CliError> {
+    limits::init(cli.memory_limit.as_deref())?;
     match cli.command {
         Command::Models(a) => commands::models::run(a),
         Command::Zenith(a) => commands::zenith::run(a),

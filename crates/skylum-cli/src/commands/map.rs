@@ -53,7 +53,7 @@ pub struct Args {
     output: PathBuf,
 }
 
-/// Largest map size accepted, pixels.
+/// Largest map size accepted, pixels (memory is checked separately, see [`map_bytes`]).
 pub const MAX_SIZE: usize = 8192;
 
 /// Parses a projection name, with an error naming the valid ones.
@@ -80,22 +80,49 @@ pub fn check_size(size: usize) -> Result<(), CliError> {
     Ok(())
 }
 
+/// Estimated peak memory of a `size` x `size` false-colour map of `fields` skies (1, or 2 for a
+/// split circle): each field keeps one [`skylum::sample::SkySample`] per pixel, the field being
+/// assembled holds about half as much again in rows, and the picture 3 bytes per pixel plus its
+/// PNG encoding. Measured peaks (`/usr/bin/time -v`, 2048 px: 72 and 118 bytes per pixel for one
+/// and two fields; 4096 px: 53 and 121) stay below this estimate (88 and 136).
+pub fn map_bytes(size: usize, fields: usize) -> u64 {
+    let s = std::mem::size_of::<Option<skylum::sample::SkySample>>() as u64;
+    let px = (size as u64).saturating_mul(size as u64);
+    crate::limits::bytes_for(px, fields as u64 * s + s / 2 + 16)
+}
+
+/// Refuses, before any work, a map that would not fit in the memory limit; `flag` names the
+/// size option (e.g. `--size` or `--map-size`).
+pub fn check_map_memory(flag: &str, size: usize, fields: usize) -> Result<(), CliError> {
+    let what = if fields > 1 {
+        format!("{flag} {size}: a split map of {fields} skies")
+    } else {
+        format!("{flag} {size}: the map")
+    };
+    crate::limits::check_memory(&what, map_bytes(size, fields))
+}
+
+/// Parses `--orientation`.
+fn parse_orientation(name: &str, sun_azimuth: f64) -> Result<Orientation, CliError> {
+    match name {
+        "sun-right" => Ok(Orientation::sun_right(sun_azimuth)),
+        "north-up" => Ok(Orientation::LOOKING_UP_NORTH_UP),
+        o => Err(CliError::input(format!(
+            "--orientation {o}: unknown orientation; valid: sun-right, north-up"
+        ))),
+    }
+}
+
 pub fn run(args: Args) -> Result<(), CliError> {
     let projection = parse_projection(&args.projection)?;
     check_size(args.size)?;
     if let Some(path) = args.measured.clone() {
         return run_measured(&args, &path, projection);
     }
+    // Everything that can be checked is checked before the first pixel: the options, the output
+    // file and its folder, both models and their skies, and the memory the map needs.
     let sun = args.sun.sun()?;
-    let orientation = match args.orientation.as_str() {
-        "sun-right" => Orientation::sun_right(sun.azimuth()),
-        "north-up" => Orientation::LOOKING_UP_NORTH_UP,
-        o => {
-            return Err(CliError::input(format!(
-                "--orientation {o}: expected sun-right or north-up"
-            )))
-        }
-    };
+    let orientation = parse_orientation(&args.orientation, sun.azimuth())?;
     check_png("-o", &args.output)?;
     let quantity = if args.relative {
         Quantity::RelativePercent
@@ -103,20 +130,35 @@ pub fn run(args: Args) -> Result<(), CliError> {
         Quantity::Luminance
     };
     let upper_model = parse_model(args.model.as_deref().unwrap_or_default())?;
-    let lower_model = args.lower.as_deref().map(parse_model).transpose()?;
-    let grid = PixelGrid::sky_map(projection, orientation, args.size);
-    let mut fields = Vec::new();
-    for m in std::iter::once(&upper_model).chain(lower_model.as_ref()) {
-        let sky = m.sky(sun)?;
+    let lower_model = match args.lower.as_deref() {
+        Some(spec) => Some(
+            skylum::models::Model::parse(spec)
+                .map_err(|e| CliError::input(format!("--lower {spec}: {e}")))?,
+        ),
+        None => None,
+    };
+    let mut skies = Vec::new();
+    for (flag, m) in std::iter::once(("--model", &upper_model))
+        .chain(lower_model.as_ref().map(|m| ("--lower", m)))
+    {
+        let sky = m
+            .sky(sun)
+            .map_err(|e| CliError::input(format!("{flag} {}: {e}", m.spec())))?;
         if quantity == Quantity::Luminance && sky.zenith().luminance.is_none() {
             return Err(CliError::input(format!(
-                "--model {}: this sky is relative only (no zenith luminance); draw it with \
+                "{flag} {}: this sky is relative only (no zenith luminance); draw it with \
                  --relative, or give the model an absolute scale (e.g. Lz= or Dv= for cie)",
                 m.spec()
             )));
         }
-        fields.push(skymap::evaluate(&sky, grid));
+        skies.push(sky);
     }
+    check_map_memory("--size", args.size, skies.len())?;
+    let grid = PixelGrid::sky_map(projection, orientation, args.size);
+    let fields: Vec<_> = skies
+        .iter()
+        .map(|sky| skymap::evaluate(sky, grid))
+        .collect();
     for f in &fields {
         warn(&f.diagnostics);
     }
@@ -138,9 +180,9 @@ pub fn run(args: Args) -> Result<(), CliError> {
         ),
     };
     let (canvas, counts) = skymap::sky_map(&fields[0], fields.get(1), quantity, &scale, &title);
-    canvas
-        .save_png(&args.output)
-        .map_err(|e| CliError::input(e.to_string()))?;
+    drop(fields);
+    // A failure here is late (the work is done): status 1, and nothing is left behind.
+    canvas.save_png(&args.output)?;
     crate::say!(
         "wrote {} ({}x{} px; {} projection; {})",
         args.output.display(),
@@ -164,15 +206,8 @@ fn run_measured(args: &Args, path: &str, projection: Projection) -> Result<(), C
     let given = args.sun.sun_opt()?;
     let sky = crate::measured_io::load(path, &args.measured_args, given, &args.sun.place)?;
     let sun = sky.sun;
-    let orientation = match args.orientation.as_str() {
-        "sun-right" => Orientation::sun_right(sun.map(|s| s.azimuth()).unwrap_or(0.0)),
-        "north-up" => Orientation::LOOKING_UP_NORTH_UP,
-        o => {
-            return Err(CliError::input(format!(
-                "--orientation {o}: expected sun-right or north-up"
-            )))
-        }
-    };
+    let orientation =
+        parse_orientation(&args.orientation, sun.map(|s| s.azimuth()).unwrap_or(0.0))?;
     let grid = PixelGrid::sky_map(projection, orientation, args.size);
     let dots: Vec<skylum_render::measured_maps::Dot> = sky
         .samples

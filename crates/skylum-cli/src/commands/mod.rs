@@ -67,19 +67,22 @@ pub fn parse_model(spec: &str) -> Result<skylum::models::Model, crate::cli_error
         .map_err(|e| crate::cli_error::CliError::input(format!("--model {spec}: {e}")))
 }
 
-/// Checks that an output file name ends in `.png`; `flag` names the option in the message.
+/// Checks, before any work, that an output PNG can be written: the name ends in `.png`, its
+/// folder exists and takes a new file (status 2 otherwise; `flag` names the option).
 pub fn check_png(flag: &str, path: &std::path::Path) -> Result<(), crate::cli_error::CliError> {
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(|e| e.to_ascii_lowercase());
-    if ext.as_deref() != Some("png") {
-        return Err(crate::cli_error::CliError::input(format!(
-            "{flag} {}: written as PNG; give a file name ending in .png",
-            path.display()
-        )));
-    }
-    Ok(())
+    check_output_file(flag, path, &["png"])
+}
+
+/// Checks, before any work, that `path` ends in one of `extensions` and can be written (its
+/// folder exists and takes a new file): status 2 otherwise, the message starting with `flag`.
+pub fn check_output_file(
+    flag: &str,
+    path: &std::path::Path,
+    extensions: &[&str],
+) -> Result<(), crate::cli_error::CliError> {
+    use skylum_render::output::{check_extension, check_output};
+    check_extension(flag, path, extensions).map_err(crate::cli_error::CliError::input)?;
+    check_output(flag, path).map_err(crate::cli_error::CliError::input)
 }
 
 /// `FILE.ext`, or `FILE-z<zenith>.ext` when there are several targets.
