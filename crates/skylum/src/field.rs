@@ -229,10 +229,41 @@ pub fn evaluate_directions(sky: &Sky, dirs: &[SkyDirection], out: &mut [BulkSamp
 /// The findings of [`SkyField::evaluate`] for bulk output: the sky's own, and the per-direction
 /// check ([`check_sample`]) of every value (a separate pass, outside the fast loop).
 pub fn bulk_diagnostics(sky: &Sky, rows: &ZenithRows, out: &[BulkSample]) -> DiagnosticLog {
+    let w = rows.width();
+    diagnostics_where(sky, out, |k| rows.direction(k / w, k % w))
+}
+
+/// The findings of [`SkyField::evaluate`] for the output of [`evaluate_directions`]: the sky's
+/// own, and the per-direction check ([`check_sample`]) of every value, in a pass of its own.
+///
+/// ```
+/// use skylum::{angles::{SkyDirection, Sun}, field::*, models::Model};
+/// let sky = Model::parse("preetham:T=1.1")?.sky(Sun::from_degrees(40.0, 0.0)?)?;
+/// let dirs = vec![SkyDirection::from_degrees(90.0, 0.0)?, SkyDirection::ZENITH];
+/// let mut out = vec![BulkSample::default(); dirs.len()];
+/// evaluate_directions(&sky, &dirs, &mut out);
+/// let log = directions_diagnostics(&sky, &dirs, &out);
+/// assert!(!log.is_empty()); // T < 1.2: the gradation diverges at the horizon
+/// # Ok::<(), skylum::Error>(())
+/// ```
+pub fn directions_diagnostics(
+    sky: &Sky,
+    dirs: &[SkyDirection],
+    out: &[BulkSample],
+) -> DiagnosticLog {
+    diagnostics_where(sky, out, |k| dirs[k])
+}
+
+/// The sky's findings and [`check_sample`] of each value no sky can have; `dir(k)` is the
+/// direction of `out[k]`.
+fn diagnostics_where(
+    sky: &Sky,
+    out: &[BulkSample],
+    dir: impl Fn(usize) -> SkyDirection,
+) -> DiagnosticLog {
     let mut log = DiagnosticLog::new();
     log.extend(sky.diagnostics());
     let name = sky.name();
-    let w = rows.width();
     for (k, b) in out.iter().enumerate() {
         let bad = !(b.relative >= 0.0 && b.relative.is_finite())
             || b.luminance < 0.0
@@ -243,8 +274,7 @@ pub fn bulk_diagnostics(sky: &Sky, rows: &ZenithRows, out: &[BulkSample]) -> Dia
             || b.x.is_infinite()
             || b.y.is_infinite();
         if bad {
-            let d = rows.direction(k / w, k % w);
-            log.extend(check_sample(name, &d, &b.to_sample()));
+            log.extend(check_sample(name, &dir(k), &b.to_sample()));
         }
     }
     log
@@ -864,6 +894,9 @@ mod bulk_tests {
             .flat_map(|r| (0..g.width()).map(move |c| (r, c)))
             .map(|(r, c)| g.direction(r, c))
             .collect();
+        let mut each = vec![BulkSample::default(); dirs.len()];
+        evaluate_directions(&sky, &dirs, &mut each);
+        let log_dirs = directions_diagnostics(&sky, &dirs, &each);
         let field = SkyField::evaluate(&sky, dirs);
         let kinds = |l: &DiagnosticLog| {
             let mut k: Vec<_> = l.entries().iter().map(|(d, n)| (d.kind, *n)).collect();
@@ -872,6 +905,7 @@ mod bulk_tests {
         };
         assert!(!log.is_empty());
         assert_eq!(kinds(&log), kinds(&field.diagnostics));
+        assert_eq!(kinds(&log_dirs), kinds(&field.diagnostics));
     }
 
     #[test]

@@ -5,7 +5,9 @@ use crate::commands::{diagnostics_json, parse_model, print, warn};
 use crate::directions::read_directions;
 use crate::sun_args::SunArgs;
 use clap::ValueEnum;
-use skylum::field::SkyField;
+use skylum::angles::SkyDirection;
+use skylum::field::{directions_diagnostics, evaluate_directions, BulkSample};
+use skylum::sample::SkySample;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
@@ -46,7 +48,13 @@ pub fn run(args: Args) -> Result<(), CliError> {
         }
         None => read_directions(std::io::stdin().lock(), "<stdin>")?,
     };
-    let field = SkyField::evaluate(&sky, input.iter().map(|d| d.direction).collect());
+    // The bulk path (the model matched once, directions in parallel), as the Python package's
+    // `Sky.eval` uses: both give the same bits for the same directions.
+    let dirs: Vec<SkyDirection> = input.iter().map(|d| d.direction).collect();
+    let mut bulk = vec![BulkSample::default(); dirs.len()];
+    evaluate_directions(&sky, &dirs, &mut bulk);
+    let diagnostics = directions_diagnostics(&sky, &dirs, &bulk);
+    let samples: Vec<SkySample> = bulk.iter().map(BulkSample::to_sample).collect();
     let gammas: Vec<f64> = input
         .iter()
         .map(|d| sun.gamma_to(&d.direction).0.to_degrees())
@@ -57,7 +65,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
             let mut s = String::with_capacity(64 * (input.len() + 1));
             s.push_str(HEADER);
             s.push('\n');
-            for ((d, smp), g) in input.iter().zip(&field.samples).zip(&gammas) {
+            for ((d, smp), g) in input.iter().zip(&samples).zip(&gammas) {
                 let _ = writeln!(
                     s,
                     "{},{},{},{},{},{},{}",
@@ -75,7 +83,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
         Format::Json => {
             let rows: Vec<_> = input
                 .iter()
-                .zip(&field.samples)
+                .zip(&samples)
                 .zip(&gammas)
                 .map(|((d, smp), g)| {
                     serde_json::json!({
@@ -96,11 +104,11 @@ pub fn run(args: Args) -> Result<(), CliError> {
                 "sun_azimuth_deg": crate::sun_args::degrees(sun.azimuth()),
                 "zenith_luminance": z.luminance,
                 "samples": rows,
-                "diagnostics": diagnostics_json(&field.diagnostics),
+                "diagnostics": diagnostics_json(&diagnostics),
             });
             serde_json::to_string_pretty(&v).expect("json") + "\n"
         }
     };
-    warn(&field.diagnostics);
+    warn(&diagnostics);
     print(&out)
 }
