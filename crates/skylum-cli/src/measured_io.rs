@@ -1,15 +1,15 @@
 //! Loading measured sky scans: a CSV file, or a Kider et al. 2014 capture directory.
 //!
-//! The library parses text; this module opens the file, or walks the directory and reads every
-//! `.asd.rad.txt` file in it, and turns every problem into one exit-2 message.
+//! The options become [`LoadOptions`]; `skylum_render::measured_io` opens the file, or walks the
+//! directory, and every problem becomes one exit-2 message.
 
 use crate::cli_error::CliError;
 use crate::sun_args::PlaceTimeArgs;
 use clap::Args;
 use skylum::angles::Sun;
-use skylum::measured::csv::CsvOptions;
-use skylum::measured::kider::{AzimuthOffset, KiderAzimuth, KiderOptions};
+use skylum::measured::kider::{AzimuthOffset, KiderAzimuth};
 use skylum::measured::MeasuredSky;
+use skylum_render::measured_io::LoadOptions;
 use std::path::Path;
 
 /// Options for reading a measured scan.
@@ -37,6 +37,46 @@ pub fn exists(text: &str) -> bool {
     Path::new(text).exists()
 }
 
+/// The reading options of `m`, `given` (if any) replacing the scan's own sun position, `place`
+/// giving the algorithm.
+pub fn options(
+    m: &MeasuredArgs,
+    given: Option<Sun>,
+    place: &PlaceTimeArgs,
+) -> Result<LoadOptions, CliError> {
+    let counter_clockwise = match m.kider_azimuth.to_ascii_lowercase().as_str() {
+        "ccw" => true,
+        "cw" => false,
+        other => {
+            return Err(CliError::input(format!(
+                "--kider-azimuth {other}: expected ccw or cw"
+            )))
+        }
+    };
+    let offset = if m.kider_offset.eq_ignore_ascii_case("auto") {
+        AzimuthOffset::Auto
+    } else {
+        match m.kider_offset.parse::<f64>() {
+            Ok(v) if v.is_finite() => AzimuthOffset::Fixed(v),
+            _ => {
+                return Err(CliError::input(format!(
+                    "--kider-azimuth-offset {}: expected degrees or auto",
+                    m.kider_offset
+                )))
+            }
+        }
+    };
+    Ok(LoadOptions {
+        kider_azimuth: KiderAzimuth {
+            counter_clockwise,
+            offset,
+        },
+        bad: m.bad.clone(),
+        sun: given,
+        algorithm: place.algorithm()?,
+    })
+}
+
 /// Reads a measured scan from `path` (a CSV file or a Kider capture directory). `given` (if any)
 /// replaces the scan's own sun position; `place` gives the algorithm.
 pub fn load(
@@ -45,72 +85,11 @@ pub fn load(
     given: Option<Sun>,
     place: &PlaceTimeArgs,
 ) -> Result<MeasuredSky, CliError> {
-    let p = Path::new(path);
-    if p.is_dir() {
-        let counter_clockwise = match m.kider_azimuth.to_ascii_lowercase().as_str() {
-            "ccw" => true,
-            "cw" => false,
-            other => {
-                return Err(CliError::input(format!(
-                    "--kider-azimuth {other}: expected ccw or cw"
-                )))
-            }
-        };
-        let offset = if m.kider_offset.eq_ignore_ascii_case("auto") {
-            AzimuthOffset::Auto
-        } else {
-            match m.kider_offset.parse::<f64>() {
-                Ok(v) if v.is_finite() => AzimuthOffset::Fixed(v),
-                _ => {
-                    return Err(CliError::input(format!(
-                        "--kider-azimuth-offset {}: expected degrees or auto",
-                        m.kider_offset
-                    )))
-                }
-            }
-        };
-        let mut opts = KiderOptions {
-            azimuth: KiderAzimuth {
-                counter_clockwise,
-                offset,
-            },
-            bad_samples: m.bad.clone(),
-            sun: given.map(|s| (s.zenith().to_degrees(), s.azimuth().to_degrees())),
-            ..KiderOptions::default()
-        };
-        opts.algorithm = place.algorithm()?;
-        let mut files = Vec::new();
-        let entries = std::fs::read_dir(p)
-            .map_err(|e| CliError::input(format!("{path}: cannot read the directory: {e}")))?;
-        for entry in entries {
-            let entry = entry.map_err(|e| CliError::input(format!("{path}: {e}")))?;
-            let name = entry.file_name().to_string_lossy().into_owned();
-            if !name.ends_with(".asd.rad.txt") {
-                continue;
-            }
-            let text = std::fs::read_to_string(entry.path()).map_err(|e| {
-                CliError::input(format!("{}: cannot read: {e}", entry.path().display()))
-            })?;
-            files.push((name, text));
-        }
-        let capture = p
-            .file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-            .unwrap_or_else(|| path.to_string());
-        return skylum::measured::kider::parse_capture(&capture, &files, &opts)
-            .map_err(|e| CliError::input(e.to_string()));
-    }
-    if !m.bad.is_empty() {
+    let opts = options(m, given, place)?;
+    if !Path::new(path).is_dir() && !m.bad.is_empty() {
         return Err(CliError::input(
             "--bad applies to Kider capture directories; in a CSV, flag samples with a bad column",
         ));
     }
-    let text = std::fs::read_to_string(p)
-        .map_err(|e| CliError::input(format!("{path}: cannot open: {e}")))?;
-    let opts = CsvOptions {
-        sun: given.map(|s| (s.zenith().to_degrees(), s.azimuth().to_degrees())),
-        algorithm: place.algorithm()?,
-        ..CsvOptions::default()
-    };
-    skylum::measured::csv::parse(path, &text, &opts).map_err(|e| CliError::input(e.to_string()))
+    skylum_render::measured_io::load(Path::new(path), &opts).map_err(CliError::input)
 }

@@ -9,11 +9,13 @@
 //! - [`canvas`]: an RGB picture with text in the bundled font (Noto Sans), written as PNG;
 //! - [`skymap`]: sky maps, split circles and colour bars;
 //! - [`plot`]: line plots as SVG and PNG;
+//! - [`measured_io`]: measured scans read from disk (CSV files, Kider et al. 2014 captures);
 //! - [`measured_maps`]: measured scans as dots, ratio and residual maps, solar-vertical cuts.
 
 pub mod canvas;
 pub mod envmap;
 pub mod figures;
+pub mod measured_io;
 pub mod measured_maps;
 pub mod plot;
 pub mod scale;

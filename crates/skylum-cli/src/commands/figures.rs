@@ -65,46 +65,15 @@ fn load_measured(a: &Args) -> Result<Vec<skylum::measured::MeasuredSky>, CliErro
         sun_algorithm: "spa".into(),
         ..Default::default()
     };
+    let opts = crate::measured_io::options(&a.measured_args, None, &place)?;
     let mut out = Vec::new();
     for path in &a.measured {
         let p = std::path::Path::new(path);
-        let is_capture = p.is_dir()
-            && std::fs::read_dir(p)
-                .map(|r| {
-                    r.flatten()
-                        .any(|e| e.file_name().to_string_lossy().ends_with(".asd.rad.txt"))
-                })
-                .unwrap_or(false);
-        if p.is_dir() && !is_capture {
-            let mut subs: Vec<std::path::PathBuf> = std::fs::read_dir(p)
-                .map_err(|e| CliError::input(format!("--measured {path}: {e}")))?
-                .flatten()
-                .map(|e| e.path())
-                .filter(|q| {
-                    q.is_dir()
-                        && std::fs::read_dir(q)
-                            .map(|r| {
-                                r.flatten().any(|e| {
-                                    e.file_name().to_string_lossy().ends_with(".asd.rad.txt")
-                                })
-                            })
-                            .unwrap_or(false)
-                })
-                .collect();
-            subs.sort();
-            if subs.is_empty() {
-                return Err(CliError::input(format!(
-                    "--measured {path}: no capture (no .asd.rad.txt files) in the folder or its subfolders"
-                )));
-            }
-            for q in subs {
-                out.push(crate::measured_io::load(
-                    &q.to_string_lossy(),
-                    &a.measured_args,
-                    None,
-                    &place,
-                )?);
-            }
+        if p.is_dir() && !skylum_render::measured_io::is_capture(p) {
+            out.extend(
+                skylum_render::measured_io::load_all(p, &opts)
+                    .map_err(|e| CliError::input(format!("--measured {e}")))?,
+            );
         } else {
             out.push(crate::measured_io::load(
                 path,
