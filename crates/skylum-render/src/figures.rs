@@ -81,9 +81,6 @@ pub const KD06_NOTE: &str = "The review's band is Kittler & Darula 2006 (The met
     tabulates its values (or Lvz/Dv, Lz/Dv per type from CIE 215:2014) was found, so the band \
     Dv/Ev of Kittler & Darula's eq. 12 is a stated choice (option --cie-dv-ev).";
 
-/// Most memory the sheets of one colour scale may hold at once ([`FigureOptions::check`]).
-pub const SHEET_MEMORY_BUDGET: usize = 1 << 30;
-
 impl FigureOptions {
     /// Circles the relative and the absolute sheets hold (each group is drawn with one colour
     /// scale, so all its circles are kept until the scale is known).
@@ -97,43 +94,34 @@ impl FigureOptions {
         )
     }
 
-    /// Bytes the larger group of sheets needs.
-    pub fn sheet_memory(&self) -> usize {
+    /// About the most memory [`render_all`] holds at once, bytes: the values of the larger group
+    /// of sheets ([`ValueField`], 8 bytes a pixel) and twice the largest sheet picture (the
+    /// canvas and its copy for the PNG encoder). A caller checks it against its limit before
+    /// any work.
+    pub fn peak_memory(&self) -> u64 {
         let g = grid(self);
+        let px = (g.width * g.height) as u64;
         let (r, a) = self.circles_per_scale();
-        r.max(a)
-            .saturating_mul(g.width * g.height)
-            .saturating_mul(ValueField::bytes_per_pixel())
+        let values = (r.max(a) as u64)
+            .saturating_mul(px)
+            .saturating_mul(ValueField::bytes_per_pixel() as u64);
+        // The tallest sheet is Fig. 4 (16 rows) or a turbidity sheet; 8 px gaps, 300 px margins.
+        let rows = 16.max(self.turbidities.len()) as u64;
+        let cols = self.sun_zeniths_deg.len() as u64;
+        let canvas = ((g.width as u64 + 8) * cols + 300)
+            .saturating_mul((g.height as u64 + 8) * rows + 300)
+            .saturating_mul(3);
+        values.saturating_add(canvas.saturating_mul(2))
     }
 
-    /// Checks what can be checked before any work: the lists are not empty, and the sheets of
-    /// one colour scale fit in [`SHEET_MEMORY_BUDGET`]. The message names the option to change.
+    /// Checks what can be checked before any work: the lists are not empty. The message names
+    /// the option to change. (Memory: see [`Self::peak_memory`].)
     pub fn check(&self) -> Result<(), String> {
         if self.sun_zeniths_deg.is_empty() {
             return Err("--sun-zeniths: expected one or more angles in 0..=90 deg".into());
         }
         if self.turbidities.is_empty() {
             return Err("--turbidities: expected one or more turbidities >= 1".into());
-        }
-        let need = self.sheet_memory();
-        if need > SHEET_MEMORY_BUDGET {
-            let per_px = need as f64 / (self.circle_px * self.circle_px) as f64;
-            let max_px = (SHEET_MEMORY_BUDGET as f64 / per_px).sqrt().floor() as usize;
-            return Err(format!(
-                "--circle-size {}: the sheets of one colour scale ({} circles with {} sun \
-                 zeniths and {} turbidities) would need {:.1} GiB, more than the {} GiB skylum \
-                 allows; use --circle-size {} or less, or fewer --sun-zeniths / --turbidities",
-                self.circle_px,
-                {
-                    let (r, a) = self.circles_per_scale();
-                    r.max(a)
-                },
-                self.sun_zeniths_deg.len(),
-                self.turbidities.len(),
-                need as f64 / (1u64 << 30) as f64,
-                SHEET_MEMORY_BUDGET >> 30,
-                max_px.max(1)
-            ));
         }
         Ok(())
     }
@@ -1534,27 +1522,26 @@ mod tests {
     }
 
     #[test]
-    fn huge_sheets_are_refused_before_any_work_naming_the_option() {
+    fn peak_memory_grows_with_the_circles_and_bounds_what_is_held() {
         let mut o = FigureOptions::default();
-        assert!(o.check().is_ok());
+        let base = o.peak_memory();
+        // Default: the absolute group (6 sun angles x (30 + 16 + 5) circles of 110 px) at 8 bytes
+        // a pixel, about 30 MB, plus twice the tallest sheet.
+        let (_, a) = o.circles_per_scale();
+        let values = (a * 110 * 110 * 8) as u64;
+        assert!(base > values && base < values + 40_000_000, "{base}");
         o.circle_px = 2048;
-        let e = o.check().unwrap_err();
-        assert!(
-            e.starts_with("--circle-size 2048:") && e.contains("GiB"),
-            "{e}"
-        );
-        // The size it suggests passes.
-        let px: usize = e
-            .split("use --circle-size ")
-            .nth(1)
-            .and_then(|r| r.split(' ').next())
-            .unwrap()
-            .parse()
-            .unwrap();
-        o.circle_px = px;
-        assert!(o.check().is_ok(), "{px}");
-        o.circle_px = px + 2;
-        assert!(o.check().is_err());
+        assert!(o.peak_memory() > 8 << 30, "{}", o.peak_memory());
+        o.circle_px = 220;
+        let four = o.peak_memory();
+        assert!((3.5..4.5).contains(&(four as f64 / base as f64)));
+        assert!(FigureOptions {
+            turbidities: vec![],
+            ..FigureOptions::default()
+        }
+        .check()
+        .unwrap_err()
+        .starts_with("--turbidities"));
     }
 
     #[test]

@@ -43,8 +43,8 @@ pub struct Args {
         default_value = "1.6,1.8,2,2.4,3,4,6,10"
     )]
     turbidities: Vec<f64>,
-    /// Diameter of each circle in the sheets, pixels (8..=2048, and the sheets of one colour
-    /// scale must fit in 1 GiB).
+    /// Diameter of each circle in the sheets, pixels (8..=2048; the sheets of one colour scale
+    /// must fit in the memory limit, --memory-limit).
     #[arg(long, value_name = "PX", default_value_t = 110)]
     circle_size: usize,
     /// Projection of the circles.
@@ -204,6 +204,17 @@ fn options(a: &Args) -> Result<FigureOptions, CliError> {
     }
     o.cie_dv_ev = (lo, hi);
     o.check().map_err(CliError::input)?;
+    let (rel, abs) = o.circles_per_scale();
+    crate::limits::check_memory(
+        &format!(
+            "--circle-size {px}: drawing the sheets of one colour scale ({} circles of {px} px for {} sun \
+             zeniths and {} turbidities)",
+            rel.max(abs),
+            o.sun_zeniths_deg.len(),
+            o.turbidities.len()
+        ),
+        o.peak_memory(),
+    )?;
     Ok(o)
 }
 
