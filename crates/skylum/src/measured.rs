@@ -7,18 +7,20 @@
 //! fitting and comparing weigh with).
 //!
 //! **Solid angles.** Each usable (not flagged) sample stands for the part of the upper hemisphere
-//! that is nearer to it than to any other usable sample: its spherical Voronoi cell, clipped at
-//! the horizon (a nearest-sample partition). The cells are measured on an equal-area grid of the
-//! hemisphere, [`SOLID_ANGLE_GRID`] bands uniform in `cos Z` times as many azimuth steps, every
-//! grid cell of solid angle `2 pi / cells` going whole to the sample with the smallest angular
-//! distance to its centre. The cells add up to exactly `2 pi`; each one's error is of the order
-//! of a grid cell along its boundary (about 1e-4 sr for the default grid). Flagged samples stand
-//! for no solid angle: their share goes to their neighbours.
+//! that is nearer to it than to any other usable sample: its exact spherical Voronoi cell, a
+//! convex spherical polygon bounded by the great circles that bisect it and its neighbours,
+//! clipped at the horizon ([`index::voronoi_solid_angles`]). Clipping at the horizon means the
+//! cells are those of the samples alone (nothing is mirrored below the horizon): the strip
+//! between the lowest ring and the horizon goes to the nearest low sample, and the cells add up
+//! to exactly `2 pi` (to rounding). Flagged samples stand for no solid angle: their share goes to
+//! their neighbours. [`nearest_sample_solid_angles`] measures the same partition on an
+//! equal-area grid (a plain cross-check; its error is about a grid cell along each boundary).
 //!
 //! Readers ([`csv`], [`kider`]) parse text handed to them with the name of its source, so that
 //! every complaint names the file and the line ([`Problem`]); opening files is the caller's job.
 
 pub mod csv;
+pub mod index;
 pub mod kider;
 
 use crate::angles::{angle_between, SkyDirection, Sun};
@@ -150,8 +152,9 @@ impl std::error::Error for ReadError {}
 /// Two samples closer than this (degrees) are the same direction.
 pub const DUPLICATE_TOLERANCE_DEG: f64 = 1e-3;
 
-/// Bands in `cos Z` of the equal-area grid that measures the samples' solid angles (with 4x as
-/// many azimuth steps): 256 x 1024 cells of `2 pi / 262144` sr each.
+/// Bands in `cos Z` of the equal-area grid of the plain cross-check of the solid angles
+/// ([`nearest_sample_solid_angles`], with 4x as many azimuth steps): 256 x 1024 cells of
+/// `2 pi / 262144` sr each.
 pub const SOLID_ANGLE_GRID: usize = 256;
 
 /// One measured sky scan.
@@ -217,7 +220,7 @@ impl MeasuredSky {
         }
         let dirs: Vec<SkyDirection> = samples.iter().map(|s| s.direction).collect();
         let usable: Vec<bool> = samples.iter().map(|s| s.bad.is_none()).collect();
-        let solid_angles = nearest_sample_solid_angles(&dirs, &usable, SOLID_ANGLE_GRID);
+        let solid_angles = index::voronoi_solid_angles(&dirs, &usable);
         Ok(Self {
             name,
             samples,
@@ -319,8 +322,8 @@ fn duplicates(samples: &[MeasuredSample]) -> Vec<Problem> {
     out
 }
 
-/// Solid angles of the nearest-sample partition of the upper hemisphere (module documentation):
-/// `bands` bands uniform in `cos Z` times `4 bands` azimuth steps, each grid cell to the nearest
+/// Solid angles of the nearest-sample partition of the upper hemisphere measured on a grid (the
+/// plain cross-check of the exact cells, module documentation): `bands` bands uniform in `cos Z` times `4 bands` azimuth steps, each grid cell to the nearest
 /// usable direction. Unusable directions get 0.
 pub fn nearest_sample_solid_angles(
     dirs: &[SkyDirection],
@@ -420,7 +423,7 @@ mod tests {
         let total: f64 = w.iter().sum();
         assert!((total - TAU).abs() < 1e-9, "{total}");
         for k in 2..5 {
-            assert!((w[k] - w[1]).abs() < 1e-3, "{w:?}");
+            assert!((w[k] - w[1]).abs() < 1e-12, "{w:?}");
         }
     }
 
@@ -431,8 +434,63 @@ mod tests {
         let s = vec![sample(0.0, 0.0, 1.0, "t:1"), sample(90.0, 0.0, 1.0, "t:2")];
         let sky = MeasuredSky::new("t", s, None, None, None).unwrap();
         let w = sky.solid_angles();
-        assert!((w[0] - 1.5 * PI).abs() < 2e-3, "{w:?}");
-        assert!((w[1] - 0.5 * PI).abs() < 2e-3, "{w:?}");
+        assert!((w[0] - 1.5 * PI).abs() < 1e-12, "{w:?}");
+        assert!((w[1] - 0.5 * PI).abs() < 1e-12, "{w:?}");
+    }
+
+    /// The layout of a Kider et al. 2014 scan: rings of 32, 24, 16 and 8 samples at altitudes
+    /// 12.1151, 33.749, 53.3665 and 71.9187 deg, and the zenith.
+    fn kider_layout() -> Vec<MeasuredSample> {
+        let mut s = Vec::new();
+        for (alt, n) in [(12.1151, 32), (33.749, 24), (53.3665, 16), (71.9187, 8)] {
+            for k in 0..n {
+                let o = format!("t:{}", s.len() + 1);
+                s.push(sample(90.0 - alt, 360.0 * k as f64 / n as f64, 1.0, &o));
+            }
+        }
+        s.push(sample(0.0, 0.0, 1.0, "t:81"));
+        s
+    }
+
+    #[test]
+    fn kider_zenith_cell_is_the_exact_octagon() {
+        // The zenith's cell is the regular spherical octagon bounded by the bisectors with the
+        // 8-sample ring at zenith angle 18.0813 deg. Its area by Girard's theorem, computed
+        // independently (a few lines of Python from the vertex equidistant from the zenith and two
+        // neighbouring ring samples): 0.0822445 sr. The grid partition gave 0.0786 sr.
+        let sky = MeasuredSky::new("t", kider_layout(), None, None, None).unwrap();
+        let w = sky.solid_angles();
+        assert!((w[80] - 0.082_244_508).abs() < 1e-8, "{}", w[80]);
+        let total: f64 = w.iter().sum();
+        assert!((total - TAU).abs() < 1e-12, "{total}");
+        // A cell of the lowest ring: between the meridians at +-5.625 deg (bisectors with its ring
+        // neighbours), the horizon, and the great circle bisecting it and the sample above it;
+        // its area int cos Z_top(A) dA, integrated independently (Python, 2e5-point midpoint
+        // rule): 0.0764012169 sr.
+        assert!((w[0] - 0.076_401_216_9).abs() < 1e-9, "{}", w[0]);
+        // Ring by ring against a plain midpoint rule in (Z, azimuth), sin Z dZ dA, of 997 x 1999
+        // cells each given to its nearest sample. (Cell by cell a column of that grid moves
+        // between neighbours of a ring, about 1 %; the grid of `nearest_sample_solid_angles` is
+        // coarse in Z near the zenith: 0.0813 sr for the zenith's cell at 512 bands.)
+        let dirs: Vec<SkyDirection> = sky.samples.iter().map(|s| s.direction).collect();
+        let idx = index::DirectionIndex::of_directions(&dirs);
+        let (nz, na) = (997usize, 1999usize);
+        let mut plain = vec![0.0; dirs.len()];
+        for i in 0..nz {
+            let z = (i as f64 + 0.5) * std::f64::consts::FRAC_PI_2 / nz as f64;
+            let dw = z.sin() * (std::f64::consts::FRAC_PI_2 / nz as f64) * (TAU / na as f64);
+            for k in 0..na {
+                let d = SkyDirection::new(z, (k as f64 + 0.5) * TAU / na as f64).unwrap();
+                plain[idx.nearest(&d.unit_vector()).unwrap()] += dw;
+            }
+        }
+        let mut start = 0;
+        for n in [32, 24, 16, 8, 1] {
+            let e: f64 = w[start..start + n].iter().sum();
+            let g: f64 = plain[start..start + n].iter().sum();
+            assert!((e - g).abs() < 5e-4, "ring of {n}: {e} vs {g}");
+            start += n;
+        }
     }
 
     #[test]
@@ -446,7 +504,7 @@ mod tests {
         let sky = MeasuredSky::new("t", s, None, None, None).unwrap();
         assert_eq!(sky.solid_angles()[1], 0.0);
         let total: f64 = sky.solid_angles().iter().sum();
-        assert!((total - TAU).abs() < 1e-9);
+        assert!((total - TAU).abs() < 1e-12);
         assert_eq!(sky.usable().count(), 2);
         assert_eq!(sky.bad_count(), 1);
     }
