@@ -18,16 +18,34 @@
 //!   `ln k = sum w_i ln(L_i / M_i) / sum w_i`: only the *shape* of the distribution counts (this is
 //!   Preetham with a free luminance scale, and the CIE skies with `Lz` by least squares in
 //!   `ln L`).
+//! - [`Measure::Zenith`]: both skies divided by their own zenith luminance, `k = 1`:
+//!   `E = sqrt( sum w_i ln^2((L_i / L_z) / (M_i / M_z)) / sum w_i )`, how the review compares
+//!   relative maps (Zotti et al. 2007, section 5: luminance "relative to the zenith"). It differs
+//!   from the relative error in that the zenith is pinned: for CIE type 12 the best Preetham `T` is
+//!   about 3.0 / 2.7 / 2.5 / 2.35 / 2.25 / 2.2 at sun zenith 20..70 deg with this error, and
+//!   2.57 ... 2.19 with the free scale. A measured target needs a usable sample within
+//!   [`ZENITH_TOLERANCE_DEG`] of the zenith.
 //!
 //! `E` is scale-free, symmetric in over- and under-estimation, and `e^E - 1` reads as a typical
 //! relative deviation. A direction where the model is not finite and positive makes `E`
 //! infinite for that parameter.
 //!
+//! **Valid domain.** By default only parameters whose sky has no sky-level validity diagnostic
+//! ([`invalidity`]: a negative factor such as Preetham's `F(0, theta_s) <= 0`, a gradation that
+//! diverges at the horizon, a non-positive zenith luminance) are searched: an optimum there
+//! would fit a formula that no longer describes a sky. [`Search::allow_invalid`] searches
+//! everywhere. When the invalid region would fit better, [`Fit::invalid_better`] says where and
+//! with which error.
+//!
 //! **Search.** Preetham `T` ([`fit_preetham`]): the error on a coarse scan of `T = 1, 1.25, ..,
-//! 20`, then golden-section search (Kiefer 1953; Press et al., *Numerical Recipes*, 10.2) in the
-//! bracket around the best scan point, to `1e-6`; every other local minimum of the scan is refined
-//! the same way, and the best of those is the runner-up. CIE ([`fit_cie`]): each of the 16 types
-//! with its optimal `Lz`; the runner-up is the second-best type.
+//! 20` (plus the edge of the valid domain, found by bisection to `1e-7`), then golden-section
+//! search (Kiefer 1953; Press et al., *Numerical Recipes*, 10.2) in the bracket around each local
+//! minimum of the scan, to `1e-5`. A target of more than [`SCAN_DIRECTIONS`] directions is scanned
+//! on an evenly strided subset of them (the scan only brackets the minima); the refinement uses
+//! every direction. The best refined minimum is the fit; the runner-up is the best *distinct*
+//! local minimum: one with the error rising on both sides (not an end of the searched range or of
+//! the valid domain) and more than `1e-3` in `T` from the best. CIE ([`fit_cie`]): each of the
+//! 16 types with its optimal `Lz`; the runner-up is the second-best type.
 
 use crate::angles::{SkyDirection, Sun};
 use crate::compare::DEFAULT_BANDS;
@@ -50,16 +68,65 @@ pub enum Measure {
     Relative,
     /// RMS log ratio of absolute luminances.
     Absolute,
+    /// RMS log ratio of the luminances relative to each sky's own zenith (`k = 1`).
+    Zenith,
 }
 
 impl Measure {
-    /// `relative` or `absolute`.
+    /// `relative`, `absolute` or `zenith`.
     pub fn name(&self) -> &'static str {
         match self {
             Measure::Relative => "relative",
             Measure::Absolute => "absolute",
+            Measure::Zenith => "zenith",
         }
     }
+}
+
+/// How far from the zenith (degrees) a measured sample may be to stand for the zenith luminance
+/// of [`Measure::Zenith`].
+pub const ZENITH_TOLERANCE_DEG: f64 = 1.0;
+
+/// Largest number of target directions of the coarse scan (module documentation).
+pub const SCAN_DIRECTIONS: usize = 40_000;
+
+/// How to search (module documentation).
+#[derive(Clone, Copy, Default)]
+pub struct Search<'a> {
+    /// Search parameters whose sky has a sky-level validity diagnostic too.
+    pub allow_invalid: bool,
+    /// Called once per model scored against the whole target (for progress bars).
+    pub on_evaluation: Option<&'a (dyn Fn() + Sync)>,
+}
+
+impl std::fmt::Debug for Search<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Search")
+            .field("allow_invalid", &self.allow_invalid)
+            .finish()
+    }
+}
+
+impl Search<'_> {
+    fn tick(&self) {
+        if let Some(f) = self.on_evaluation {
+            f();
+        }
+    }
+}
+
+/// The first sky-level validity diagnostic of a sky (not about one direction) that makes its
+/// luminance distribution meaningless: a negative factor, a non-finite (diverging) gradation, a
+/// non-positive zenith luminance. `None` for a valid sky.
+pub fn invalidity(sky: &Sky) -> Option<crate::diagnostics::Diagnostic> {
+    use crate::diagnostics::DiagnosticKind as K;
+    sky.diagnostics().into_iter().find(|d| {
+        d.direction.is_none()
+            && matches!(
+                d.kind,
+                K::NegativeFactor | K::NonFinite | K::NonPositiveZenithLuminance
+            )
+    })
 }
 
 /// What a model is fitted to.
@@ -79,6 +146,9 @@ pub struct Target {
     pub absolute: bool,
     /// Directions left out (flagged bad, or of zero luminance).
     pub excluded: usize,
+    /// The target's own zenith luminance, in the units of `luminance` (1 for a relative target),
+    /// for [`Measure::Zenith`]; `None` when a measured scan has no usable zenith sample.
+    pub zenith: Option<f64>,
 }
 
 impl Target {
@@ -98,7 +168,14 @@ impl Target {
             weights: Vec::new(),
             absolute: true,
             excluded: 0,
+            zenith: None,
         };
+        let tol = ZENITH_TOLERANCE_DEG.to_radians();
+        t.zenith = sky
+            .usable()
+            .filter(|(s, _)| s.direction.zenith() <= tol && s.luminance > 0.0)
+            .min_by(|a, b| a.0.direction.zenith().total_cmp(&b.0.direction.zenith()))
+            .map(|(s, _)| s.luminance);
         for (s, w) in sky.samples.iter().zip(sky.solid_angles()) {
             if s.bad.is_some() || s.luminance <= 0.0 || *w <= 0.0 {
                 t.excluded += 1;
@@ -124,6 +201,11 @@ impl Target {
             weights: Vec::with_capacity(dirs.len()),
             absolute,
             excluded: 0,
+            zenith: if absolute {
+                sky.zenith().luminance.filter(|l| l.is_finite() && *l > 0.0)
+            } else {
+                Some(1.0)
+            },
         };
         for (d, s) in dirs.iter().zip(bulk_samples(sky, &dirs)) {
             let l = if absolute {
@@ -144,6 +226,21 @@ impl Target {
 
     /// The sun-up target's default grid resolution.
     pub const DEFAULT_BANDS: usize = DEFAULT_BANDS;
+
+    /// Every `stride`-th direction (weights kept: the error is a weighted mean).
+    fn strided(&self, stride: usize) -> Target {
+        let pick = |v: &Vec<f64>| v.iter().step_by(stride).copied().collect::<Vec<f64>>();
+        Target {
+            name: self.name.clone(),
+            sun: self.sun,
+            directions: self.directions.iter().step_by(stride).copied().collect(),
+            luminance: pick(&self.luminance),
+            weights: pick(&self.weights),
+            absolute: self.absolute,
+            excluded: self.excluded,
+            zenith: self.zenith,
+        }
+    }
 }
 
 /// The error of one model against a target.
@@ -155,9 +252,10 @@ pub struct Score {
     pub scale: f64,
 }
 
-/// `E` and `k` of a sky against a target. With [`Measure::Absolute`] the sky must be absolute.
+/// `E` and `k` of a sky against a target. With [`Measure::Absolute`] the sky must be absolute;
+/// with [`Measure::Zenith`] the target needs its zenith luminance (else the error is infinite).
 pub fn score(target: &Target, sky: &Sky, measure: Measure) -> Score {
-    let absolute = measure == Measure::Absolute;
+    let absolute = measure != Measure::Relative;
     let mut logs = Vec::with_capacity(target.directions.len());
     for (s, l) in bulk_samples(sky, &target.directions).zip(&target.luminance) {
         let m = model_value(target, &s, measure);
@@ -191,6 +289,15 @@ pub fn score(target: &Target, sky: &Sky, measure: Measure) -> Score {
     }
 }
 
+/// What the target is held against in each of `dirs`: `k M` of the module documentation (with
+/// the scale of `measure`), for residual maps and cuts.
+pub fn fitted_values(target: &Target, sky: &Sky, measure: Measure, dirs: &[SkyDirection]) -> Vec<f64> {
+    let k = score(target, sky, measure).scale;
+    bulk_samples(sky, dirs)
+        .map(|s| k * model_value(target, &s, measure))
+        .collect()
+}
+
 /// Per-direction residuals `ln(L_i / (k M_i))` of a sky against a target, with the scale of
 /// `measure` (for residual maps and cuts).
 pub fn residuals(target: &Target, sky: &Sky, measure: Measure) -> Vec<f64> {
@@ -215,10 +322,12 @@ fn bulk_samples(
 
 /// The model value held against the target: absolute luminance for [`Measure::Absolute`];
 /// for [`Measure::Relative`] the absolute luminance when both have it (so that the scale `k` is
-/// a factor on the model's luminance), else the relative luminance.
+/// a factor on the model's luminance), else the relative luminance; for [`Measure::Zenith`] the
+/// relative luminance times the target's zenith luminance.
 fn model_value(target: &Target, s: &crate::sample::SkySample, measure: Measure) -> f64 {
     match measure {
         Measure::Absolute => s.luminance.unwrap_or(f64::NAN),
+        Measure::Zenith => s.relative * target.zenith.unwrap_or(f64::NAN),
         Measure::Relative if target.absolute => s.luminance.unwrap_or(s.relative),
         Measure::Relative => s.relative,
     }
@@ -240,10 +349,15 @@ pub struct Fit {
     pub measure: Measure,
     /// The best model.
     pub best: Candidate,
-    /// The next best (another local minimum in `T`, or the second CIE type), if any.
+    /// The next best (the best distinct local minimum in `T`, or the second CIE type), if any.
     pub runner_up: Option<Candidate>,
     /// Every candidate scored on the way, for plots: `(parameter, error)` (T, or the CIE type).
     pub curve: Vec<(f64, f64)>,
+    /// The best fit outside the valid domain when it beats `best` (searched only when invalid
+    /// parameters were not allowed), with why it is invalid.
+    pub invalid_better: Option<(Candidate, String)>,
+    /// Whether `best` lies at an end of the searched range or of the valid domain.
+    pub at_edge: bool,
 }
 
 fn check_measure(target: &Target, measure: Measure) -> Result<(), Error> {
@@ -257,9 +371,23 @@ fn check_measure(target: &Target, measure: Measure) -> Result<(), Error> {
             ),
         });
     }
+    if measure == Measure::Zenith && target.zenith.is_none() {
+        return Err(Error::Invalid {
+            parameter: "fit error".into(),
+            value: "zenith".into(),
+            expected: format!(
+                "relative or absolute: the target {} has no usable sample within {ZENITH_TOLERANCE_DEG} deg of the zenith",
+                target.name
+            ),
+        });
+    }
     if target.directions.is_empty() {
         return Err(Error::Invalid {
-            parameter: format!("fit target {}", target.name),
+            parameter: format!(
+                "fit target {} (sun zenith {:.2} deg)",
+                target.name,
+                target.sun.zenith().to_degrees()
+            ),
             value: "no usable direction".into(),
             expected: "at least one direction with positive luminance".into(),
         });
@@ -267,14 +395,191 @@ fn check_measure(target: &Target, measure: Measure) -> Result<(), Error> {
     Ok(())
 }
 
-fn preetham_score(target: &Target, form: PerezForm, t: f64, measure: Measure) -> Candidate {
-    let m = Preetham::new(t, CoefficientSet::Paper, form).expect("T inside the search range");
-    let model = Model::Preetham(m);
-    let sky = model.sky(target.sun).expect("a Preetham sky for any sun");
-    Candidate {
-        score: score(target, &sky, measure),
-        model,
+/// A one-parameter family of models to fit ([`fit_family`]): Preetham's `T`, and any model of
+/// one free parameter.
+pub struct Family<'a> {
+    /// The parameter's name, for messages (e.g. `T`).
+    pub parameter: &'a str,
+    /// The searched range.
+    pub range: (f64, f64),
+    /// Step of the coarse scan.
+    pub scan_step: f64,
+    /// The model at a parameter value.
+    pub model: &'a dyn Fn(f64) -> Result<Model, Error>,
+}
+
+/// One scored parameter value.
+struct Point {
+    p: f64,
+    error: f64,
+    valid: bool,
+}
+
+/// Golden-section tolerance in the parameter (results print to 4 decimals).
+const GOLDEN_TOLERANCE: f64 = 1e-5;
+
+/// Best parameter of a one-parameter family for a target (module documentation: valid domain,
+/// scan, refinement, runner-up).
+pub fn fit_family(
+    target: &Target,
+    family: &Family<'_>,
+    measure: Measure,
+    search: &Search<'_>,
+) -> Result<Fit, Error> {
+    check_measure(target, measure)?;
+    let (lo, hi) = family.range;
+    let stride = target.directions.len().div_ceil(SCAN_DIRECTIONS).max(1);
+    let coarse_owned = (stride > 1).then(|| target.strided(stride));
+    let coarse = coarse_owned.as_ref().unwrap_or(target);
+    let sky_of = |p: f64| -> Result<Sky, Error> { (family.model)(p)?.sky(target.sun) };
+    let valid_at = |p: f64| -> Result<bool, Error> { Ok(invalidity(&sky_of(p)?).is_none()) };
+    let err_at = |t: &Target, p: f64| -> Result<(f64, bool), Error> {
+        let sky = sky_of(p)?;
+        if std::ptr::eq(t, target) {
+            search.tick();
+        }
+        Ok((score(t, &sky, measure).error, invalidity(&sky).is_none()))
+    };
+    let n = ((hi - lo) / family.scan_step).round() as usize;
+    let mut pts: Vec<Point> = Vec::with_capacity(n + 4);
+    for k in 0..=n {
+        let p = (lo + family.scan_step * k as f64).min(hi);
+        let (error, valid) = err_at(coarse, p)?;
+        pts.push(Point { p, error, valid });
     }
+    // The edges of the valid domain, by bisection on validity.
+    let mut edges = Vec::new();
+    for w in pts.windows(2) {
+        if w[0].valid != w[1].valid {
+            let (mut a, mut b) = (w[0].p, w[1].p);
+            while b - a > 1e-7 {
+                let m = 0.5 * (a + b);
+                if valid_at(m)? == w[0].valid {
+                    a = m;
+                } else {
+                    b = m;
+                }
+            }
+            edges.push(if w[0].valid { a } else { b });
+        }
+    }
+    for e in edges {
+        let (error, valid) = err_at(coarse, e)?;
+        if valid {
+            pts.push(Point { p: e, error, valid });
+        }
+    }
+    pts.sort_by(|a, b| a.p.total_cmp(&b.p));
+    let masked = |allow: bool| -> Vec<f64> {
+        pts.iter()
+            .map(|q| if allow || q.valid { q.error } else { f64::INFINITY })
+            .collect()
+    };
+    let minima = |f: &[f64]| -> Vec<usize> {
+        (0..f.len())
+            .filter(|&i| {
+                f[i].is_finite()
+                    && (i == 0 || f[i] < f[i - 1])
+                    && (i + 1 == f.len() || f[i] <= f[i + 1])
+            })
+            .collect()
+    };
+    // Refines the minimum of the scan at i; `allow` admits invalid parameters.
+    let refine = |i: usize, allow: bool| -> Result<(Candidate, f64, bool), Error> {
+        let a = pts[i.saturating_sub(1)].p;
+        let b = pts[(i + 1).min(pts.len() - 1)].p;
+        let f = |t: &Target, p: f64| -> f64 {
+            match err_at(t, p) {
+                Ok((e, v)) if allow || v => e,
+                _ => f64::INFINITY,
+            }
+        };
+        let mut p = golden(a, b, GOLDEN_TOLERANCE, |p| f(coarse, p));
+        if stride > 1 {
+            // The coarse optimum, refined on every direction in a narrow bracket around it.
+            let (c, d) = ((p - 0.01).max(a), (p + 0.01).min(b));
+            let q = golden(c, d, GOLDEN_TOLERANCE, |p| f(target, p));
+            p = if (q - c).abs() < 1e-4 || (d - q).abs() < 1e-4 {
+                golden(a, b, GOLDEN_TOLERANCE, |p| f(target, p))
+            } else {
+                q
+            };
+        }
+        // Printed to 4 decimals, and scored at the printed value (kept inside the domain).
+        let mut best: Option<(f64, f64, bool)> = None;
+        for cand in [(p * 1e4).round() / 1e4, (p * 1e4).floor() / 1e4, (p * 1e4).ceil() / 1e4, pts[i].p] {
+            let cand = cand.clamp(lo, hi);
+            let (e, v) = err_at(target, cand)?;
+            if !(allow || v) {
+                continue;
+            }
+            if best.is_none_or(|b| e < b.1) {
+                best = Some((cand, e, v));
+            }
+        }
+        let (p, _, v) = best.unwrap_or((pts[i].p, pts[i].error, pts[i].valid));
+        let model = (family.model)(p)?;
+        let sky = model.sky(target.sun)?;
+        Ok((
+            Candidate {
+                score: score(target, &sky, measure),
+                model,
+            },
+            p,
+            v,
+        ))
+    };
+    let f = masked(search.allow_invalid);
+    let mins = minima(&f);
+    if mins.is_empty() {
+        return Err(Error::Invalid {
+            parameter: format!("fit to {} (sun zenith {:.2} deg)", target.name, target.sun.zenith().to_degrees()),
+            value: format!("no {} in {lo}..{hi}{}", family.parameter, if search.allow_invalid { "" } else { " of a valid sky" }),
+            expected: "a target the model is positive against in every direction (or allow invalid parameters)".into(),
+        });
+    }
+    let is_edge = |i: usize| {
+        i == 0 || i + 1 == f.len() || !f[i - 1].is_finite() || !f[i + 1].is_finite()
+    };
+    let mut refined: Vec<(Candidate, f64, bool)> = Vec::new();
+    for &i in &mins {
+        let (c, p, _) = refine(i, search.allow_invalid)?;
+        refined.push((c, p, is_edge(i)));
+    }
+    refined.sort_by(|a, b| a.0.score.error.total_cmp(&b.0.score.error));
+    let (best, p_best, at_edge) = refined.remove(0);
+    let runner_up = refined
+        .into_iter()
+        .find(|(_, p, edge)| !edge && (p - p_best).abs() > 1e-3)
+        .map(|r| r.0);
+    let mut invalid_better = None;
+    if !search.allow_invalid {
+        let all = masked(true);
+        for i in minima(&all) {
+            if pts[i].valid || all[i] >= best.score.error {
+                continue;
+            }
+            let (c, _, v) = refine(i, true)?;
+            if !v && c.score.error < best.score.error
+                && invalid_better
+                    .as_ref()
+                    .is_none_or(|(b, _): &(Candidate, String)| c.score.error < b.score.error)
+            {
+                let why = invalidity(&c.model.sky(target.sun)?)
+                    .map(|d| d.message)
+                    .unwrap_or_default();
+                invalid_better = Some((c, why));
+            }
+        }
+    }
+    Ok(Fit {
+        measure,
+        best,
+        runner_up,
+        curve: pts.iter().map(|q| (q.p, q.error)).collect(),
+        invalid_better,
+        at_edge,
+    })
 }
 
 /// Golden-section minimisation of `f` on `[a, b]` to an interval below `tol`.
@@ -301,96 +606,77 @@ fn golden(mut a: f64, mut b: f64, tol: f64, mut f: impl FnMut(f64) -> f64) -> f6
     0.5 * (a + b)
 }
 
-/// Best Preetham turbidity (paper coefficients, the given Perez form) for a target.
-pub fn fit_preetham(target: &Target, form: PerezForm, measure: Measure) -> Result<Fit, Error> {
-    check_measure(target, measure)?;
-    let (lo, hi) = TURBIDITY_SEARCH;
-    let n = ((hi - lo) / TURBIDITY_SCAN_STEP).round() as usize;
-    let ts: Vec<f64> = (0..=n)
-        .map(|k| lo + TURBIDITY_SCAN_STEP * k as f64)
-        .collect();
-    let es: Vec<f64> = ts
-        .iter()
-        .map(|&t| preetham_score(target, form, t, measure).score.error)
-        .collect();
-    // Local minima of the scan (ties resolved to the first), best first.
-    let mut minima: Vec<usize> = (0..ts.len())
-        .filter(|&i| {
-            es[i].is_finite()
-                && (i == 0 || es[i] < es[i - 1])
-                && (i + 1 == ts.len() || es[i] <= es[i + 1])
-        })
-        .collect();
-    if minima.is_empty() {
-        return Err(Error::Invalid {
-            parameter: format!("Preetham fit to {}", target.name),
-            value: "no turbidity in 1..20".into(),
-            expected: "a target the model is positive against in every direction".into(),
-        });
-    }
-    minima.sort_by(|&a, &b| es[a].total_cmp(&es[b]));
-    let refine = |i: usize| -> Candidate {
-        let a = ts[i.saturating_sub(1)];
-        let b = ts[(i + 1).min(ts.len() - 1)];
-        let t = golden(a, b, 1e-6, |t| {
-            preetham_score(target, form, t, measure).score.error
-        });
-        // Printed to 4 decimals, and scored at the printed value.
-        let t = ((t * 1e4).round() / 1e4).clamp(lo, hi);
-        let c = preetham_score(target, form, t, measure);
-        let s = preetham_score(target, form, ts[i], measure);
-        if c.score.error <= s.score.error {
-            c
-        } else {
-            s
-        }
+/// Best Preetham turbidity (paper coefficients, the given Perez form) for a target, over
+/// [`TURBIDITY_SEARCH`] ([`fit_family`]).
+pub fn fit_preetham(
+    target: &Target,
+    form: PerezForm,
+    measure: Measure,
+    search: &Search<'_>,
+) -> Result<Fit, Error> {
+    let model = move |t: f64| -> Result<Model, Error> {
+        Ok(Model::Preetham(Preetham::new(t, CoefficientSet::Paper, form)?))
     };
-    let mut refined: Vec<Candidate> = minima.iter().map(|&i| refine(i)).collect();
-    refined.sort_by(|a, b| a.score.error.total_cmp(&b.score.error));
-    let best = refined.remove(0);
-    Ok(Fit {
+    fit_family(
+        target,
+        &Family {
+            parameter: "turbidity",
+            range: TURBIDITY_SEARCH,
+            scan_step: TURBIDITY_SCAN_STEP,
+            model: &model,
+        },
         measure,
-        best,
-        runner_up: refined.into_iter().next(),
-        curve: ts.into_iter().zip(es).collect(),
-    })
+        search,
+    )
 }
 
-/// Best CIE 2003 sky type, with `Lz` by least squares in `ln L` (module documentation). The
-/// result carries `Lz` when the target is absolute.
-pub fn fit_cie(target: &Target, measure: Measure) -> Result<Fit, Error> {
+/// Best CIE 2003 sky type, with `Lz` by least squares in `ln L` (module documentation); with
+/// [`Measure::Zenith`] each type is held against the target relative to the zenith (`Lz` then is
+/// the target's zenith luminance). The result carries `Lz` when the target is absolute.
+pub fn fit_cie(target: &Target, measure: Measure, search: &Search<'_>) -> Result<Fit, Error> {
     check_measure(target, measure)?;
-    let mut cands: Vec<Candidate> = (1..=16u8)
-        .map(|n| {
-            let rel = Cie::new(n, ZenithSource::Relative, CIE85_KLX).expect("types 1..=16");
-            let sky = Model::Cie(rel)
-                .sky(target.sun)
-                .expect("a CIE sky for any sun");
+    let mut cands: Vec<Candidate> = Vec::with_capacity(16);
+    for n in 1..=16u8 {
+        let rel = Cie::new(n, ZenithSource::Relative, CIE85_KLX)?;
+        let sky = Model::Cie(rel.clone()).sky(target.sun)?;
+        search.tick();
+        if !search.allow_invalid && invalidity(&sky).is_some() {
+            continue;
+        }
+        let (s, lz) = if measure == Measure::Zenith {
+            (score(target, &sky, Measure::Zenith), target.zenith.unwrap_or(f64::NAN))
+        } else {
             let s = score(target, &sky, Measure::Relative);
-            let model = if target.absolute && s.scale.is_finite() && s.scale > 0.0 {
-                Model::Cie(
-                    Cie::new(n, ZenithSource::Luminance(round_sig(s.scale, 6)), CIE85_KLX)
-                        .expect("positive Lz"),
-                )
-            } else {
-                Model::Cie(Cie::new(n, ZenithSource::Relative, CIE85_KLX).expect("types 1..=16"))
-            };
-            Candidate { model, score: s }
-        })
-        .collect();
+            (s, s.scale)
+        };
+        let model = if target.absolute && lz.is_finite() && lz > 0.0 {
+            Model::Cie(Cie::new(n, ZenithSource::Luminance(round_sig(lz, 6)), CIE85_KLX)?)
+        } else {
+            Model::Cie(rel)
+        };
+        cands.push(Candidate { model, score: s });
+    }
     let curve: Vec<(f64, f64)> = cands
         .iter()
-        .enumerate()
-        .map(|(i, c)| ((i + 1) as f64, c.score.error))
+        .map(|c| match &c.model {
+            Model::Cie(m) => (m.sky_type().number as f64, c.score.error),
+            _ => (f64::NAN, c.score.error),
+        })
         .collect();
     cands.sort_by(|a, b| a.score.error.total_cmp(&b.score.error));
     let mut it = cands.into_iter();
-    let best = it.next().expect("16 types");
+    let best = it.next().ok_or_else(|| Error::Invalid {
+        parameter: format!("CIE fit to {}", target.name),
+        value: "no valid sky type".into(),
+        expected: "a sun for which some CIE type is valid".into(),
+    })?;
     Ok(Fit {
         measure,
         best,
         runner_up: it.next(),
         curve,
+        invalid_better: None,
+        at_edge: false,
     })
 }
 
@@ -455,8 +741,8 @@ mod tests {
         for (t_true, z) in [(2.41, 30.0), (4.7, 55.0), (3.5, 70.0), (8.0, 20.0)] {
             let spec = format!("preetham:T={t_true}");
             let target = Target::from_sky("synthetic", &sky(&spec, z, 120.0), 60);
-            for measure in [Measure::Absolute, Measure::Relative] {
-                let f = fit_preetham(&target, PerezForm::Original, measure).unwrap();
+            for measure in [Measure::Absolute, Measure::Relative, Measure::Zenith] {
+                let f = fit_preetham(&target, PerezForm::Original, measure, &Search::default()).unwrap();
                 assert!((turbidity(&f) - t_true).abs() < 1e-3, "{measure:?} {f:?}");
                 assert!(f.best.score.error < 1e-6);
             }
@@ -468,7 +754,7 @@ mod tests {
             }
             let n = noisy(target.clone(), 0.02, 7 + t_true as u64);
             for measure in [Measure::Absolute, Measure::Relative] {
-                let f = fit_preetham(&n, PerezForm::Original, measure).unwrap();
+                let f = fit_preetham(&n, PerezForm::Original, measure, &Search::default()).unwrap();
                 assert!(
                     (turbidity(&f) - t_true).abs() < 0.01,
                     "{measure:?} T {}",
@@ -482,7 +768,7 @@ mod tests {
     #[test]
     fn recovers_preetham_cie_form_too() {
         let target = Target::from_sky("s", &sky("preetham-cie:T=3.3", 40.0, 0.0), 30);
-        let f = fit_preetham(&target, PerezForm::Cie2003, Measure::Absolute).unwrap();
+        let f = fit_preetham(&target, PerezForm::Cie2003, Measure::Absolute, &Search::default()).unwrap();
         assert!((turbidity(&f) - 3.3).abs() < 1e-3);
         assert_eq!(f.best.model.name(), "preetham-cie");
     }
@@ -499,12 +785,12 @@ mod tests {
         ] {
             let spec = format!("cie:type={ty},Lz=4321");
             let target = Target::from_sky("s", &sky(&spec, z, 200.0), 40);
-            let f = fit_cie(&target, Measure::Absolute).unwrap();
+            let f = fit_cie(&target, Measure::Absolute, &Search::default()).unwrap();
             assert_eq!(f.best.model.spec(), spec, "{f:?}");
             assert!(f.best.score.error < 1e-9);
             assert!(f.runner_up.as_ref().unwrap().score.error > 1e-3);
             let n = noisy(target, 0.05, ty as u64);
-            let f = fit_cie(&n, Measure::Relative).unwrap();
+            let f = fit_cie(&n, Measure::Relative, &Search::default()).unwrap();
             match &f.best.model {
                 Model::Cie(c) => assert_eq!(c.sky_type().number, ty, "{f:?}"),
                 _ => unreachable!(),
@@ -516,8 +802,8 @@ mod tests {
     fn relative_targets_refuse_the_absolute_error() {
         let target = Target::from_sky("s", &sky("cie:type=12", 30.0, 0.0), 20);
         assert!(!target.absolute);
-        assert!(fit_preetham(&target, PerezForm::Original, Measure::Absolute).is_err());
-        let f = fit_cie(&target, Measure::Relative).unwrap();
+        assert!(fit_preetham(&target, PerezForm::Original, Measure::Absolute, &Search::default()).is_err());
+        let f = fit_cie(&target, Measure::Relative, &Search::default()).unwrap();
         assert_eq!(f.best.model.spec(), "cie:type=12");
     }
 
@@ -531,6 +817,81 @@ mod tests {
         assert!((s.error - 4f64.ln()).abs() < 1e-12);
         let r = residuals(&target, &other, Measure::Absolute);
         assert!(r.iter().all(|v| (v - 4f64.ln()).abs() < 1e-12));
+    }
+
+    #[test]
+    fn zenith_error_against_cie_12_follows_the_review() {
+        // Zotti et al. 2007 compare relative maps (each sky divided by its zenith): against CIE
+        // type 12 the best Preetham T is then about 3.0 / 2.7 / 2.5 / 2.35 / 2.25 / 2.2 at sun
+        // zenith 20..70 deg (issue 10), where the free-scale error gives 2.57 ... 2.19.
+        let expect = [3.0, 2.7, 2.5, 2.35, 2.25, 2.2];
+        let mut free = Vec::new();
+        for (k, z) in [20.0, 30.0, 40.0, 50.0, 60.0, 70.0].iter().enumerate() {
+            let target = Target::from_sky("cie12", &sky("cie:type=12", *z, 0.0), 60);
+            let f = fit_preetham(&target, PerezForm::Original, Measure::Zenith, &Search::default()).unwrap();
+            let r = fit_preetham(&target, PerezForm::Original, Measure::Relative, &Search::default()).unwrap();
+            eprintln!("z {z}: zenith T {} free T {}", turbidity(&f), turbidity(&r));
+            assert!((turbidity(&f) - expect[k]).abs() < 0.06, "z {z}: {}", turbidity(&f));
+            free.push(turbidity(&r));
+        }
+        assert!((free[0] - 2.57).abs() < 0.02 && (free[5] - 2.19).abs() < 0.02, "{free:?}");
+    }
+
+    #[test]
+    fn the_valid_domain_is_searched_by_default() {
+        // A target made by Preetham T = 1.05 at sun zenith 30 deg (where B > 0: the gradation
+        // diverges): the default search stays in the valid domain and says the invalid region
+        // fits better; --allow-invalid finds T = 1.05 again.
+        let s = sky("preetham:T=1.05", 30.0, 0.0);
+        assert!(invalidity(&s).is_some());
+        let target = Target::from_sky("low", &s, 40);
+        let f = fit_preetham(&target, PerezForm::Original, Measure::Absolute, &Search::default()).unwrap();
+        let best = f.best.model.sky(target.sun).unwrap();
+        assert!(invalidity(&best).is_none(), "{:?}", f.best.model.spec());
+        let (better, why) = f.invalid_better.clone().expect("the invalid region fits better");
+        assert!(better.score.error < f.best.score.error && !why.is_empty());
+        let all = fit_preetham(
+            &target,
+            PerezForm::Original,
+            Measure::Absolute,
+            &Search { allow_invalid: true, ..Search::default() },
+        )
+        .unwrap();
+        assert!((turbidity(&all) - 1.05).abs() < 1e-3, "{all:?}");
+        assert!(all.invalid_better.is_none());
+        // A valid target: no runner-up at an end of the range (T = 1 or 20), and none that
+        // repeats the best.
+        let target = Target::from_sky("t", &sky("preetham:T=3", 40.0, 0.0), 30);
+        for m in [Measure::Relative, Measure::Absolute, Measure::Zenith] {
+            let f = fit_preetham(&target, PerezForm::Original, m, &Search::default()).unwrap();
+            if let Some(r) = &f.runner_up {
+                let t = match &r.model {
+                    Model::Preetham(p) => p.turbidity(),
+                    _ => unreachable!(),
+                };
+                assert!(t > 1.0 && t < 20.0 && (t - 3.0).abs() > 1e-3, "{m:?} {t}");
+            }
+        }
+    }
+
+    #[test]
+    fn strided_scan_gives_the_full_result() {
+        // 250 bands = 250 000 directions: scanned on a strided subset, refined on all; the same
+        // T as the full search to the printed precision.
+        let target = Target::from_sky("big", &sky("cie:type=11,Lz=6000", 45.0, 0.0), 250);
+        assert!(target.directions.len() > SCAN_DIRECTIONS);
+        let count = std::sync::atomic::AtomicUsize::new(0);
+        let tick = || {
+            count.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        };
+        let search = Search { allow_invalid: false, on_evaluation: Some(&tick) };
+        let f = fit_preetham(&target, PerezForm::Original, Measure::Relative, &search).unwrap();
+        let small = Target::from_sky("small", &sky("cie:type=11,Lz=6000", 45.0, 0.0), 248);
+        let g = fit_preetham(&small, PerezForm::Original, Measure::Relative, &Search::default()).unwrap();
+        assert!((turbidity(&f) - turbidity(&g)).abs() < 2e-3, "{} {}", turbidity(&f), turbidity(&g));
+        // Far fewer full evaluations than the 77-point scan plus the refinement.
+        let n = count.load(std::sync::atomic::Ordering::Relaxed);
+        assert!(n < 45, "{n} full evaluations");
     }
 
     #[test]
