@@ -6,7 +6,7 @@ use crate::measured_io::{self, MeasuredArgs};
 use crate::sun_args::{degrees, SunRangeArgs};
 use clap::ValueEnum;
 use skylum::angles::Sun;
-use skylum::fit::{fit_cie, fit_preetham, Candidate, Fit, Measure, Target};
+use skylum::fit::{fit_cie, fit_preetham, Candidate, Fit, Measure, Search, Target};
 use skylum::models::Model;
 use skylum::perez::PerezForm;
 use std::fmt::Write as _;
@@ -233,9 +233,9 @@ pub fn run(args: Args) -> Result<(), CliError> {
         let mut fits: Vec<Fit> = Vec::new();
         for m in measures {
             let f = match args.model {
-                FitModel::Preetham => fit_preetham(target, PerezForm::Original, m)?,
-                FitModel::PreethamCie => fit_preetham(target, PerezForm::Cie2003, m)?,
-                FitModel::Cie => fit_cie(target, m)?,
+                FitModel::Preetham => fit_preetham(target, PerezForm::Original, m, &Search::default())?,
+                FitModel::PreethamCie => fit_preetham(target, PerezForm::Cie2003, m, &Search::default())?,
+                FitModel::Cie => fit_cie(target, m, &Search::default())?,
             };
             let label = match (args.model, m) {
                 (FitModel::Cie, _) => "fit (Lz free)",

@@ -15,8 +15,23 @@
 //! The file azimuth is not skylum's (clockwise from north): the data's README (and its users)
 //! find it running counter-clockwise with an offset of several degrees. [`KiderAzimuth`] sets the
 //! convention, `azimuth = offset + file_azimuth` (clockwise) or `offset - file_azimuth`
-//! (counter-clockwise), with the offset given or estimated ([`AzimuthOffset::Auto`]) so that
-//! the circumsolar peak sits where the sun's position (from place and time) puts it.
+//! (counter-clockwise), with the offset given or estimated from the scan and the sun's position
+//! (from place and time).
+//!
+//! **Estimating the offset** ([`AzimuthOffset::Auto`], [`estimate_offset`]): the offset is
+//! fitted jointly with the sky: `E(delta)`, the smallest relative fit error
+//! ([`crate::fit`], free `Lz`) of the 16 CIE general skies against the scan turned by `delta`,
+//! over every usable sample (all rings, each with its solid angle), is scanned over the whole
+//! circle in 1 deg steps and refined by golden-section search to 1e-4 deg. The CIE skies are
+//! symmetric about the solar vertical and peak at the sun, so every ring pins the offset, not only
+//! the brightest sample of each (the circumsolar-peak estimate, [`AzimuthOffset::Peak`],
+//! [`peak_azimuth`], jumps by 8-9 deg between captures of one morning when the sun is high).
+//! Its uncertainty is the statistical one from the curvature of `E^2` at the minimum:
+//! `sigma = sqrt(2 E^2 / (n_eff d^2(E^2)/d delta^2))`, with `n_eff = (sum w)^2 / sum w^2`
+//! the effective number of samples (the change of `delta` that raises `chi^2 = n_eff E^2 /
+//! E_min^2` by 1). It treats the residuals as independent, so it is a lower bound.
+//! [`estimate_day_offset`] fits one offset to several captures (one instrument set-up, one day),
+//! minimising the sum of their `E^2`.
 //!
 //! The place and the local time zone default to the published data's: Rhodes Hall, Cornell
 //! University, 42.443449 N, 76.481962 W, EDT = UTC-4 ([`CORNELL`], [`EDT_OFFSET_S`]).
@@ -77,8 +92,135 @@ impl Default for KiderAzimuth {
 pub enum AzimuthOffset {
     /// A given offset, degrees.
     Fixed(f64),
-    /// Estimated so that the circumsolar peak sits at the sun's azimuth ([`peak_azimuth`]).
+    /// Fitted jointly with the CIE general skies ([`estimate_offset`], module documentation).
     Auto,
+    /// Estimated so that the circumsolar peak sits at the sun's azimuth ([`peak_azimuth`]).
+    Peak,
+}
+
+/// An estimated azimuth offset.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OffsetEstimate {
+    /// The offset, degrees in `-180..180` (added after the sign of the convention).
+    pub offset_deg: f64,
+    /// Its statistical uncertainty (one standard deviation, degrees; module documentation).
+    pub sigma_deg: f64,
+    /// The fit error `E` at the offset.
+    pub error: f64,
+}
+
+/// `E(delta)` of the module documentation: the smallest relative error of the 16 CIE skies (free
+/// `Lz`) against `sky` with every direction turned by `delta` radians of azimuth. `sky` needs a
+/// sun; infinite without one or without a usable sample.
+pub fn offset_error(sky: &MeasuredSky, delta: f64) -> f64 {
+    match crate::fit::Target::from_measured(sky) {
+        Ok(t) => offset_error_of(&t, delta).0,
+        Err(_) => f64::INFINITY,
+    }
+}
+
+/// `(E, effective sample count)` for a target turned by `delta`: turning the samples by `delta`
+/// is turning the sun by `-delta`.
+fn offset_error_of(t: &crate::fit::Target, delta: f64) -> (f64, f64) {
+    use crate::models::cie::{solar_constant::CIE85_KLX, Cie, ZenithSource};
+    use crate::models::Model;
+    let Ok(sun) = Sun::new(t.sun.zenith(), (t.sun.azimuth() - delta).rem_euclid(TAU)) else {
+        return (f64::INFINITY, 0.0);
+    };
+    let mut t = t.clone();
+    t.sun = sun;
+    let mut best = f64::INFINITY;
+    for n in 1..=16u8 {
+        let Ok(c) = Cie::new(n, ZenithSource::Relative, CIE85_KLX) else {
+            continue;
+        };
+        let Ok(sky) = Model::Cie(c).sky(sun) else {
+            continue;
+        };
+        best = best.min(crate::fit::score(&t, &sky, crate::fit::Measure::Relative).error);
+    }
+    let sw: f64 = t.weights.iter().sum();
+    let sw2: f64 = t.weights.iter().map(|w| w * w).sum();
+    (best, if sw2 > 0.0 { sw * sw / sw2 } else { 0.0 })
+}
+
+/// The offset minimising `sum E_c^2(delta)` over targets (module documentation).
+fn estimate_for(targets: &[crate::fit::Target]) -> Option<OffsetEstimate> {
+    if targets.is_empty() {
+        return None;
+    }
+    let total = |d: f64| -> (f64, f64) {
+        targets.iter().fold((0.0, 0.0), |(s, n), t| {
+            let (e, ne) = offset_error_of(t, d);
+            (s + e * e, n + ne)
+        })
+    };
+    let s2 = |deg: f64| total(deg.to_radians()).0;
+    let mut best = (f64::INFINITY, 0.0);
+    for k in 0..360 {
+        let d = -180.0 + k as f64;
+        let v = s2(d);
+        if v < best.0 {
+            best = (v, d);
+        }
+    }
+    if !best.0.is_finite() {
+        return None;
+    }
+    let (mut a, mut b) = (best.1 - 1.0, best.1 + 1.0);
+    let r = (5f64.sqrt() - 1.0) / 2.0;
+    let (mut c, mut d) = (b - r * (b - a), a + r * (b - a));
+    let (mut fc, mut fd) = (s2(c), s2(d));
+    while b - a > 1e-4 {
+        if fc <= fd {
+            b = d;
+            d = c;
+            fd = fc;
+            c = b - r * (b - a);
+            fc = s2(c);
+        } else {
+            a = c;
+            c = d;
+            fc = fd;
+            d = a + r * (b - a);
+            fd = s2(d);
+        }
+    }
+    let x = 0.5 * (a + b);
+    let (s0, n_eff) = total(x.to_radians());
+    // Curvature of the summed E^2 per radian^2, by a central difference of 0.25 deg.
+    let h = 0.25f64;
+    let curv = (s2(x + h) - 2.0 * s0 + s2(x - h)) / (h.to_radians() * h.to_radians());
+    // chi^2 = sum_c n_c E_c^2 / E_c,min^2; with a common residual level, (n / E^2) S with
+    // n = sum n_c / count and E^2 = S0 / count; chi^2 rises by 1 at sqrt(2 S0 / (sum n_c S'')).
+    let sigma = if curv > 0.0 && n_eff > 0.0 {
+        (2.0 * s0 / (n_eff * curv)).sqrt().to_degrees()
+    } else {
+        f64::INFINITY
+    };
+    let count = targets.len() as f64;
+    Some(OffsetEstimate {
+        offset_deg: (x + 180.0).rem_euclid(360.0) - 180.0,
+        sigma_deg: sigma,
+        error: (s0 / count).sqrt(),
+    })
+}
+
+/// The azimuth offset of one scan (read with offset 0), fitted jointly with the CIE general skies
+/// (module documentation); `None` without a sun or a usable sample.
+pub fn estimate_offset(sky: &MeasuredSky) -> Option<OffsetEstimate> {
+    let t = crate::fit::Target::from_measured(sky).ok()?;
+    estimate_for(&[t])
+}
+
+/// One azimuth offset for several scans of one instrument set-up (e.g. the captures of one day),
+/// each read with offset 0: the offset minimising the sum of their `E^2`.
+pub fn estimate_day_offset(skies: &[MeasuredSky]) -> Option<OffsetEstimate> {
+    let ts: Option<Vec<crate::fit::Target>> = skies
+        .iter()
+        .map(|s| crate::fit::Target::from_measured(s).ok())
+        .collect();
+    estimate_for(&ts?)
 }
 
 /// Options of the Kider reader.
@@ -348,7 +490,23 @@ pub fn parse_capture(
     let sky = MeasuredSky::new(capture, list, Some(sun), Some(opts.site), time)?;
     let (offset, note) = match opts.azimuth.offset {
         AzimuthOffset::Fixed(o) => (o, format!("azimuth = {o} deg {} file azimuth", sign(opts))),
-        AzimuthOffset::Auto => match peak_azimuth(&sky) {
+        AzimuthOffset::Auto => match estimate_offset(&sky) {
+            Some(e) => (
+                e.offset_deg,
+                format!(
+                    "azimuth offset fitted jointly with the CIE skies: azimuth = {:.2} deg {} file azimuth (+- {:.2} deg statistical; error {:.4})",
+                    e.offset_deg,
+                    sign(opts),
+                    e.sigma_deg,
+                    e.error
+                ),
+            ),
+            None => (
+                0.0,
+                "azimuth offset could not be estimated (no usable sample): offset 0".into(),
+            ),
+        },
+        AzimuthOffset::Peak => match peak_azimuth(&sky) {
             Some(peak) => {
                 let o = (sun.azimuth() - peak).to_degrees();
                 let o = (o + 180.0).rem_euclid(360.0) - 180.0;
