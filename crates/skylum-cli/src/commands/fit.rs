@@ -1,14 +1,21 @@
-//! `skylum fit`: the parameters of a model that fit a sky best (a measured scan or a model).
+//! `skylum fit`: the parameters of a model that fit a sky best (a measured scan, a folder of
+//! Kider captures, or a model).
+//!
+//! Everything that can be checked is checked before the fitting starts (the target of every sun
+//! angle, output names, folders and sizes); the pictures of all targets are written as one
+//! all-or-nothing set ([`skylum_render::output::OutputSet`]) after every fit has succeeded.
 
 use crate::cli_error::CliError;
 use crate::commands::numbered;
 use crate::measured_io::{self, MeasuredArgs};
 use crate::sun_args::{degrees, SunRangeArgs};
 use clap::ValueEnum;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use skylum::angles::Sun;
 use skylum::fit::{fit_cie, fit_preetham, Candidate, Fit, Measure, Search, Target};
 use skylum::models::Model;
 use skylum::perez::PerezForm;
+use skylum_render::output::OutputSet;
 use std::fmt::Write as _;
 
 #[derive(clap::Args, Debug)]
@@ -16,26 +23,44 @@ pub struct Args {
     /// The model to fit: preetham (T), preetham-cie (T, CIE 2003 Perez form), or cie (type and Lz).
     #[arg(long, value_enum)]
     model: FitModel,
-    /// What to fit to: a measured scan (a CSV file or a Kider et al. 2014 capture directory) or
-    /// a model spec (e.g. cie:type=12,Lz=5000), evaluated on the equal-area grid.
+    /// What to fit to: a measured scan (a CSV file or a Kider et al. 2014 capture directory), a
+    /// folder of Kider captures (each fitted; see --kider-azimuth-offset day), or a model spec
+    /// (e.g. cie:type=12,Lz=5000), evaluated on the equal-area grid.
     #[arg(long, value_name = "SPEC|PATH")]
     to: String,
     #[command(flatten)]
     sun: SunRangeArgs,
     #[command(flatten)]
     measured: MeasuredArgs,
-    /// Which error to minimise: relative (free luminance scale), absolute, or both.
+    /// With a measured scan that carries its own sun (its time, or a sun in the file): let
+    /// --sun-zenith/--sun-azimuth or --lat/--lon/--time replace it (with a warning) instead of
+    /// refusing the conflict.
+    #[arg(long = "override-sun")]
+    override_sun: bool,
+    /// Which error to minimise, E = sqrt(sum w ln^2(L / (k M)) / sum w) with w the solid angle:
+    /// relative (k free: the shape only), absolute (k = 1, cd/m^2 against cd/m^2), zenith (both
+    /// skies divided by their own zenith luminance, k = 1: how the review compares relative
+    /// maps), both (absolute and relative), or all three.
     #[arg(long, value_enum, default_value_t = Which::Both)]
     error: Which,
-    /// Bands in cos Z of the equal-area grid for a model target.
+    /// Search parameters whose sky is invalid too (a negative factor such as Preetham's
+    /// F(0, theta_s) <= 0, a gradation diverging at the horizon, a non-positive zenith
+    /// luminance). By default only valid skies are searched, and a note says when the invalid
+    /// region would fit better.
+    #[arg(long = "allow-invalid")]
+    allow_invalid: bool,
+    /// Bands in cos Z of the equal-area grid for a model target (1..=2000; 4 N^2 cells).
     #[arg(long, value_name = "N", default_value_t = Target::DEFAULT_BANDS)]
     grid: usize,
+    /// Most sun angles of a --sun-zenith range (each is one fit).
+    #[arg(long = "max-sun-angles", value_name = "N", default_value_t = MAX_SUN_ANGLES)]
+    max_sun_angles: usize,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Text)]
     format: Format,
-    /// Draw the residual target / (k model) of the best fit (relative fit when made) as a
+    /// Draw the residual target / (k model) of the best fit (the last error fitted) as a
     /// stereographic map to this PNG: dots for a measured scan, pixels for a model target. With
-    /// several sun angles, one file each, named FILE-z<zenith>.png.
+    /// several targets, one file each, named FILE-z<zenith>.png.
     #[arg(long = "residual-map", value_name = "FILE.png")]
     residual_map: Option<std::path::PathBuf>,
     /// Draw the solar-vertical cut of the best fit against the target to this PNG or SVG
@@ -47,8 +72,14 @@ pub struct Args {
     map_size: usize,
 }
 
+/// Default of `--max-sun-angles`.
+pub const MAX_SUN_ANGLES: usize = 200;
+
 /// Azimuth tolerance for measured samples on the solar-vertical cut, degrees.
 pub const CUT_TOLERANCE_DEG: f64 = 12.0;
+
+/// Work (directions times models scored) above which a progress bar is shown: about 2 s.
+const PROGRESS_WORK: f64 = 4e7;
 
 struct TargetInfo {
     target: Target,
@@ -68,7 +99,9 @@ enum FitModel {
 enum Which {
     Relative,
     Absolute,
+    Zenith,
     Both,
+    All,
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
@@ -77,7 +110,7 @@ enum Format {
     Json,
 }
 
-/// The targets: one per sun for a model spec, one for a measured scan.
+/// The targets: one per sun for a model spec, one per scan for measured data.
 fn targets(args: &Args) -> Result<Vec<TargetInfo>, CliError> {
     if measured_io::exists(&args.to) {
         let given: Option<Sun> = if args.sun.sun_zenith.is_some()
@@ -94,29 +127,47 @@ fn targets(args: &Args) -> Result<Vec<TargetInfo>, CliError> {
         } else {
             None
         };
-        let sky = measured_io::load(&args.to, &args.measured, given, &args.sun.place)?;
-        let mut notes = sky.notes.clone();
-        let t = Target::from_measured(&sky).map_err(|e| {
-            CliError::input(format!(
-                "{}: {e}; give --sun-zenith or --lat/--lon/--time",
+        let p = std::path::Path::new(&args.to);
+        let folder = p.is_dir() && !skylum_render::measured_io::is_capture(p);
+        if !folder {
+            measured_io::check_sun_conflict(&args.to, given, &args.sun.place, args.override_sun)?;
+        } else if given.is_some() {
+            return Err(CliError::input(format!(
+                "{}: a folder of captures, each with its own sun (its time): leave out --sun-zenith/--lat/--lon/--time",
                 args.to
-            ))
-        })?;
-        notes.insert(
-            0,
-            format!(
-                "measured scan {}: {} samples used, {} left out (flagged bad or zero luminance); weights = nearest-sample solid angles",
-                args.to,
-                t.directions.len(),
-                t.excluded
-            ),
-        );
-        return Ok(vec![TargetInfo {
-            target: t,
-            note: notes.join("\n  "),
-            measured: Some(sky),
-            sky: None,
-        }]);
+            )));
+        }
+        let skies = if folder {
+            measured_io::load_all(&args.to, &args.measured, None, &args.sun.place)?
+        } else {
+            vec![measured_io::load(&args.to, &args.measured, given, &args.sun.place)?]
+        };
+        let mut out = Vec::new();
+        for sky in skies {
+            let mut notes = sky.notes.clone();
+            let t = Target::from_measured(&sky).map_err(|e| {
+                CliError::input(format!(
+                    "{}: {e}; give --sun-zenith or --lat/--lon/--time",
+                    sky.name
+                ))
+            })?;
+            notes.insert(
+                0,
+                format!(
+                    "measured scan {}: {} samples used, {} left out (flagged bad or zero luminance); weights = exact nearest-sample (spherical Voronoi) solid angles",
+                    sky.name,
+                    t.directions.len(),
+                    t.excluded
+                ),
+            );
+            out.push(TargetInfo {
+                target: t,
+                note: notes.join("\n  "),
+                measured: Some(sky),
+                sky: None,
+            });
+        }
+        return Ok(out);
     }
     let model = Model::parse(&args.to).map_err(|e| {
         CliError::input(format!(
@@ -130,10 +181,34 @@ fn targets(args: &Args) -> Result<Vec<TargetInfo>, CliError> {
             args.grid
         )));
     }
+    let suns = args.sun.suns()?;
+    if suns.len() > args.max_sun_angles {
+        return Err(CliError::input(format!(
+            "--sun-zenith {}: {} sun angles, more than --max-sun-angles {} (each is one fit on {} directions); use a coarser step, or raise --max-sun-angles",
+            args.sun.sun_zenith.as_deref().unwrap_or(""),
+            suns.len(),
+            args.max_sun_angles,
+            4 * args.grid * args.grid
+        )));
+    }
+    // The grid's directions and their samples are held per target: bound the memory.
+    let per = (4 * args.grid * args.grid) as u64
+        * (std::mem::size_of::<skylum::angles::SkyDirection>() as u64 + 24);
+    crate::limits::check_memory(
+        &format!("--grid {}: the fit targets of {} sun angles", args.grid, suns.len()),
+        per.saturating_mul(suns.len() as u64),
+    )?;
     let mut out = Vec::new();
-    for sun in args.sun.suns()? {
+    for sun in suns {
         let sky = model.sky(sun)?;
         let t = Target::from_sky(model.spec(), &sky, args.grid);
+        if t.directions.is_empty() {
+            return Err(CliError::input(format!(
+                "--to {} at sun zenith {} deg: no direction with a positive luminance to fit to",
+                model.spec(),
+                degrees(sun.zenith())
+            )));
+        }
         let note = format!(
             "model {} on {} equal-area cells ({} bands), weights = solid angle{}",
             model.spec(),
@@ -149,6 +224,44 @@ fn targets(args: &Args) -> Result<Vec<TargetInfo>, CliError> {
         });
     }
     Ok(out)
+}
+
+/// The measures to fit for a target; refuses one the target cannot take.
+fn measures_for(args: &Args, target: &Target) -> Result<Vec<Measure>, CliError> {
+    let mut ms = match args.error {
+        Which::Relative => vec![Measure::Relative],
+        Which::Absolute => vec![Measure::Absolute],
+        Which::Zenith => vec![Measure::Zenith],
+        Which::Both => vec![Measure::Absolute, Measure::Relative],
+        Which::All => vec![Measure::Absolute, Measure::Relative, Measure::Zenith],
+    };
+    let at = format!(
+        "the target {} (sun zenith {} deg)",
+        target.name,
+        degrees(target.sun.zenith())
+    );
+    if !target.absolute {
+        if args.error == Which::Absolute {
+            return Err(CliError::input(format!(
+                "--error absolute: {at} is relative only; use --error relative or zenith"
+            )));
+        }
+        ms.retain(|m| *m != Measure::Absolute);
+    }
+    if target.zenith.is_none() {
+        if args.error == Which::Zenith {
+            return Err(CliError::input(format!(
+                "--error zenith: {at} has no usable sample within {} deg of the zenith; use --error relative or absolute",
+                skylum::fit::ZENITH_TOLERANCE_DEG
+            )));
+        }
+        ms.retain(|m| *m != Measure::Zenith);
+    }
+    if args.model == FitModel::Cie && ms.contains(&Measure::Absolute) && ms.contains(&Measure::Relative) {
+        // Lz is fitted in both: the two errors coincide.
+        ms.retain(|m| *m != Measure::Absolute);
+    }
+    Ok(ms)
 }
 
 fn candidate_text(c: &Candidate, measure: Measure, absolute: bool) -> String {
@@ -173,56 +286,100 @@ fn candidate_json(c: &Candidate) -> serde_json::Value {
     })
 }
 
+fn label(model: FitModel, m: Measure) -> &'static str {
+    match (model, m) {
+        (FitModel::Cie, Measure::Zenith) => "zenith-normalised (k = 1, Lz = the target's zenith)",
+        (FitModel::Cie, _) => "fit (Lz free)",
+        (_, Measure::Absolute) => "absolute (k = 1)",
+        (_, Measure::Relative) => "relative (k free)",
+        (_, Measure::Zenith) => "zenith-normalised (each sky / its zenith, k = 1)",
+    }
+}
+
+fn fit_one(args: &Args, target: &Target, m: Measure, search: &Search<'_>) -> Result<Fit, CliError> {
+    Ok(match args.model {
+        FitModel::Preetham => fit_preetham(target, PerezForm::Original, m, search)?,
+        FitModel::PreethamCie => fit_preetham(target, PerezForm::Cie2003, m, search)?,
+        FitModel::Cie => fit_cie(target, m, search)?,
+    })
+}
+
+/// Models scored per fit, for the progress bar (the scan and a few refinements).
+fn evaluations_per_fit(model: FitModel) -> u64 {
+    match model {
+        FitModel::Cie => 16,
+        _ => 60,
+    }
+}
+
 pub fn run(args: Args) -> Result<(), CliError> {
+    // Output names, folders and sizes first: nothing below may fail on them after the work.
+    if let Some(m) = &args.residual_map {
+        crate::commands::check_png("--residual-map", m)?;
+        crate::commands::map::check_size(args.map_size)?;
+        crate::commands::map::check_map_memory("--map-size", args.map_size, 2)?;
+    }
+    if let Some(c) = &args.cut {
+        crate::commands::check_output_file("--cut", c, &["png", "svg"])?;
+    }
     let targets = targets(&args)?;
+    let mut plan = Vec::new();
+    for info in &targets {
+        plan.push(measures_for(&args, &info.target)?);
+    }
+    let work: f64 = targets
+        .iter()
+        .zip(&plan)
+        .map(|(i, ms)| {
+            let n = i.target.directions.len().min(skylum::fit::SCAN_DIRECTIONS * 4) as f64;
+            n * ms.len() as f64 * evaluations_per_fit(args.model) as f64
+        })
+        .sum();
+    let total_evals: u64 = plan.iter().map(|ms| ms.len() as u64).sum::<u64>() * evaluations_per_fit(args.model);
+    let bar = if work > PROGRESS_WORK {
+        let b = ProgressBar::with_draw_target(Some(total_evals), ProgressDrawTarget::stderr());
+        b.set_style(
+            ProgressStyle::with_template("fitting [{bar:40}] {pos}/{len} models scored, {elapsed} ({eta} left)")
+                .expect("valid template")
+                .progress_chars("=> "),
+        );
+        Some(b)
+    } else {
+        None
+    };
+    let tick = || {
+        if let Some(b) = &bar {
+            if b.position() + 1 >= b.length().unwrap_or(0) {
+                b.inc_length(10);
+            }
+            b.inc(1);
+        }
+    };
+    let search = Search {
+        allow_invalid: args.allow_invalid,
+        on_evaluation: Some(&tick),
+    };
     let mut text = String::new();
     let mut json = Vec::new();
     let _ = writeln!(
         text,
-        "model: {}\nerror: E = sqrt(sum w ln^2(L / (k M)) / sum w), w = solid angle; absolute: k = 1; relative: k free (least squares in ln L)",
+        "model: {}\nerror: E = sqrt(sum w ln^2(L / (k M)) / sum w), w = solid angle; absolute: k = 1; relative: k free (least squares in ln L); zenith: L / Lz against M / Mz, k = 1\nsearch: {}",
         match args.model {
             FitModel::Preetham => "preetham (T searched over 1..20)",
             FitModel::PreethamCie => "preetham-cie (T searched over 1..20)",
             FitModel::Cie => "cie (16 types, Lz by least squares in ln L)",
+        },
+        if args.allow_invalid {
+            "every parameter (--allow-invalid)"
+        } else {
+            "valid skies only (no negative factor, diverging gradation or non-positive zenith luminance; --allow-invalid searches everywhere)"
         }
     );
-    if let Some(m) = &args.residual_map {
-        crate::commands::check_png("--residual-map", m)?;
-        crate::commands::map::check_size(args.map_size)?;
-    }
-    if let Some(c) = &args.cut {
-        let ext = c
-            .extension()
-            .and_then(|e| e.to_str())
-            .map(|e| e.to_ascii_lowercase());
-        if ext.as_deref() != Some("png") && ext.as_deref() != Some("svg") {
-            return Err(CliError::input(format!(
-                "--cut {}: give a file name ending in .png or .svg",
-                c.display()
-            )));
-        }
-    }
     let many = targets.len() > 1;
-    for info in &targets {
+    let mut all_fits: Vec<Vec<Fit>> = Vec::new();
+    let mut warnings = skylum::diagnostics::DiagnosticLog::new();
+    for (info, measures) in targets.iter().zip(&plan) {
         let (target, note) = (&info.target, &info.note);
-        let mut measures = match args.error {
-            Which::Relative => vec![Measure::Relative],
-            Which::Absolute => vec![Measure::Absolute],
-            Which::Both => vec![Measure::Absolute, Measure::Relative],
-        };
-        if !target.absolute {
-            if args.error == Which::Absolute {
-                return Err(CliError::input(format!(
-                    "--error absolute: the target {} is relative only; use --error relative",
-                    target.name
-                )));
-            }
-            measures.retain(|m| *m == Measure::Relative);
-        }
-        if args.model == FitModel::Cie && measures.len() == 2 {
-            // Lz is fitted in both: the two errors coincide.
-            measures = vec![Measure::Relative];
-        }
         let _ = writeln!(
             text,
             "\ntarget: {}\n  sun: zenith {} deg, azimuth {} deg\n  {note}",
@@ -231,22 +388,24 @@ pub fn run(args: Args) -> Result<(), CliError> {
             degrees(target.sun.azimuth())
         );
         let mut fits: Vec<Fit> = Vec::new();
-        for m in measures {
-            let f = match args.model {
-                FitModel::Preetham => fit_preetham(target, PerezForm::Original, m, &Search::default())?,
-                FitModel::PreethamCie => fit_preetham(target, PerezForm::Cie2003, m, &Search::default())?,
-                FitModel::Cie => fit_cie(target, m, &Search::default())?,
-            };
-            let label = match (args.model, m) {
-                (FitModel::Cie, _) => "fit (Lz free)",
-                (_, Measure::Absolute) => "absolute (k = 1)",
-                (_, Measure::Relative) => "relative (k free)",
-            };
-            let _ = writeln!(text, "  {label}:");
+        for &m in measures {
+            let f = fit_one(&args, target, m, &search).map_err(|e| {
+                CliError::input(format!(
+                    "{e} (target {}, sun zenith {} deg)",
+                    target.name,
+                    degrees(target.sun.zenith())
+                ))
+            })?;
+            let _ = writeln!(text, "  {}:", label(args.model, m));
             let _ = writeln!(
                 text,
-                "    best:      {}",
-                candidate_text(&f.best, m, target.absolute)
+                "    best:      {}{}",
+                candidate_text(&f.best, m, target.absolute),
+                if f.at_edge && !args.allow_invalid && f.best.model.name().starts_with("preetham") {
+                    "  (at the edge of the searched domain)"
+                } else {
+                    ""
+                }
             );
             match &f.runner_up {
                 Some(r) => {
@@ -259,19 +418,23 @@ pub fn run(args: Args) -> Result<(), CliError> {
                 None => {
                     let _ = writeln!(
                         text,
-                        "    runner-up: none (one minimum of the error over T = 1..20)"
+                        "    runner-up: none (no other local minimum of the error{})",
+                        if args.model == FitModel::Cie { "" } else { " over T" }
                     );
                 }
             }
+            if let Some((c, why)) = &f.invalid_better {
+                let _ = writeln!(
+                    text,
+                    "    note: the invalid region would fit better: {} error {:.6} ({why}); not searched without --allow-invalid",
+                    c.model.spec(),
+                    c.score.error
+                );
+            }
             if let Ok(sky) = f.best.model.sky(target.sun) {
-                let mut log = skylum::diagnostics::DiagnosticLog::new();
-                log.extend(sky.diagnostics());
-                crate::commands::warn(&log);
+                warnings.extend(sky.diagnostics());
             }
             fits.push(f);
-        }
-        if let Some(f) = fits.last() {
-            pictures(&args, info, f, many)?;
         }
         json.push(serde_json::json!({
             "target": target.name,
@@ -284,8 +447,30 @@ pub fn run(args: Args) -> Result<(), CliError> {
                 "measure": f.measure.name(),
                 "best": candidate_json(&f.best),
                 "runner_up": f.runner_up.as_ref().map(candidate_json),
+                "invalid_better": f.invalid_better.as_ref().map(|(c, why)| {
+                    let mut v = candidate_json(c);
+                    v["why"] = why.clone().into();
+                    v
+                }),
             })).collect::<Vec<_>>(),
         }));
+        all_fits.push(fits);
+    }
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    crate::commands::warn(&warnings);
+    // Every picture of every target, all or nothing.
+    let mut set = OutputSet::new();
+    let mut written = Vec::new();
+    for (info, fits) in targets.iter().zip(&all_fits) {
+        if let Some(f) = fits.last() {
+            pictures(&args, info, f, many, &mut set, &mut written)?;
+        }
+    }
+    set.commit().map_err(|e| CliError::io("writing the pictures", std::io::Error::other(e.to_string())))?;
+    for w in written {
+        crate::say!("{w}");
     }
     let out = match args.format {
         Format::Text => text,
@@ -295,7 +480,8 @@ pub fn run(args: Args) -> Result<(), CliError> {
                 FitModel::PreethamCie => "preetham-cie",
                 FitModel::Cie => "cie",
             },
-            "error": "sqrt(sum w ln^2(L/(k M)) / sum w), w = solid angle; absolute k = 1, relative k free",
+            "error": "sqrt(sum w ln^2(L/(k M)) / sum w), w = solid angle; absolute k = 1, relative k free, zenith: L/Lz against M/Mz with k = 1",
+            "allow_invalid": args.allow_invalid,
             "targets": json,
         }))
         .expect("json")
@@ -304,8 +490,19 @@ pub fn run(args: Args) -> Result<(), CliError> {
     crate::commands::print(&out)
 }
 
-/// The residual map and the solar-vertical cut of one fit, as requested.
-fn pictures(args: &Args, info: &TargetInfo, f: &Fit, many: bool) -> Result<(), CliError> {
+fn render_err(e: impl std::fmt::Display) -> CliError {
+    CliError::io("writing the pictures", std::io::Error::other(e.to_string()))
+}
+
+/// The residual map and the solar-vertical cut of one fit, as requested, staged in `set`.
+fn pictures(
+    args: &Args,
+    info: &TargetInfo,
+    f: &Fit,
+    many: bool,
+    set: &mut OutputSet,
+    written: &mut Vec<String>,
+) -> Result<(), CliError> {
     use skylum_render::measured_maps::{
         ratio_map, residual_map, solar_vertical_angle, solar_vertical_cut, Dot,
     };
@@ -315,8 +512,10 @@ fn pictures(args: &Args, info: &TargetInfo, f: &Fit, many: bool) -> Result<(), C
     let t = &info.target;
     let z = degrees(t.sun.zenith());
     let model_sky = f.best.model.sky(t.sun)?;
+    let zenith = f.measure == Measure::Zenith;
     let k = f.best.score.scale;
-    let relative = !t.absolute;
+    // Relative luminance is compared when the target is relative only, and for the zenith error.
+    let relative = !t.absolute || zenith;
     let model_value = |s: &skylum::sample::SkySample| {
         if relative {
             s.relative
@@ -324,11 +523,19 @@ fn pictures(args: &Args, info: &TargetInfo, f: &Fit, many: bool) -> Result<(), C
             s.luminance.unwrap_or(s.relative)
         }
     };
+    // CIE fits carry their Lz in the spec (k is that Lz): their own luminance is already scaled;
+    // absolute and zenith errors have k = 1.
+    let k_model = if (matches!(f.best.model, Model::Cie(_)) && t.absolute) || f.measure != Measure::Relative {
+        1.0
+    } else {
+        k
+    };
     let title = format!(
-        "{} / ({}{})  sun zenith {z:.2} deg",
+        "{}{} / ({}{})  sun zenith {z:.2} deg",
         t.name,
-        if k != 1.0 && k.is_finite() && matches!(f.best.model, Model::Preetham(_)) {
-            format!("{k:.4} x ")
+        if zenith { " (relative to its zenith)" } else { "" },
+        if k_model != 1.0 && k_model.is_finite() {
+            format!("{k_model:.4} x ")
         } else {
             String::new()
         },
@@ -339,56 +546,57 @@ fn pictures(args: &Args, info: &TargetInfo, f: &Fit, many: bool) -> Result<(), C
         skylum::projection::Orientation::sun_right(t.sun.azimuth()),
         args.map_size,
     );
-    // CIE fits carry their Lz in the spec (k is that Lz): their own luminance is already scaled.
-    let k_model = if matches!(f.best.model, Model::Cie(_)) && t.absolute {
-        1.0
-    } else {
-        k
-    };
     if let Some(path) = &args.residual_map {
         let file = numbered(path, many, z);
-        let written = if let Some(m) = &info.measured {
+        let span = if let Some(m) = &info.measured {
+            let dirs: Vec<skylum::angles::SkyDirection> =
+                m.samples.iter().map(|s| s.direction).collect();
+            let fitted = skylum::fit::fitted_values(t, &model_sky, f.measure, &dirs);
             let dots: Vec<Dot> = m
                 .samples
                 .iter()
-                .map(|s| {
-                    let mv = model_value(&model_sky.sample(&s.direction));
-                    Dot {
-                        zenith: s.direction.zenith(),
-                        azimuth: s.direction.azimuth(),
-                        value: s.luminance / (k_model * mv),
-                        bad: s.bad.is_some() || s.luminance <= 0.0,
-                    }
+                .zip(&fitted)
+                .map(|(s, mv)| Dot {
+                    zenith: s.direction.zenith(),
+                    azimuth: s.direction.azimuth(),
+                    value: s.luminance / mv,
+                    bad: s.bad.is_some() || s.luminance <= 0.0,
                 })
                 .collect();
             let (c, scale) =
                 residual_map(grid, &dots, Some((t.sun.zenith(), t.sun.azimuth())), &title);
-            c.save_png(&file)
-                .map_err(|e| CliError::input(e.to_string()))?;
+            set.write(&file, |tmp| c.save_png(tmp).map_err(|e| e.to_string()))
+                .map_err(render_err)?;
             scale.span
         } else {
             let target_sky = info.sky.as_ref().expect("a model target has its sky");
             let fa = skylum_render::skymap::evaluate(target_sky, grid);
             let fb = skylum_render::skymap::evaluate(&model_sky, grid);
             let (c, scale, _) = ratio_map(&fa, &fb, relative, k_model, &title);
-            c.save_png(&file)
-                .map_err(|e| CliError::input(e.to_string()))?;
+            set.write(&file, |tmp| c.save_png(tmp).map_err(|e| e.to_string()))
+                .map_err(render_err)?;
             scale.span
         };
-        crate::say!(
-            "wrote {} (residual map, diverging scale 10^-{written}..10^{written})",
+        written.push(format!(
+            "wrote {} (residual map, diverging scale 10^-{span}..10^{span})",
             file.display()
-        );
+        ));
     }
     if let Some(path) = &args.cut {
         let file = numbered(path, many, z);
+        // Measured points are divided by the target's zenith luminance for the zenith error.
+        let lz = if zenith && t.absolute {
+            t.zenith.unwrap_or(1.0)
+        } else {
+            1.0
+        };
         let (points, name) = if let Some(m) = &info.measured {
             let tol = CUT_TOLERANCE_DEG.to_radians();
             let pts: Vec<(f64, f64)> = m
                 .usable()
                 .filter_map(|(s, _)| {
                     solar_vertical_angle(&s.direction, t.sun.azimuth(), tol)
-                        .map(|a| (a, s.luminance))
+                        .map(|a| (a, s.luminance / lz))
                 })
                 .collect();
             (
@@ -431,20 +639,24 @@ fn pictures(args: &Args, info: &TargetInfo, f: &Fit, many: bool) -> Result<(), C
             &points,
             &name,
             &format!(
-                "solar vertical, sun zenith {z:.2} deg ({} fit)",
-                f.measure.name()
+                "solar vertical, sun zenith {z:.2} deg ({} fit{})",
+                f.measure.name(),
+                if zenith { ", each sky / its zenith" } else { "" }
             ),
         );
         let svg = file
             .extension()
             .is_some_and(|e| e.eq_ignore_ascii_case("svg"));
-        if svg {
-            plot.save_svg(&file, (900, 560))
-        } else {
-            plot.save_png(&file, (900, 560))
-        }
-        .map_err(|e| CliError::input(e.to_string()))?;
-        crate::say!("wrote {} (solar-vertical cut)", file.display());
+        set.write(&file, |tmp| {
+            if svg {
+                plot.save_svg(tmp, (900, 560))
+            } else {
+                plot.save_png(tmp, (900, 560))
+            }
+            .map_err(|e| e.to_string())
+        })
+        .map_err(render_err)?;
+        written.push(format!("wrote {} (solar-vertical cut)", file.display()));
     }
     Ok(())
 }
