@@ -73,7 +73,7 @@ impl PlaceTimeArgs {
         let t = self.parsed_time()?.expect("checked above");
         let (lat, lon) = (self.lat.unwrap_or(0.0), self.lon.unwrap_or(0.0));
         let p = solar_position(lat, lon, &t, self.algorithm()?, &SpaConditions::default())
-            .map_err(|e| CliError::input(format!("--lat/--lon/--time: {e}")))?;
+            .map_err(|e| crate::commands::sun::flag_error(e, crate::commands::sun::SUN_FLAGS))?;
         p.sun().map_err(|e| {
             CliError::input(format!(
                 "--lat {lat} --lon {lon} --time {}: {e} (sun zenith {:.4} deg, azimuth {:.4} deg)",

@@ -253,7 +253,15 @@ fn bad_csv_names_file_and_line() {
 #[test]
 fn cie_relative_only_leaves_luminance_empty() {
     let out = skylum_in(
-        &["eval", "--model", "cie:type=12", "--sun-zenith", "30"],
+        &[
+            "eval",
+            "--model",
+            "cie:type=12",
+            "--sun-zenith",
+            "30",
+            "--precision",
+            "full",
+        ],
         Some("zenith_deg,azimuth_deg\n45,180\n"),
     );
     assert!(out.status.success(), "{}", text(&out.stderr));
@@ -276,6 +284,8 @@ fn cie_absolute_from_lz_dv_and_tv() {
                 "45",
                 "--format",
                 "json",
+                "--precision",
+                "full",
             ],
             None,
         );

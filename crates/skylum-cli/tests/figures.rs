@@ -235,6 +235,6 @@ fn map_writes_a_png_and_refuses_bad_input() {
             "-o",
             unwritable.to_str().unwrap(),
         ],
-        "cannot write",
+        "does not exist",
     );
 }

@@ -16,6 +16,14 @@ fn value(out: &str, key: &str) -> f64 {
         .unwrap()
 }
 
+/// Text with every run of blanks as one space (the text tables are aligned).
+fn squeeze(s: &str) -> String {
+    s.lines()
+        .map(|l| l.split_whitespace().collect::<Vec<_>>().join(" "))
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
 #[test]
 fn sun_prints_the_spa_reference_case() {
     let out = skylum(&[
@@ -51,7 +59,7 @@ fn sun_prints_the_spa_reference_case() {
         "preetham",
     ]);
     let s = text(&p.stdout);
-    assert!(s.contains("algorithm: preetham"), "{s}");
+    assert!(squeeze(&s).contains("algorithm: preetham"), "{s}");
     assert!((value(&s, "zenith:") - 50.11).abs() < 1.0, "{s}");
 }
 
@@ -95,7 +103,7 @@ fn sun_options_are_checked() {
     ]);
     assert!(z.status.success(), "{}", text(&z.stderr));
     assert!(
-        text(&z.stdout).contains("sun: zenith 24.8"),
+        squeeze(&text(&z.stdout)).contains("sun: zenith 24.8"),
         "{}",
         text(&z.stdout)
     );

@@ -70,6 +70,8 @@ fn perez_with_dv_is_absolute_and_consistent() {
             "45",
             "--format",
             "json",
+            "--precision",
+            "full",
         ],
         Some(DIRS),
     );

@@ -186,8 +186,10 @@ impl DiagnosticLog {
         self.entries
             .iter()
             .map(|(d, n)| {
-                if *n > 1 {
+                if *n > 2 {
                     format!("{d} (and {} more directions)", n - 1)
+                } else if *n == 2 {
+                    format!("{d} (and 1 more direction)")
                 } else {
                     d.to_string()
                 }

@@ -78,11 +78,12 @@ impl fmt::Display for Range {
         } else {
             format!(" {}", self.unit)
         };
+        let n = crate::spec::spec_number;
         match (self.min, self.max) {
-            (Some(a), Some(b)) => write!(f, "{a}..={b}{unit}"),
-            (Some(a), None) if self.min_exclusive => write!(f, "> {a}{unit}"),
-            (Some(a), None) => write!(f, ">= {a}{unit}"),
-            (None, Some(b)) => write!(f, "<= {b}{unit}"),
+            (Some(a), Some(b)) => write!(f, "{}..={}{unit}", n(a), n(b)),
+            (Some(a), None) if self.min_exclusive => write!(f, "> {}{unit}", n(a)),
+            (Some(a), None) => write!(f, ">= {}{unit}", n(a)),
+            (None, Some(b)) => write!(f, "<= {}{unit}", n(b)),
             (None, None) => write!(f, "any finite value{unit}"),
         }
     }
@@ -124,6 +125,8 @@ pub enum Error {
         key: String,
         /// The keys the model takes.
         known: Vec<&'static str>,
+        /// The key it most likely meant (same letters in another case, or a near spelling).
+        suggestion: Option<&'static str>,
     },
     /// A parameter the model needs but was not given.
     MissingParameter {
@@ -161,7 +164,11 @@ impl fmt::Display for Error {
                 parameter,
                 value,
                 valid,
-            } => write!(f, "{parameter} = {value} is not valid: expected {valid}"),
+            } => write!(
+                f,
+                "{parameter} = {} is not valid: expected {valid}",
+                crate::spec::spec_number(*value)
+            ),
             Error::Invalid {
                 parameter,
                 value,
@@ -175,9 +182,17 @@ impl fmt::Display for Error {
                 "unknown model '{name}': known models are {} (see `skylum models`)",
                 known.join(", ")
             ),
-            Error::UnknownParameter { model, key, known } => write!(
+            Error::UnknownParameter {
+                model,
+                key,
+                known,
+                suggestion,
+            } => write!(
                 f,
-                "model '{model}' has no parameter '{key}': its parameters are {}",
+                "model '{model}' has no parameter '{key}'{}: its parameters are {}",
+                suggestion
+                    .map(|k| format!(" (did you mean '{k}'?)"))
+                    .unwrap_or_default(),
                 known.join(", ")
             ),
             Error::MissingParameter { model, key, help } => {

@@ -61,6 +61,56 @@ impl Spec {
     }
 }
 
+/// A number as a spec (and a message) shows it: the shortest decimal that reads back as the same
+/// number, in exponent form outside 1e-5..1e16, so `T=1e308` echoes as `1e308`, not as 309 digits.
+///
+/// ```
+/// use skylum::spec::spec_number;
+/// assert_eq!(spec_number(2.4), "2.4");
+/// assert_eq!(spec_number(20000.0), "20000");
+/// assert_eq!(spec_number(1e308), "1e308");
+/// assert_eq!(spec_number(2.5e-7), "2.5e-7");
+/// ```
+pub fn spec_number(v: f64) -> String {
+    let a = v.abs();
+    if v == 0.0 || !v.is_finite() || (1e-5..1e16).contains(&a) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
+
+/// Levenshtein distance between two short strings (parameter keys), by characters.
+fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut prev: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut cur = vec![i + 1; b.len() + 1];
+        for (j, cb) in b.iter().enumerate() {
+            let subst = prev[j] + usize::from(ca != *cb);
+            cur[j + 1] = subst.min(prev[j + 1] + 1).min(cur[j] + 1);
+        }
+        prev = cur;
+    }
+    prev[b.len()]
+}
+
+/// The known key a mistyped `key` most likely meant: the same key in another case, else the
+/// nearest by edit distance when it is at most 2 (and less than the key's length, so a one-letter
+/// key is not "corrected" into any other).
+pub fn suggest_key(key: &str, known: &[&'static str]) -> Option<&'static str> {
+    if let Some(k) = known.iter().find(|k| k.eq_ignore_ascii_case(key)) {
+        return Some(k);
+    }
+    let lower = key.to_ascii_lowercase();
+    known
+        .iter()
+        .map(|k| (edit_distance(&lower, &k.to_ascii_lowercase()), *k))
+        .filter(|(d, _)| *d <= 2 && *d < key.chars().count())
+        .min_by_key(|(d, _)| *d)
+        .map(|(_, k)| k)
+}
+
 /// A model's view of a spec's parameters: it takes the keys it knows and then calls
 /// [`SpecParams::finish`], which refuses whatever is left.
 #[derive(Debug)]
@@ -124,14 +174,35 @@ impl SpecParams {
         Ok(Some(v))
     }
 
-    /// A number that must be given.
+    /// A number that must be given. When it is missing but a key the model does not take was
+    /// given in its place (`t=2.4` for `T`), the error is about that key, with the suggestion.
     pub fn required_number(&mut self, key: &'static str, valid: &Range) -> Result<f64, Error> {
-        self.number(key, valid)?
-            .ok_or_else(|| Error::MissingParameter {
+        if let Some(v) = self.number(key, valid)? {
+            return Ok(v);
+        }
+        self.unknown_key_error()?;
+        Err(Error::MissingParameter {
+            model: self.model,
+            key,
+            help: format!("give {key}=VALUE with VALUE {valid}"),
+        })
+    }
+
+    /// An error for the first given key that the model does not take, if any.
+    fn unknown_key_error(&self) -> Result<(), Error> {
+        if let Some((k, _, _)) = self
+            .params
+            .iter()
+            .find(|(k, _, used)| !*used && !self.known.contains(&k.as_str()))
+        {
+            return Err(Error::UnknownParameter {
                 model: self.model,
-                key,
-                help: format!("give {key}=VALUE with VALUE {valid}"),
-            })
+                key: k.clone(),
+                known: self.known.clone(),
+                suggestion: suggest_key(k, &self.known),
+            });
+        }
+        Ok(())
     }
 
     /// One of a fixed set of words, if given.
@@ -155,13 +226,16 @@ impl SpecParams {
             })
     }
 
-    /// Refuses any parameter no one took.
+    /// Refuses any parameter no one took, suggesting the key it most likely meant.
     pub fn finish(self) -> Result<(), Error> {
+        self.unknown_key_error()?;
         if let Some((k, _, _)) = self.params.iter().find(|(_, _, used)| !*used) {
+            // A key the model knows but did not read here (it does not apply with the others).
             return Err(Error::UnknownParameter {
                 model: self.model,
                 key: k.clone(),
                 known: self.known.clone(),
+                suggestion: None,
             });
         }
         Ok(())
@@ -206,5 +280,28 @@ mod tests {
         assert!(e.contains(">= 1"), "{e}");
         let e = p.finish().unwrap_err().to_string();
         assert!(e.contains("'W'"), "{e}");
+    }
+
+    #[test]
+    fn unknown_keys_get_a_suggestion() {
+        assert_eq!(suggest_key("t", &["T", "coefficients"]), Some("T"));
+        assert_eq!(
+            suggest_key("coeficients", &["T", "coefficients"]),
+            Some("coefficients")
+        );
+        assert_eq!(suggest_key("lz", &["type", "Lz", "Dv"]), Some("Lz"));
+        assert_eq!(suggest_key("x", &["T", "coefficients"]), None);
+        assert_eq!(suggest_key("turbidity", &["T", "coefficients"]), None);
+        assert_eq!(edit_distance("kitten", "sitting"), 3);
+        let s = Spec::parse("m:t=2.4").unwrap();
+        let mut p = SpecParams::new("m", &["T"], &s);
+        let e = p
+            .required_number("T", &Range::at_least(1.0, ""))
+            .unwrap_err()
+            .to_string();
+        assert_eq!(
+            e,
+            "model 'm' has no parameter 't' (did you mean 'T'?): its parameters are T"
+        );
     }
 }

@@ -6,7 +6,7 @@ use skylum::models::cie::CIE_TYPES;
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// Output format.
+    /// Output format: text or json.
     #[arg(long, value_enum, default_value_t = TextFormat::Text)]
     format: TextFormat,
 }
@@ -14,41 +14,67 @@ pub struct Args {
 pub fn run(args: Args) -> Result<(), CliError> {
     let out = match args.format {
         TextFormat::Text => {
-            let mut s = String::from(
-                "CIE 2003 standard general skies (ISO 15469:2004 / CIE S 011/E:2003)\n\
-                 type group    a      b      c      d      e    | Kittler-Darula eq. 12: B      C     D     E    | eq. 13: A1     A2\n",
-            );
+            let num = |v: Option<f64>, d: usize| {
+                v.map(|v| format!("{v:.d$}")).unwrap_or_else(|| "-".into())
+            };
+            let mut rows: Vec<Vec<String>> = vec![[
+                "type",
+                "group",
+                "a",
+                "b",
+                "c",
+                "d",
+                "e",
+                "|",
+                "KD eq. 12: B",
+                "C",
+                "D",
+                "E",
+                "|",
+                "eq. 13: A1",
+                "A2",
+            ]
+            .iter()
+            .map(|h| h.to_string())
+            .collect()];
             for t in &CIE_TYPES {
                 let (g, i) = (t.gradation(), t.indicatrix());
-                let num = |v: Option<f64>| v.map(|v| format!("{v:6.2}")).unwrap_or("     -".into());
-                s.push_str(&format!(
-                    "{:>4} {:<6} {} {} {} {} {} |",
-                    t.number,
-                    t.group_label(),
-                    num(g.map(|g| g.a)),
-                    num(g.map(|g| g.b)),
-                    num(i.map(|i| i.c)),
-                    num(i.map(|i| i.d)),
-                    num(i.map(|i| i.e)),
-                ));
-                match t.kittler_darula {
-                    Some(k) => {
-                        s.push_str(&format!(
-                            "                     {:6.2} {:5.2} {:5.2} {:6.2} |",
-                            k.b, k.c, k.d, k.e
-                        ));
-                        match k.a1_a2 {
-                            Some((a1, a2)) => s.push_str(&format!(" {a1:6.3} {a2:6.3}\n")),
-                            None => s.push_str("      -      -\n"),
-                        }
-                    }
-                    None => s.push_str(
-                        "   (no Kittler-Darula formula: eq. (6) sky)      |      -      -\n",
-                    ),
-                }
+                let k = t.kittler_darula;
+                rows.push(vec![
+                    t.number.to_string(),
+                    t.group_label().to_string(),
+                    num(g.map(|g| g.a), 2),
+                    num(g.map(|g| g.b), 2),
+                    num(i.map(|i| i.c), 2),
+                    num(i.map(|i| i.d), 2),
+                    num(i.map(|i| i.e), 2),
+                    "|".into(),
+                    num(k.map(|k| k.b), 2),
+                    num(k.map(|k| k.c), 2),
+                    num(k.map(|k| k.d), 2),
+                    num(k.map(|k| k.e), 2),
+                    "|".into(),
+                    num(k.and_then(|k| k.a1_a2).map(|a| a.0), 3),
+                    num(k.and_then(|k| k.a1_a2).map(|a| a.1), 3),
+                ]);
+            }
+            let numeric: Vec<usize> = (0..15).filter(|&c| c != 1 && c != 7 && c != 12).collect();
+            let table = crate::commands::text_table(&rows, &numeric);
+            let mut lines = table.lines();
+            let mut s = String::from(
+                "CIE 2003 standard general skies (ISO 15469:2004 / CIE S 011/E:2003)\n",
+            );
+            if let Some(head) = lines.next() {
+                s.push_str(head);
+                s.push('\n');
+            }
+            for (t, line) in CIE_TYPES.iter().zip(lines) {
+                s.push_str(line);
+                s.push('\n');
                 s.push_str(&format!("     {}\n", t.description));
-                if let Some(k) = t.kittler_darula {
-                    s.push_str(&format!("     zenith coefficients: {}\n", k.status));
+                match t.kittler_darula {
+                    Some(k) => s.push_str(&format!("     zenith coefficients: {}\n", k.status)),
+                    None => s.push_str("     no Kittler-Darula formula: eq. (6) sky\n"),
                 }
             }
             s.push_str(
@@ -78,7 +104,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
                     })
                 })
                 .collect();
-            serde_json::to_string_pretty(&v).expect("json") + "\n"
+            crate::commands::json_text(&serde_json::Value::from(v))
         }
     };
     print(&out)

@@ -1,15 +1,32 @@
 //! `skylum eval`: a model in the directions of a CSV file.
+//!
+//! The directions are read (and checked) first, within the bounds of
+//! [`crate::directions`]; then each is evaluated and its row written at once, so the output
+//! (CSV or JSON) streams and memory stays at the size of the directions read.
 
 use crate::cli_error::CliError;
-use crate::commands::{diagnostics_json, parse_model, print, warn};
-use crate::directions::read_directions;
+use crate::commands::{diagnostics_json, json_number, json_optional, parse_model, warn};
+use crate::commands::{json_text, PrecisionArg};
+use crate::directions::{read_directions, DEFAULT_MAX_ROWS};
 use crate::sun_args::SunArgs;
 use clap::ValueEnum;
-use skylum::field::SkyField;
-use std::fmt::Write as _;
+use skylum::diagnostics::{check_sample, DiagnosticLog};
+use skylum_render::output::{format_number, format_optional, CsvWriter, Precision};
+use std::io::Write;
 use std::path::PathBuf;
 
 #[derive(clap::Args, Debug)]
+#[command(after_help = "\
+Output columns: zenith_deg, azimuth_deg (echoed exactly as read), gamma_deg (angle to the sun),
+luminance (cd/m^2; empty, or null in JSON, for a relative-only model), relative (L / Lz), x, y
+(CIE 1931 chromaticity; empty or null without colour). Computed numbers are printed at
+--precision; NaN, inf and -inf are spelled out (in JSON as the strings \"NaN\", \"inf\", \"-inf\",
+so that null only ever means \"not available\").
+
+Input: CSV with a header naming zenith_deg and azimuth_deg (any order, other columns ignored).
+Blank lines and lines starting with # are skipped, as is a UTF-8 byte-order mark. Bounded: a
+line holds at most 65536 bytes, at most --max-rows lines are read, and the rows must fit in
+--memory-limit; an endless stream such as /dev/zero ends with an error at the bound.")]
 pub struct Args {
     /// The model, as NAME[:key=value,...], e.g. preetham:T=2.4 (see `skylum models`).
     #[arg(long, value_name = "SPEC")]
@@ -19,9 +36,14 @@ pub struct Args {
     /// CSV with a header naming zenith_deg and azimuth_deg; standard input when not given.
     #[arg(long, value_name = "FILE")]
     directions: Option<PathBuf>,
-    /// Output format.
+    /// Output format: csv or json.
     #[arg(long, value_enum, default_value_t = Format::Csv)]
     format: Format,
+    /// The most input lines read (rows, comments and blank lines); more is refused.
+    #[arg(long = "max-rows", value_name = "N", default_value_t = DEFAULT_MAX_ROWS)]
+    max_rows: u64,
+    #[command(flatten)]
+    precision: PrecisionArg,
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
@@ -30,77 +52,138 @@ enum Format {
     Json,
 }
 
-/// The CSV header of `eval`'s output.
-pub const HEADER: &str = "zenith_deg,azimuth_deg,gamma_deg,luminance,relative,x,y";
+/// The columns of `eval`'s output.
+pub const COLUMNS: [&str; 7] = [
+    "zenith_deg",
+    "azimuth_deg",
+    "gamma_deg",
+    "luminance",
+    "relative",
+    "x",
+    "y",
+];
+
+fn out_err(e: std::io::Error) -> CliError {
+    CliError::io("writing to standard output", e)
+}
 
 pub fn run(args: Args) -> Result<(), CliError> {
     let model = parse_model(&args.model)?;
     let sun = args.sun.sun()?;
     let sky = model.sky(sun)?;
+    if args.max_rows == 0 {
+        return Err(CliError::input("--max-rows 0: expected at least 1"));
+    }
     let input = match &args.directions {
         Some(path) => {
+            if path.is_dir() {
+                return Err(CliError::input(format!(
+                    "--directions {}: is a folder; give a CSV file",
+                    path.display()
+                )));
+            }
             let f = std::fs::File::open(path).map_err(|e| {
                 CliError::input(format!("--directions {}: cannot open: {e}", path.display()))
             })?;
-            read_directions(std::io::BufReader::new(f), &path.display().to_string())?
+            read_directions(f, &path.display().to_string(), args.max_rows)?
         }
-        None => read_directions(std::io::stdin().lock(), "<stdin>")?,
-    };
-    let field = SkyField::evaluate(&sky, input.iter().map(|d| d.direction).collect());
-    let gammas: Vec<f64> = input
-        .iter()
-        .map(|d| sun.gamma_to(&d.direction).0.to_degrees())
-        .collect();
-    let opt = |v: Option<f64>| v.map(|v| v.to_string()).unwrap_or_default();
-    let out = match args.format {
-        Format::Csv => {
-            let mut s = String::with_capacity(64 * (input.len() + 1));
-            s.push_str(HEADER);
-            s.push('\n');
-            for ((d, smp), g) in input.iter().zip(&field.samples).zip(&gammas) {
-                let _ = writeln!(
-                    s,
-                    "{},{},{},{},{},{},{}",
-                    d.zenith_deg,
-                    d.azimuth_deg,
-                    g,
-                    opt(smp.luminance),
-                    smp.relative,
-                    opt(smp.chromaticity.map(|c| c[0])),
-                    opt(smp.chromaticity.map(|c| c[1])),
+        None => {
+            use std::io::IsTerminal;
+            let stdin = std::io::stdin();
+            if stdin.is_terminal() {
+                crate::say!(
+                    "reading directions (CSV: zenith_deg,azimuth_deg) from the terminal; end with Ctrl-D"
                 );
             }
-            s
-        }
-        Format::Json => {
-            let rows: Vec<_> = input
-                .iter()
-                .zip(&field.samples)
-                .zip(&gammas)
-                .map(|((d, smp), g)| {
-                    serde_json::json!({
-                        "zenith_deg": d.zenith_deg,
-                        "azimuth_deg": d.azimuth_deg,
-                        "gamma_deg": g,
-                        "luminance": smp.luminance,
-                        "relative": smp.relative,
-                        "x": smp.chromaticity.map(|c| c[0]),
-                        "y": smp.chromaticity.map(|c| c[1]),
-                    })
-                })
-                .collect();
-            let z = sky.zenith();
-            let v = serde_json::json!({
-                "model": model.spec(),
-                "sun_zenith_deg": crate::sun_args::degrees(sun.zenith()),
-                "sun_azimuth_deg": crate::sun_args::degrees(sun.azimuth()),
-                "zenith_luminance": z.luminance,
-                "samples": rows,
-                "diagnostics": diagnostics_json(&field.diagnostics),
-            });
-            serde_json::to_string_pretty(&v).expect("json") + "\n"
+            read_directions(stdin.lock(), "<stdin>", args.max_rows)?
         }
     };
-    warn(&field.diagnostics);
-    print(&out)
+    let p = args.precision.precision;
+    let name = sky.name();
+    let mut log = DiagnosticLog::new();
+    log.extend(sky.diagnostics());
+    let mut out = std::io::BufWriter::with_capacity(1 << 16, std::io::stdout().lock());
+    // Each row: the direction as read (full precision: it is the user's own number), then what
+    // the sky gives there, at the stated precision.
+    let mut rows = input.iter().map(|d| {
+        let s = sky.sample(&d.direction);
+        log.extend(check_sample(name, &d.direction, &s));
+        let gamma = sun.gamma_to(&d.direction).0.to_degrees();
+        (d, gamma, s)
+    });
+    match args.format {
+        Format::Csv => {
+            let mut w = CsvWriter::new(&mut out, &COLUMNS).map_err(out_err)?;
+            for (d, g, s) in rows.by_ref() {
+                w.row([
+                    format_number(d.zenith_deg, Precision::Full),
+                    format_number(d.azimuth_deg, Precision::Full),
+                    format_number(g, p),
+                    format_optional(s.luminance, p),
+                    format_number(s.relative, p),
+                    format_optional(s.chromaticity.map(|c| c[0]), p),
+                    format_optional(s.chromaticity.map(|c| c[1]), p),
+                ])
+                .map_err(out_err)?;
+            }
+            w.finish().map_err(out_err)?;
+        }
+        Format::Json => {
+            let z = sky.zenith();
+            let head = [
+                ("model", serde_json::Value::from(model.spec())),
+                (
+                    "sun_zenith_deg",
+                    json_number(crate::sun_args::degrees(sun.zenith()), p),
+                ),
+                (
+                    "sun_azimuth_deg",
+                    json_number(crate::sun_args::degrees(sun.azimuth()), p),
+                ),
+                ("zenith_luminance", json_optional(z.luminance, p)),
+            ];
+            out.write_all(b"{\n").map_err(out_err)?;
+            for (k, v) in head {
+                writeln!(out, "  \"{k}\": {v},").map_err(out_err)?;
+            }
+            out.write_all(b"  \"samples\": [").map_err(out_err)?;
+            let mut first = true;
+            for (d, g, s) in rows.by_ref() {
+                let values = [
+                    json_number(d.zenith_deg, Precision::Full),
+                    json_number(d.azimuth_deg, Precision::Full),
+                    json_number(g, p),
+                    json_optional(s.luminance, p),
+                    json_number(s.relative, p),
+                    json_optional(s.chromaticity.map(|c| c[0]), p),
+                    json_optional(s.chromaticity.map(|c| c[1]), p),
+                ];
+                // The keys in the order of the CSV columns.
+                let mut row = String::from("{");
+                for (i, (k, v)) in COLUMNS.iter().zip(values).enumerate() {
+                    if i > 0 {
+                        row.push_str(", ");
+                    }
+                    row.push_str(&format!("\"{k}\": {v}"));
+                }
+                row.push('}');
+                let sep = if first { "\n    " } else { ",\n    " };
+                first = false;
+                write!(out, "{sep}{row}").map_err(out_err)?;
+            }
+            drop(rows);
+            let diags = json_text(&diagnostics_json(&log));
+            let diags = diags.trim_end().replace('\n', "\n  ");
+            write!(
+                out,
+                "{}],\n  \"diagnostics\": {diags}\n}}\n",
+                if first { "" } else { "\n  " }
+            )
+            .map_err(out_err)?;
+        }
+    }
+    out.flush().map_err(out_err)?;
+    drop(out);
+    warn(&log);
+    Ok(())
 }

@@ -12,6 +12,7 @@ pub mod sun;
 pub mod zenith;
 
 use skylum::diagnostics::{Diagnostic, DiagnosticLog};
+use skylum_render::output::{format_number, Precision};
 
 /// Output format of the commands that print a report: human-readable text or JSON.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -30,6 +31,94 @@ pub fn print(out: &str) -> Result<(), crate::cli_error::CliError> {
         .map_err(|e| crate::cli_error::CliError::io("writing to standard output", e))
 }
 
+/// `--precision DIGITS|full`: how numbers are printed (shared by every command that prints
+/// computed numbers).
+#[derive(clap::Args, Debug, Clone, Copy)]
+pub struct PrecisionArg {
+    /// Digits of the numbers printed: significant digits, 1..=17, or `full` (the shortest decimal
+    /// that reads back as the same 64-bit number). Not-finite values print as NaN, inf, -inf.
+    #[arg(
+        long,
+        value_name = "DIGITS|full",
+        default_value = "8",
+        value_parser = parse_precision
+    )]
+    pub precision: Precision,
+}
+
+/// Parses `--precision`: `full`, or significant digits 1..=17.
+pub fn parse_precision(text: &str) -> Result<Precision, String> {
+    let t = text.trim();
+    if t.eq_ignore_ascii_case("full") {
+        return Ok(Precision::Full);
+    }
+    match t.parse::<u8>() {
+        Ok(n @ 1..=17) => Ok(Precision::Significant(n)),
+        _ => Err(format!(
+            "'{text}': expected significant digits 1..=17, or full"
+        )),
+    }
+}
+
+/// A number for JSON at `precision`: a JSON number when finite, else the string `"NaN"`,
+/// `"inf"` or `"-inf"` (JSON has no such numbers; `null` is kept for "not available").
+pub fn json_number(v: f64, precision: Precision) -> serde_json::Value {
+    if v.is_finite() {
+        let r = format_number(v, precision).parse::<f64>().unwrap_or(v);
+        serde_json::Value::from(r)
+    } else {
+        serde_json::Value::String(format_number(v, precision))
+    }
+}
+
+/// An optional number for JSON: `null` when not available, else as [`json_number`].
+pub fn json_optional(v: Option<f64>, precision: Precision) -> serde_json::Value {
+    v.map(|v| json_number(v, precision))
+        .unwrap_or(serde_json::Value::Null)
+}
+
+/// JSON as text, pretty-printed, with a final newline.
+pub fn json_text(v: &serde_json::Value) -> String {
+    // Serialising a `Value` cannot fail (its map keys are strings).
+    serde_json::to_string_pretty(v).unwrap_or_default() + "\n"
+}
+
+/// Rows of text cells as an aligned table: each column as wide as its widest cell (counted in
+/// characters), two spaces between columns, the columns in `right` aligned right (numbers), the
+/// others left; no trailing blanks. Every line ends with a newline.
+pub fn text_table<R: AsRef<[String]>>(rows: &[R], right: &[usize]) -> String {
+    let ncols = rows.iter().map(|r| r.as_ref().len()).max().unwrap_or(0);
+    let mut widths = vec![0usize; ncols];
+    for r in rows {
+        for (i, c) in r.as_ref().iter().enumerate() {
+            widths[i] = widths[i].max(c.chars().count());
+        }
+    }
+    let mut out = String::new();
+    for r in rows {
+        let cells = r.as_ref();
+        let mut line = String::new();
+        for (i, c) in cells.iter().enumerate() {
+            if i > 0 {
+                line.push_str("  ");
+            }
+            let pad = widths[i] - c.chars().count();
+            if right.contains(&i) {
+                line.push_str(&" ".repeat(pad));
+                line.push_str(c);
+            } else {
+                line.push_str(c);
+                if i + 1 < cells.len() {
+                    line.push_str(&" ".repeat(pad));
+                }
+            }
+        }
+        out.push_str(line.trim_end());
+        out.push('\n');
+    }
+    out
+}
+
 /// Writes the findings as warnings on standard error.
 pub fn warn(log: &DiagnosticLog) {
     for line in log.lines() {
@@ -46,8 +135,8 @@ pub fn diagnostic_json(d: &Diagnostic, count: usize) -> serde_json::Value {
         "count": count,
     });
     if let Some(dir) = &d.direction {
-        v["zenith_deg"] = dir.zenith().to_degrees().into();
-        v["azimuth_deg"] = dir.azimuth().to_degrees().into();
+        v["zenith_deg"] = json_number(dir.zenith().to_degrees(), Precision::DEFAULT);
+        v["azimuth_deg"] = json_number(dir.azimuth().to_degrees(), Precision::DEFAULT);
     }
     v
 }

@@ -6,7 +6,7 @@ use skylum::models::catalogue;
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// Output format.
+    /// Output format: text or json.
     #[arg(long, value_enum, default_value_t = TextFormat::Text)]
     format: TextFormat,
 }
@@ -27,15 +27,22 @@ pub fn run(args: Args) -> Result<(), CliError> {
                     },
                     m.example
                 ));
+                let mut rows = vec![["key", "unit", "default", "valid"].map(String::from)];
                 for p in m.params {
-                    out.push_str(&format!(
-                        "    {:<14} unit: {:<8} default: {:<10} valid: {}\n      {}\n",
-                        p.key,
-                        if p.unit.is_empty() { "-" } else { p.unit },
-                        p.default.unwrap_or("none"),
-                        p.valid,
-                        p.description
-                    ));
+                    rows.push([
+                        p.key.to_string(),
+                        if p.unit.is_empty() { "-" } else { p.unit }.to_string(),
+                        p.default.unwrap_or("none").to_string(),
+                        p.valid.to_string(),
+                    ]);
+                }
+                let table = crate::commands::text_table(&rows, &[]);
+                let mut lines = table.lines();
+                if let Some(head) = lines.next() {
+                    out.push_str(&format!("    {head}\n"));
+                }
+                for (p, line) in m.params.iter().zip(lines) {
+                    out.push_str(&format!("    {line}\n      {}\n", p.description));
                 }
                 for n in m.notes {
                     out.push_str(&format!("  note: {n}\n"));
@@ -61,7 +68,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
                     })
                 })
                 .collect();
-            out = serde_json::to_string_pretty(&v).expect("json") + "\n";
+            out = crate::commands::json_text(&serde_json::Value::from(v));
         }
     }
     print(&out)

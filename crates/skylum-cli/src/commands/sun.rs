@@ -1,8 +1,35 @@
 //! `skylum sun`: the sun's zenith angle and azimuth at a place and time.
 
 use crate::cli_error::CliError;
+use crate::commands::{json_number, json_text, text_table, PrecisionArg};
 use clap::ValueEnum;
 use skylum::sun::{solar_position, SpaConditions, SunAlgorithm};
+use skylum_render::output::format_number;
+
+/// The library's names of the sun's inputs, and the options that carry them.
+pub const SUN_FLAGS: &[(&str, &str)] = &[
+    ("latitude", "--lat"),
+    ("longitude", "--lon"),
+    ("time", "--time"),
+    ("elevation", "--elevation"),
+    ("delta T", "--delta-t"),
+    ("pressure/temperature", "--pressure/--temperature"),
+];
+
+/// A library error about the sun's inputs, with the option named first: `--lat 95: latitude =
+/// 95 is not valid: expected -90..=90 deg`.
+pub fn flag_error(e: skylum::Error, flags: &[(&str, &str)]) -> CliError {
+    let parameter = match &e {
+        skylum::Error::OutOfRange { parameter, .. } | skylum::Error::Invalid { parameter, .. } => {
+            Some(parameter.as_str())
+        }
+        _ => None,
+    };
+    match parameter.and_then(|p| flags.iter().find(|(name, _)| *name == p)) {
+        Some((_, flag)) => CliError::input(format!("{flag}: {e}")),
+        None => CliError::input(e.to_string()),
+    }
+}
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -15,10 +42,11 @@ pub struct Args {
     /// Time, RFC 3339 with its UTC offset, e.g. 2003-10-17T12:30:30-07:00.
     #[arg(long, value_name = "RFC3339")]
     time: String,
-    /// spa: NREL SPA (Reda & Andreas 2004); preetham: Preetham et al. 1999, appendix A.6.
-    #[arg(long, value_name = "NAME", default_value = "spa")]
+    /// The algorithm: spa (NREL SPA, Reda & Andreas 2004) or preetham (Preetham et al. 1999,
+    /// appendix A.6).
+    #[arg(long, value_name = "spa|preetham", default_value = "spa")]
     algorithm: String,
-    /// Height above sea level, m (SPA only).
+    /// Height above sea level, m, -500..=9000 (SPA only).
     #[arg(
         long,
         value_name = "M",
@@ -27,7 +55,12 @@ pub struct Args {
     )]
     elevation: f64,
     /// Pressure for refraction, mbar (SPA only).
-    #[arg(long, value_name = "MBAR", default_value_t = 1013.25)]
+    #[arg(
+        long,
+        value_name = "MBAR",
+        default_value_t = 1013.25,
+        allow_negative_numbers = true
+    )]
     pressure: f64,
     /// Temperature for refraction, deg C (SPA only).
     #[arg(
@@ -37,15 +70,18 @@ pub struct Args {
         allow_negative_numbers = true
     )]
     temperature: f64,
-    /// Delta T = TT - UT1 in seconds (SPA only; estimated for the date when not given).
+    /// Delta T = TT - UT1 in seconds, -1000..=1000 (SPA only; estimated for the date when not
+    /// given).
     #[arg(long = "delta-t", value_name = "S", allow_negative_numbers = true)]
     delta_t: Option<f64>,
     /// No atmospheric refraction (the true, not the apparent, sun; SPA only).
     #[arg(long = "no-refraction")]
     no_refraction: bool,
-    /// Output format.
+    /// Output format: text or json.
     #[arg(long, value_enum, default_value_t = Format::Text)]
     format: Format,
+    #[command(flatten)]
+    precision: PrecisionArg,
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
@@ -70,37 +106,54 @@ pub fn run(args: Args) -> Result<(), CliError> {
         delta_t_s: args.delta_t,
         refraction: !args.no_refraction,
     };
-    let p = solar_position(args.lat, args.lon, &time, algorithm, &c)?;
+    let p = solar_position(args.lat, args.lon, &time, algorithm, &c)
+        .map_err(|e| flag_error(e, SUN_FLAGS))?;
     let up = p.zenith_deg <= 90.0;
+    let pr = args.precision.precision;
+    let f = |v: f64| format_number(v, pr);
     let out = match args.format {
         Format::Text => {
-            let mut s = format!(
-                "time: {} ({} UTC)\nplace: latitude {} deg, longitude {} deg (east positive)\nalgorithm: {}\nzenith: {:.5} deg\nazimuth: {:.5} deg (clockwise from north)\n",
-                time.to_rfc3339(),
-                time.with_timezone(&chrono::Utc).format("%Y-%m-%d %H:%M:%S"),
-                args.lat,
-                args.lon,
-                algorithm.name(),
-                p.zenith_deg,
-                p.azimuth_deg
-            );
+            let mut rows = vec![
+                [
+                    "time:".to_string(),
+                    format!(
+                        "{} ({} UTC)",
+                        time.to_rfc3339(),
+                        time.with_timezone(&chrono::Utc).format("%Y-%m-%d %H:%M:%S")
+                    ),
+                ],
+                [
+                    "place:".into(),
+                    format!(
+                        "latitude {} deg, longitude {} deg (east positive)",
+                        f(args.lat),
+                        f(args.lon)
+                    ),
+                ],
+                ["algorithm:".into(), algorithm.name().into()],
+                ["zenith:".into(), format!("{} deg", f(p.zenith_deg))],
+                [
+                    "azimuth:".into(),
+                    format!("{} deg (clockwise from north)", f(p.azimuth_deg)),
+                ],
+            ];
             if !up {
-                s.push_str("note: the sun is below the horizon (daylight models need it above)\n");
+                rows.push([
+                    "note:".into(),
+                    "the sun is below the horizon (daylight models need it above)".into(),
+                ]);
             }
-            s
+            text_table(&rows, &[])
         }
-        Format::Json => {
-            let v = serde_json::json!({
-                "time": time.to_rfc3339(),
-                "latitude_deg": args.lat,
-                "longitude_deg": args.lon,
-                "algorithm": algorithm.name(),
-                "zenith_deg": p.zenith_deg,
-                "azimuth_deg": p.azimuth_deg,
-                "above_horizon": up,
-            });
-            serde_json::to_string_pretty(&v).expect("json") + "\n"
-        }
+        Format::Json => json_text(&serde_json::json!({
+            "time": time.to_rfc3339(),
+            "latitude_deg": json_number(args.lat, pr),
+            "longitude_deg": json_number(args.lon, pr),
+            "algorithm": algorithm.name(),
+            "zenith_deg": json_number(p.zenith_deg, pr),
+            "azimuth_deg": json_number(p.azimuth_deg, pr),
+            "above_horizon": up,
+        })),
     };
     crate::commands::print(&out)
 }

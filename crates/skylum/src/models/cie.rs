@@ -30,7 +30,7 @@ use crate::error::{Error, Range};
 use crate::integrate::Quadrature;
 use crate::perez::{PerezCoefficients, PerezForm, PerezFunction};
 use crate::sample::SkySample;
-use crate::spec::SpecParams;
+use crate::spec::{spec_number, SpecParams};
 
 /// A gradation group of ISO 15469: `(a, b)` of `phi(Z) = 1 + a exp(b / cos Z)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -274,6 +274,13 @@ pub mod solar_constant {
 /// skylum reports as a diagnostic.
 pub const KD_MIN_SUN_ZENITH_DEG: f64 = 10.0;
 
+/// The upper end of the same stated range, excluded: `theta_s < 90 deg` (Zotti et al. 2007,
+/// section 4, after Darula & Kittler eSim 2002). With the sun on the horizon (`gamma_s = 0`) every
+/// solar term of eq. 13 vanishes and only its offset `0.04 Tv` kcd/m^2 is left (120 cd/m^2 at
+/// `Tv = 3`, whatever the sky type), and eq. 11 gives `Ev = 0`, so `Dv / Ev` of eq. 12 is
+/// undefined: the sky's absolute scale is not valid there (see [`CieSky::absolute_scale_problem`]).
+pub const KD_MAX_SUN_ZENITH_DEG: f64 = 90.0;
+
 /// Where the absolute zenith luminance comes from.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum ZenithSource {
@@ -389,14 +396,13 @@ impl Cie {
                 ),
             });
         }
-        let any = Range::finite("");
-        let lz = p.number("Lz", &any)?;
-        let dv = p.number("Dv", &any)?;
-        let ratio = p.number("DvEv", &any)?;
-        let tv = p.number("Tv", &any)?;
+        let lz = p.number("Lz", &Range::above(0.0, "cd/m^2"))?;
+        let dv = p.number("Dv", &Range::above(0.0, "lx"))?;
+        let ratio = p.number("DvEv", &Range::above(0.0, ""))?;
+        let tv = p.number("Tv", &Range::above(0.0, ""))?;
         let method = p.choice("zenith", &["integral", "kd"])?;
         let sc = p
-            .number("solar_constant", &any)?
+            .number("solar_constant", &Range::above(0.0, "klx"))?
             .unwrap_or(solar_constant::CIE85_KLX);
         if method.is_some() && dv.is_none() {
             return Err(Error::Conflict {
@@ -431,14 +437,19 @@ impl Cie {
         let mut s = format!("cie:type={}", self.sky_type.number);
         match self.zenith {
             ZenithSource::Relative => {}
-            ZenithSource::Luminance(v) => s.push_str(&format!(",Lz={v}")),
-            ZenithSource::DiffuseIntegral(v) => s.push_str(&format!(",Dv={v}")),
-            ZenithSource::DiffuseKittlerDarula(v) => s.push_str(&format!(",Dv={v},zenith=kd")),
-            ZenithSource::DiffuseRatio(v) => s.push_str(&format!(",DvEv={v}")),
-            ZenithSource::Turbidity(v) => s.push_str(&format!(",Tv={v}")),
+            ZenithSource::Luminance(v) => s.push_str(&format!(",Lz={}", spec_number(v))),
+            ZenithSource::DiffuseIntegral(v) => s.push_str(&format!(",Dv={}", spec_number(v))),
+            ZenithSource::DiffuseKittlerDarula(v) => {
+                s.push_str(&format!(",Dv={},zenith=kd", spec_number(v)))
+            }
+            ZenithSource::DiffuseRatio(v) => s.push_str(&format!(",DvEv={}", spec_number(v))),
+            ZenithSource::Turbidity(v) => s.push_str(&format!(",Tv={}", spec_number(v))),
         }
         if self.solar_constant_klx != solar_constant::CIE85_KLX {
-            s.push_str(&format!(",solar_constant={}", self.solar_constant_klx));
+            s.push_str(&format!(
+                ",solar_constant={}",
+                spec_number(self.solar_constant_klx)
+            ));
         }
         s
     }
@@ -467,6 +478,9 @@ impl Cie {
                 sky.relative_integral = Some(i);
                 Some(dv / i)
             }
+            // Eq. 11 gives Ev = 0 for a sun on the horizon: Dv / Ev is undefined there, and so
+            // is the zenith luminance (not a number, not a fallback).
+            ZenithSource::DiffuseKittlerDarula(_) if kd_sun_on_horizon(sun) => None,
             ZenithSource::DiffuseKittlerDarula(dv) => {
                 let ev = self.solar_constant_klx * 1000.0 * sun.altitude().sin();
                 self.kd_eq12(sun, dv / ev)
@@ -504,6 +518,12 @@ impl Cie {
         let ev = self.solar_constant_klx * 1000.0 * sun.altitude().sin();
         self.kd_eq12(sun, 1.0 / ev)
     }
+}
+
+/// Whether the sun is at (or, by rounding, past) the upper end of the Kittler-Darula range,
+/// [`KD_MAX_SUN_ZENITH_DEG`] (excluded).
+fn kd_sun_on_horizon(sun: Sun) -> bool {
+    sun.zenith().to_degrees() >= KD_MAX_SUN_ZENITH_DEG - 1e-9
 }
 
 /// A CIE sky for one sun.
@@ -565,17 +585,72 @@ impl CieSky {
         q.cos_weighted_around(&self.sun, |z, g, c| self.relative_angles(z, g, c))
     }
 
-    /// Where this sky leaves the stated domain of its zenith formula, or has a non-positive
-    /// zenith luminance.
-    pub fn diagnostics(&self) -> Vec<Diagnostic> {
-        let mut out = Vec::new();
-        let kd_used = matches!(
+    fn kd_used(&self) -> bool {
+        matches!(
             self.model.zenith,
             ZenithSource::DiffuseKittlerDarula(_)
                 | ZenithSource::DiffuseRatio(_)
                 | ZenithSource::Turbidity(_)
-        );
+        )
+    }
+
+    /// Why this sky's absolute scale (its zenith luminance) is not valid, if it is not: a
+    /// Kittler-Darula formula used with the sun on the horizon, outside the stated range
+    /// `theta_s <` [`KD_MAX_SUN_ZENITH_DEG`] (Zotti et al. 2007, section 4, after Darula &
+    /// Kittler eSim 2002). `None` for a relative-only sky and for a valid scale.
+    ///
+    /// ```
+    /// use skylum::{angles::Sun, models::Model};
+    /// let m = Model::parse("cie:type=12,Tv=3").unwrap();
+    /// let horizon = m.sky(Sun::from_degrees(90.0, 0.0).unwrap()).unwrap();
+    /// let skylum::models::Sky::Cie(s) = &horizon else { unreachable!() };
+    /// assert!(s.absolute_scale_problem().unwrap().contains("120 cd/m^2"));
+    /// let high = m.sky(Sun::from_degrees(40.0, 0.0).unwrap()).unwrap();
+    /// let skylum::models::Sky::Cie(s) = &high else { unreachable!() };
+    /// assert!(s.absolute_scale_problem().is_none());
+    /// ```
+    pub fn absolute_scale_problem(&self) -> Option<String> {
+        if !(self.kd_used() && kd_sun_on_horizon(self.sun)) {
+            return None;
+        }
         let sz = self.sun.zenith().to_degrees();
+        let what = match (self.model.zenith, self.zenith_luminance) {
+            (ZenithSource::Turbidity(tv), Some(lz)) => format!(
+                "eq. 13 keeps only its offset 0.04 Tv kcd/m^2 = {lz} cd/m^2 at Tv = {}, the same \
+                 for every sky type",
+                spec_number(tv)
+            ),
+            (ZenithSource::DiffuseKittlerDarula(_), _) => {
+                "eq. 11 gives Ev = 0, so Dv/Ev in eq. 12 is undefined: no zenith luminance".into()
+            }
+            (_, lz) => format!(
+                "eq. 12 gives Lz = {} cd/m^2",
+                lz.map(spec_number).unwrap_or_else(|| "nothing".into())
+            ),
+        };
+        Some(format!(
+            "Kittler-Darula zenith luminance at sun zenith {sz:.3} deg: the formulas are stated \
+             for sun zenith angles below {KD_MAX_SUN_ZENITH_DEG} deg (Darula & Kittler, eSim \
+             2002, as quoted by Zotti et al. 2007, section 4); with the sun on the horizon {what}. \
+             The absolute scale is not valid: use the relative luminance, or give Lz= or Dv= \
+             (exact integral)"
+        ))
+    }
+
+    /// Where this sky leaves the stated domain of its zenith formula, or has a non-positive
+    /// zenith luminance.
+    pub fn diagnostics(&self) -> Vec<Diagnostic> {
+        let mut out = Vec::new();
+        let kd_used = self.kd_used();
+        let sz = self.sun.zenith().to_degrees();
+        if let Some(message) = self.absolute_scale_problem() {
+            out.push(Diagnostic {
+                kind: DiagnosticKind::FormulaOutsideRange,
+                model: "cie",
+                message,
+                direction: None,
+            });
+        }
         if kd_used && sz < KD_MIN_SUN_ZENITH_DEG {
             out.push(Diagnostic {
                 kind: DiagnosticKind::FormulaOutsideRange,
@@ -841,5 +916,45 @@ mod tests {
             .diagnostics()
             .iter()
             .any(|d| d.kind == DiagnosticKind::NonPositiveZenithLuminance));
+        assert!(sky.absolute_scale_problem().is_some());
+    }
+
+    #[test]
+    fn kd_with_the_sun_on_the_horizon_has_no_valid_scale() {
+        let horizon = Sun::from_degrees(90.0, 0.0).unwrap();
+        // Eq. 13 at gamma_s = 0: only 0.04 Tv kcd/m^2 is left (120 cd/m^2 at Tv = 3).
+        let sky = Cie::new(12, ZenithSource::Turbidity(3.0), 133.8)
+            .unwrap()
+            .at(horizon);
+        assert!((sky.zenith_luminance().unwrap() - 120.0).abs() < 1e-9);
+        let p = sky
+            .absolute_scale_problem()
+            .expect("outside the stated range");
+        assert!(
+            p.contains("below 90 deg") && p.contains("120 cd/m^2"),
+            "{p}"
+        );
+        assert!(sky
+            .diagnostics()
+            .iter()
+            .any(|d| d.kind == DiagnosticKind::FormulaOutsideRange && d.message == p));
+        // Eq. 12 from Dv with Ev = 0: no zenith luminance at all (was NaN), and it says why.
+        let sky = Cie::new(12, ZenithSource::DiffuseKittlerDarula(20000.0), 133.8)
+            .unwrap()
+            .at(horizon);
+        assert_eq!(sky.zenith_luminance(), None);
+        assert!(sky.absolute_scale_problem().unwrap().contains("Ev = 0"));
+        // Just inside the range eq. 12 has its finite limit Dv E / 133.8 klx (type 12: E = 18.52).
+        let sky = Cie::new(12, ZenithSource::DiffuseKittlerDarula(20000.0), 133.8)
+            .unwrap()
+            .at(Sun::from_degrees(89.999, 0.0).unwrap());
+        let lz = sky.zenith_luminance().unwrap();
+        assert!((lz - 20.0 * 18.52 / 133.8 * 1000.0).abs() < 5.0, "{lz}");
+        assert!(sky.absolute_scale_problem().is_none());
+        // The exact integral has no such limit.
+        let sky = Cie::new(12, ZenithSource::DiffuseIntegral(20000.0), 133.8)
+            .unwrap()
+            .at(horizon);
+        assert!(sky.absolute_scale_problem().is_none());
     }
 }

@@ -144,7 +144,10 @@ const CIE_NOTES: &[&str] = &[
     "Kittler-Darula B, C, D, E per type: types 11-13 quoted from eSim 2002 table 2, B of types 1 \
      and 5 quoted; the other values are NOT SOURCED from a reachable primary table, only \
      cross-checked against the exact integral (within 0-4 %); see `skylum cie-types`",
-    "diagnostics: Kittler-Darula formulas at sun zenith below 10 deg; non-positive zenith luminance",
+    "diagnostics: Kittler-Darula formulas at sun zenith below 10 deg (extrapolated) and at 90 deg \
+     (outside the stated range theta_s < 90 deg: eq. 13 keeps only 0.04 Tv kcd/m^2, eq. 12 from \
+     Dv has Ev = 0; the absolute scale is then not valid, and from Dv with zenith=kd not \
+     available); non-positive zenith luminance",
     "horizon: the gradation at Z = 90 deg is its limit 1, as the standard prescribes",
 ];
 
@@ -455,6 +458,22 @@ impl Model {
     }
 }
 
+/// What a sky's luminance is on an absolute scale; see [`Sky::absolute_scale`].
+#[derive(Debug, Clone, PartialEq)]
+pub enum AbsoluteScale {
+    /// Absolute, with this zenith luminance in cd/m^2.
+    Absolute(f64),
+    /// Relative to the zenith luminance only (the spec gives no absolute scale).
+    RelativeOnly,
+    /// The spec asks for an absolute scale, but for this sun it is not valid.
+    Invalid {
+        /// What the formula gives at the zenith, if anything (cd/m^2).
+        zenith_luminance: Option<f64>,
+        /// Why, in words, with the source of the stated range.
+        reason: String,
+    },
+}
+
 /// A model with the sun fixed: ready to evaluate in any direction.
 ///
 /// Built once per sun and evaluated millions of times, so its variants are stored inline
@@ -511,6 +530,44 @@ impl Sky {
     /// The sky at the zenith: `relative` is 1, `luminance` the zenith luminance.
     pub fn zenith(&self) -> SkySample {
         self.sample(&SkyDirection::ZENITH)
+    }
+
+    /// Whether this sky's luminance is absolute (cd/m^2), relative to the zenith only, or asked
+    /// for as absolute but not valid for this sun (a zenith formula outside its stated range, or
+    /// a zenith luminance that is not a positive finite number). Consumers that label values as
+    /// absolute (environment maps in radiance units, absolute comparisons) read this first.
+    ///
+    /// ```
+    /// use skylum::{angles::Sun, models::{AbsoluteScale, Model}};
+    /// let sun = Sun::from_degrees(90.0, 0.0).unwrap();
+    /// let sky = Model::parse("cie:type=12,Dv=20000,zenith=kd").unwrap().sky(sun).unwrap();
+    /// assert!(matches!(sky.absolute_scale(), AbsoluteScale::Invalid { zenith_luminance: None, .. }));
+    /// let sky = Model::parse("cie:type=12,Dv=20000").unwrap().sky(sun).unwrap();
+    /// assert!(matches!(sky.absolute_scale(), AbsoluteScale::Absolute(_)));
+    /// let sky = Model::parse("cie:type=12").unwrap().sky(sun).unwrap();
+    /// assert_eq!(sky.absolute_scale(), AbsoluteScale::RelativeOnly);
+    /// ```
+    pub fn absolute_scale(&self) -> AbsoluteScale {
+        let lz = self.zenith().luminance;
+        if let Sky::Cie(s) = self {
+            if let Some(reason) = s.absolute_scale_problem() {
+                return AbsoluteScale::Invalid {
+                    zenith_luminance: lz,
+                    reason,
+                };
+            }
+        }
+        match lz {
+            None => AbsoluteScale::RelativeOnly,
+            Some(l) if l.is_finite() && l > 0.0 => AbsoluteScale::Absolute(l),
+            Some(l) => AbsoluteScale::Invalid {
+                zenith_luminance: Some(l),
+                reason: format!(
+                    "the zenith luminance is {} cd/m^2, not a positive finite number",
+                    crate::spec::spec_number(l)
+                ),
+            },
+        }
     }
 
     /// Findings that do not depend on the view direction (parameters, sun, zenith values).

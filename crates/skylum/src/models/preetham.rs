@@ -210,7 +210,11 @@ impl Preetham {
 
     /// The canonical spec, e.g. `preetham:T=2.4`.
     pub fn spec(&self) -> String {
-        let mut s = format!("{}:T={}", self.name(), self.turbidity);
+        let mut s = format!(
+            "{}:T={}",
+            self.name(),
+            crate::spec::spec_number(self.turbidity)
+        );
         if self.set == CoefficientSet::Code {
             s.push_str(",coefficients=code");
         }
