@@ -7,10 +7,11 @@
 use crate::cli_error::CliError;
 use crate::commands::{diagnostics_json, json_number, json_optional, parse_model, warn};
 use crate::commands::{json_text, PrecisionArg};
-use crate::directions::{read_directions, DEFAULT_MAX_ROWS};
+use crate::directions::{read_directions, InputDirection, DEFAULT_MAX_ROWS};
 use crate::sun_args::SunArgs;
 use clap::ValueEnum;
 use skylum::diagnostics::{check_sample, DiagnosticLog};
+use skylum::models::Sky;
 use skylum_render::output::{format_number, format_optional, CsvWriter, Precision};
 use std::io::Write;
 use std::path::PathBuf;
@@ -99,32 +100,21 @@ pub fn run(args: Args) -> Result<(), CliError> {
         }
     };
     let p = args.precision.precision;
-    let name = sky.name();
     let mut log = DiagnosticLog::new();
     log.extend(sky.diagnostics());
     let mut out = std::io::BufWriter::with_capacity(1 << 16, std::io::stdout().lock());
-    // Each row: the direction as read (full precision: it is the user's own number), then what
-    // the sky gives there, at the stated precision.
-    let mut rows = input.iter().map(|d| {
-        let s = sky.sample(&d.direction);
-        log.extend(check_sample(name, &d.direction, &s));
-        let gamma = sun.gamma_to(&d.direction).0.to_degrees();
-        (d, gamma, s)
-    });
+    let threads = std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1)
+        .clamp(1, 8);
+    let chunks = input.chunks(CHUNK);
     match args.format {
         Format::Csv => {
             let mut w = CsvWriter::new(&mut out, &COLUMNS).map_err(out_err)?;
-            for (d, g, s) in rows.by_ref() {
-                w.row([
-                    format_number(d.zenith_deg, Precision::Full),
-                    format_number(d.azimuth_deg, Precision::Full),
-                    format_number(g, p),
-                    format_optional(s.luminance, p),
-                    format_number(s.relative, p),
-                    format_optional(s.chromaticity.map(|c| c[0]), p),
-                    format_optional(s.chromaticity.map(|c| c[1]), p),
-                ])
-                .map_err(out_err)?;
+            for chunk in chunks {
+                for row in rows_of(&sky, chunk, p, threads, &mut log) {
+                    w.row(row).map_err(out_err)?;
+                }
             }
             w.finish().map_err(out_err)?;
         }
@@ -148,30 +138,36 @@ pub fn run(args: Args) -> Result<(), CliError> {
             }
             out.write_all(b"  \"samples\": [").map_err(out_err)?;
             let mut first = true;
-            for (d, g, s) in rows.by_ref() {
-                let values = [
-                    json_number(d.zenith_deg, Precision::Full),
-                    json_number(d.azimuth_deg, Precision::Full),
-                    json_number(g, p),
-                    json_optional(s.luminance, p),
-                    json_number(s.relative, p),
-                    json_optional(s.chromaticity.map(|c| c[0]), p),
-                    json_optional(s.chromaticity.map(|c| c[1]), p),
-                ];
-                // The keys in the order of the CSV columns.
-                let mut row = String::from("{");
-                for (i, (k, v)) in COLUMNS.iter().zip(values).enumerate() {
-                    if i > 0 {
-                        row.push_str(", ");
+            let mut line = String::new();
+            for chunk in chunks {
+                for row in rows_of(&sky, chunk, p, threads, &mut log) {
+                    line.clear();
+                    line.push_str(if first { "\n    {" } else { ",\n    {" });
+                    first = false;
+                    // The keys in the order of the CSV columns; the numbers exactly as in the
+                    // CSV (format_number's spellings are JSON numbers), non-finite ones as
+                    // strings, an empty (not available) field as null.
+                    for (i, (k, v)) in COLUMNS.iter().zip(&row).enumerate() {
+                        if i > 0 {
+                            line.push_str(", ");
+                        }
+                        line.push('"');
+                        line.push_str(k);
+                        line.push_str("\": ");
+                        match v.as_str() {
+                            "" => line.push_str("null"),
+                            "NaN" | "inf" | "-inf" => {
+                                line.push('"');
+                                line.push_str(v);
+                                line.push('"');
+                            }
+                            num => line.push_str(num),
+                        }
                     }
-                    row.push_str(&format!("\"{k}\": {v}"));
+                    line.push('}');
+                    out.write_all(line.as_bytes()).map_err(out_err)?;
                 }
-                row.push('}');
-                let sep = if first { "\n    " } else { ",\n    " };
-                first = false;
-                write!(out, "{sep}{row}").map_err(out_err)?;
             }
-            drop(rows);
             let diags = json_text(&diagnostics_json(&log));
             let diags = diags.trim_end().replace('\n', "\n  ");
             write!(
@@ -186,4 +182,64 @@ pub fn run(args: Args) -> Result<(), CliError> {
     drop(out);
     warn(&log);
     Ok(())
+}
+
+/// Rows evaluated and formatted per batch (the output streams batch by batch).
+const CHUNK: usize = 1 << 15;
+
+/// One output row as text: the direction as read (full precision: it is the user's own
+/// number), then what the sky gives there at `p`; empty where a value is not available.
+fn row_of(sky: &Sky, d: &InputDirection, p: Precision, log: &mut DiagnosticLog) -> [String; 7] {
+    let s = sky.sample(&d.direction);
+    log.extend(check_sample(sky.name(), &d.direction, &s));
+    let gamma = sky.sun().gamma_to(&d.direction).0.to_degrees();
+    [
+        format_number(d.zenith_deg, Precision::Full),
+        format_number(d.azimuth_deg, Precision::Full),
+        format_number(gamma, p),
+        format_optional(s.luminance, p),
+        format_number(s.relative, p),
+        format_optional(s.chromaticity.map(|c| c[0]), p),
+        format_optional(s.chromaticity.map(|c| c[1]), p),
+    ]
+}
+
+/// The rows of one batch, computed on `threads` threads, in input order; their findings are
+/// merged into `log` in order (so the first occurrence stays the first).
+fn rows_of(
+    sky: &Sky,
+    chunk: &[InputDirection],
+    p: Precision,
+    threads: usize,
+    log: &mut DiagnosticLog,
+) -> Vec<[String; 7]> {
+    let part = chunk.len().div_ceil(threads).max(1);
+    if threads == 1 || chunk.len() < 1024 {
+        return chunk.iter().map(|d| row_of(sky, d, p, log)).collect();
+    }
+    let parts: Vec<(Vec<[String; 7]>, DiagnosticLog)> = std::thread::scope(|scope| {
+        let handles: Vec<_> = chunk
+            .chunks(part)
+            .map(|piece| {
+                scope.spawn(move || {
+                    let mut l = DiagnosticLog::new();
+                    let rows = piece.iter().map(|d| row_of(sky, d, p, &mut l)).collect();
+                    (rows, l)
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| match h.join() {
+                Ok(r) => r,
+                Err(panic) => std::panic::resume_unwind(panic),
+            })
+            .collect()
+    });
+    let mut rows = Vec::with_capacity(chunk.len());
+    for (r, l) in parts {
+        rows.extend(r);
+        log.merge(l);
+    }
+    rows
 }
