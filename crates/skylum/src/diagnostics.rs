@@ -171,6 +171,12 @@ impl DiagnosticLog {
         }
     }
 
+    /// Keeps only the findings for which `keep` is true (e.g. those about directions, when the
+    /// sky's own findings are already in another log).
+    pub fn retain(&mut self, mut keep: impl FnMut(&Diagnostic) -> bool) {
+        self.entries.retain(|(d, _)| keep(d));
+    }
+
     /// Each distinct finding with the number of times it occurred.
     pub fn entries(&self) -> &[(Diagnostic, usize)] {
         &self.entries

@@ -1,7 +1,7 @@
 //! `skylum eval`: a model in the directions of a CSV file.
 //!
 //! The directions are read (and checked) first, within the bounds of
-//! [`crate::directions`]; then each is evaluated and its row written at once, so the output
+//! [`crate::directions`]; then they are evaluated and written batch by batch, so the output
 //! (CSV or JSON) streams and memory stays at the size of the directions read.
 
 use crate::cli_error::CliError;
@@ -10,8 +10,11 @@ use crate::commands::{json_text, PrecisionArg};
 use crate::directions::{read_directions, InputDirection, DEFAULT_MAX_ROWS};
 use crate::sun_args::SunArgs;
 use clap::ValueEnum;
-use skylum::diagnostics::{check_sample, DiagnosticLog};
+use skylum::angles::{SkyDirection, Sun};
+use skylum::diagnostics::DiagnosticLog;
+use skylum::field::{directions_diagnostics, evaluate_directions, BulkSample};
 use skylum::models::Sky;
+use skylum::sample::SkySample;
 use skylum_render::output::{format_number, format_optional, CsvWriter, Precision};
 use std::io::Write;
 use std::path::PathBuf;
@@ -189,10 +192,8 @@ const CHUNK: usize = 1 << 15;
 
 /// One output row as text: the direction as read (full precision: it is the user's own
 /// number), then what the sky gives there at `p`; empty where a value is not available.
-fn row_of(sky: &Sky, d: &InputDirection, p: Precision, log: &mut DiagnosticLog) -> [String; 7] {
-    let s = sky.sample(&d.direction);
-    log.extend(check_sample(sky.name(), &d.direction, &s));
-    let gamma = sky.sun().gamma_to(&d.direction).0.to_degrees();
+fn row_of(sun: Sun, d: &InputDirection, s: &SkySample, p: Precision) -> [String; 7] {
+    let gamma = sun.gamma_to(&d.direction).0.to_degrees();
     [
         format_number(d.zenith_deg, Precision::Full),
         format_number(d.azimuth_deg, Precision::Full),
@@ -204,8 +205,10 @@ fn row_of(sky: &Sky, d: &InputDirection, p: Precision, log: &mut DiagnosticLog) 
     ]
 }
 
-/// The rows of one batch, computed on `threads` threads, in input order; their findings are
-/// merged into `log` in order (so the first occurrence stays the first).
+/// The rows of one batch in input order. The sky is evaluated through the bulk path (the model
+/// matched once, the directions in parallel), as the Python package's `Sky.eval` does, so both
+/// give the same bits; the rows are formatted on `threads` threads. The batch's findings about
+/// directions are merged into `log` (the sky's own findings are in it once, from the start).
 fn rows_of(
     sky: &Sky,
     chunk: &[InputDirection],
@@ -213,18 +216,33 @@ fn rows_of(
     threads: usize,
     log: &mut DiagnosticLog,
 ) -> Vec<[String; 7]> {
-    let part = chunk.len().div_ceil(threads).max(1);
+    let dirs: Vec<SkyDirection> = chunk.iter().map(|d| d.direction).collect();
+    let mut bulk = vec![BulkSample::default(); dirs.len()];
+    evaluate_directions(sky, &dirs, &mut bulk);
+    let mut found = directions_diagnostics(sky, &dirs, &bulk);
+    found.retain(|d| d.direction.is_some());
+    log.merge(found);
+    let samples: Vec<SkySample> = bulk.iter().map(BulkSample::to_sample).collect();
+    let sun = sky.sun();
     if threads == 1 || chunk.len() < 1024 {
-        return chunk.iter().map(|d| row_of(sky, d, p, log)).collect();
+        return chunk
+            .iter()
+            .zip(&samples)
+            .map(|(d, s)| row_of(sun, d, s, p))
+            .collect();
     }
-    let parts: Vec<(Vec<[String; 7]>, DiagnosticLog)> = std::thread::scope(|scope| {
+    let part = chunk.len().div_ceil(threads).max(1);
+    let parts: Vec<Vec<[String; 7]>> = std::thread::scope(|scope| {
         let handles: Vec<_> = chunk
             .chunks(part)
-            .map(|piece| {
+            .zip(samples.chunks(part))
+            .map(|(piece, smp)| {
                 scope.spawn(move || {
-                    let mut l = DiagnosticLog::new();
-                    let rows = piece.iter().map(|d| row_of(sky, d, p, &mut l)).collect();
-                    (rows, l)
+                    piece
+                        .iter()
+                        .zip(smp)
+                        .map(|(d, s)| row_of(sun, d, s, p))
+                        .collect()
                 })
             })
             .collect();
@@ -236,10 +254,5 @@ fn rows_of(
             })
             .collect()
     });
-    let mut rows = Vec::with_capacity(chunk.len());
-    for (r, l) in parts {
-        rows.extend(r);
-        log.merge(l);
-    }
-    rows
+    parts.into_iter().flatten().collect()
 }
