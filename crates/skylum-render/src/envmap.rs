@@ -10,35 +10,51 @@
 //!   its centre.
 //! - The lower hemisphere is black or a Lambertian ground of constant albedo lit by the sky (and
 //!   the sun when it is drawn), `L = albedo E_h / pi`; never a mirror of the sky.
-//! - Values: absolute CIE XYZ of each direction (the model's chromaticity, or the stated
-//!   [`White`] for luminance-only models), then linear sRGB or ACES2065-1, in
-//!   [`Units::Radiance`] (`XYZ / 683 lm/W`, W m^-2 sr^-1 weighted by the CIE 1931 functions, the
-//!   convention of Hosek & Wilkie's XYZ/RGB output) or [`Units::Luminance`] (cd/m^2). A sky with
-//!   relative luminance only is written relative to its zenith.
+//! - Values: CIE XYZ of each direction (the model's chromaticity, or the stated [`White`] for
+//!   luminance-only models), then linear sRGB or ACES2065-1, in [`Units::Radiance`]
+//!   (`XYZ / 683 lm/W`, W m^-2 sr^-1 weighted by the CIE 1931 functions, the convention of Hosek &
+//!   Wilkie's XYZ/RGB output), [`Units::Luminance`] (cd/m^2) or [`Units::Relative`] (`Y` = luminance
+//!   / zenith luminance, 1 at the zenith). A sky with relative luminance only, or whose absolute
+//!   scale is not available (a zenith luminance that is NaN or infinite), is written in relative
+//!   units or not at all: its pixels are never labelled absolute.
 //! - The sun ([`skylum::sunlight::SunDisc`]) is drawn with its true angular size. Its pixels
 //!   are found by supersampling each pixel near the disc; the coverages are then normalised so
 //!   that the map holds exactly the disc's energy, `L_sun x solid angle`, whatever the resolution
 //!   (a disc smaller than a pixel included). The sky behind the disc is replaced by the disc.
+//! - No pixel is ever NaN or infinite: a map with one is refused ([`EnvMapError::NonFinite`]),
+//!   and nothing is written.
+//! - Memory is bounded: [`EnvMapRenderer`] renders any band of rows on demand, and
+//!   [`write_exr`] / [`write_hdr`] render, encode and write the map in strips of about
+//!   [`STRIP_PIXELS`] pixels (a 32768 x 32768 map needs about 100 MB, not 13 GB). The same input
+//!   gives the same bytes: the EXR header is written by skylum, attributes in name order (as the
+//!   OpenEXR library itself writes them), chunks in increasing y.
 
-use crate::canvas::{write_atomically, RenderError};
+use crate::canvas::RenderError;
+use crate::output::write_atomically;
+use rayon::prelude::*;
 use skylum::angles::{SkyDirection, Sun};
 use skylum::colour::{
-    xyy_to_xyz, xyz_to_aces2065_1, xyz_to_linear_srgb, AcesAdaptation, White, ACES_AP0_PRIMARIES,
-    ACES_WHITE, LUMINOUS_EFFICACY, SRGB_PRIMARIES, SRGB_WHITE,
+    mat3_mul_vec, xyy_to_xyz, Mat3, White, ACES_AP0_PRIMARIES, ACES_WHITE, LUMINOUS_EFFICACY,
+    SRGB_PRIMARIES, SRGB_WHITE, XYZ_TO_ACES2065_1, XYZ_TO_SRGB,
 };
-use skylum::diagnostics::DiagnosticLog;
-use skylum::field::{bulk_diagnostics, evaluate_directions, evaluate_rows, BulkSample, ZenithRows};
+use skylum::diagnostics::{check_sample, DiagnosticLog};
+use skylum::field::{evaluate_directions, evaluate_rows, BulkSample, ZenithRows};
 use skylum::grid::PixelGrid;
 use skylum::integrate::Quadrature;
 use skylum::models::Sky;
 use skylum::projection::{Orientation, Projection};
 use skylum::sunlight::SunDisc;
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
+use std::io::{Seek, SeekFrom, Write};
+use std::ops::Range;
 use std::path::Path;
 
 /// Largest width or height accepted, pixels.
 pub const MAX_SIDE: usize = 32768;
 
+/// About how many pixels the streaming writers hold at a time (rendered, encoded and compressed
+/// together, then written): memory is about 70 bytes per pixel of a strip, whatever the map's size.
+pub const STRIP_PIXELS: usize = 1 << 20;
 /// How the sphere is laid out in the image.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Layout {
@@ -134,11 +150,36 @@ impl Ground {
 /// The unit of the pixel values.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Units {
-    /// `XYZ / 683 lm/W`: W m^-2 sr^-1, weighted by the CIE 1931 functions (the default).
+    /// `XYZ / 683 lm/W`: W m^-2 sr^-1, weighted by the CIE 1931 functions (the default for a sky
+    /// with an absolute scale).
     #[default]
     Radiance,
     /// cd/m^2 (`Y` is the luminance).
     Luminance,
+    /// Relative to the zenith: `Y` = luminance / zenith luminance, 1 at the zenith (the only
+    /// units of a sky without an absolute scale; the sun and the ground on the same scale).
+    Relative,
+}
+
+impl Units {
+    /// `radiance`, `luminance` or `relative`.
+    pub fn from_name(name: &str) -> Option<Units> {
+        match name {
+            "radiance" => Some(Units::Radiance),
+            "luminance" => Some(Units::Luminance),
+            "relative" => Some(Units::Relative),
+            _ => None,
+        }
+    }
+
+    /// The name [`Units::from_name`] reads.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Units::Radiance => "radiance",
+            Units::Luminance => "luminance",
+            Units::Relative => "relative",
+        }
+    }
 }
 
 /// The colour encoding of the pixel values.
@@ -151,6 +192,93 @@ pub enum Encoding {
     Aces,
     /// `Y` in every channel.
     Grey,
+}
+
+/// The compression of an OpenEXR file's pixel data (OpenEXR's `compression` attribute; the
+/// methods through the `exr` crate). The pixels are 32-bit floats: a sun is ~1e9 cd/m^2, beyond
+/// the 65504 of a half float.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Compression {
+    /// None: the largest file, the fastest to write and read.
+    None,
+    /// Run-length encoding of bytes, lossless; single scan lines. The default: about as fast as
+    /// none, and the black ground (half of an equirectangular map) costs next to nothing.
+    #[default]
+    Rle,
+    /// zlib (deflate) per scan line, lossless (OpenEXR `ZIPS`).
+    Zips,
+    /// zlib (deflate) per 16 scan lines, lossless (OpenEXR `ZIP`): small files, slower to write.
+    Zip,
+    /// PIZ: Haar wavelet and Huffman coding per 32 scan lines, lossless.
+    Piz,
+    /// PXR24: floats rounded to 24 bits, then zlib per 16 scan lines; lossy (relative error
+    /// below 2^-15 = 3e-5).
+    Pxr24,
+}
+
+impl Compression {
+    /// Every method, in the order of their OpenEXR codes.
+    pub const ALL: [Compression; 6] = [
+        Compression::None,
+        Compression::Rle,
+        Compression::Zips,
+        Compression::Zip,
+        Compression::Piz,
+        Compression::Pxr24,
+    ];
+
+    /// `none`, `rle`, `zips`, `zip`, `piz` or `pxr24`.
+    pub fn from_name(name: &str) -> Option<Compression> {
+        Self::ALL
+            .into_iter()
+            .find(|c| c.name().eq_ignore_ascii_case(name))
+    }
+
+    /// The name [`Compression::from_name`] reads.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Compression::None => "none",
+            Compression::Rle => "rle",
+            Compression::Zips => "zips",
+            Compression::Zip => "zip",
+            Compression::Piz => "piz",
+            Compression::Pxr24 => "pxr24",
+        }
+    }
+
+    /// Whether the pixels read back exactly.
+    pub fn lossless(&self) -> bool {
+        *self != Compression::Pxr24
+    }
+
+    /// The value of OpenEXR's `compression` attribute (OpenEXR file layout, "compression").
+    fn code(&self) -> u8 {
+        match self {
+            Compression::None => 0,
+            Compression::Rle => 1,
+            Compression::Zips => 2,
+            Compression::Zip => 3,
+            Compression::Piz => 4,
+            Compression::Pxr24 => 5,
+        }
+    }
+
+    fn exr(&self) -> exr::compression::Compression {
+        use exr::compression::Compression as C;
+        match self {
+            Compression::None => C::Uncompressed,
+            Compression::Rle => C::RLE,
+            Compression::Zips => C::ZIP1,
+            Compression::Zip => C::ZIP16,
+            Compression::Piz => C::PIZ,
+            Compression::Pxr24 => C::PXR24,
+        }
+    }
+
+    /// Scan lines per chunk (OpenEXR file layout).
+    pub fn lines_per_block(&self) -> usize {
+        self.exr().scan_lines_per_block()
+    }
 }
 
 /// Everything an environment map is made with, besides the sky.
@@ -193,6 +321,60 @@ impl EnvMapOptions {
     }
 }
 
+/// Why an environment map was not made or not written.
+#[derive(Debug)]
+pub enum EnvMapError {
+    /// The options and the sky cannot make a map (the message says why and what would).
+    Invalid(String),
+    /// A pixel came out NaN or infinite (in `f32`); the map is refused and nothing is written.
+    NonFinite {
+        /// Column.
+        i: usize,
+        /// Row from the top.
+        j: usize,
+        /// The direction of the pixel, degrees (`None` outside a fisheye's circle).
+        direction_deg: Option<(f64, f64)>,
+        /// The value.
+        value: [f32; 3],
+    },
+    /// The file could not be written.
+    Write(RenderError),
+}
+
+impl std::fmt::Display for EnvMapError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            EnvMapError::Invalid(m) => f.write_str(m),
+            EnvMapError::NonFinite {
+                i,
+                j,
+                direction_deg,
+                value,
+            } => {
+                write!(f, "pixel ({i}, {j})")?;
+                if let Some((z, a)) = direction_deg {
+                    write!(f, " (zenith {z:.4} deg, azimuth {a:.4} deg)")?;
+                }
+                write!(
+                    f,
+                    " is not a finite number ({:?}); an environment map holds finite values \
+                     only, so nothing was written",
+                    value
+                )
+            }
+            EnvMapError::Write(e) => write!(f, "{e}"),
+        }
+    }
+}
+
+impl std::error::Error for EnvMapError {}
+
+impl From<RenderError> for EnvMapError {
+    fn from(e: RenderError) -> Self {
+        EnvMapError::Write(e)
+    }
+}
+
 /// An environment map in memory: linear values, rows from the top, with its metadata.
 #[derive(Debug, Clone)]
 pub struct EnvMap {
@@ -218,42 +400,120 @@ impl EnvMap {
     }
 }
 
-/// Converts absolute XYZ to the map's encoding and units.
+/// A source of pixel rows for the writers: an [`EnvMap`] in memory, or an [`EnvMapRenderer`]
+/// that renders them on demand.
+pub trait PixelRows: Sync {
+    /// Width, pixels.
+    fn width(&self) -> usize;
+    /// Height, pixels.
+    fn height(&self) -> usize;
+    /// Metadata entries (name, value).
+    fn metadata(&self) -> &[(String, String)];
+    /// The encoding's primaries and white (`None` for grey).
+    fn chromaticities(&self) -> Option<([[f64; 2]; 3], [f64; 2])>;
+    /// Writes rows `rows` (from the top) into `out` (`rows.len() x width` values, row after row)
+    /// and returns the findings about their directions. A NaN or infinite value is an
+    /// [`EnvMapError::NonFinite`].
+    fn rows(&self, rows: Range<usize>, out: &mut [[f32; 3]]) -> Result<DiagnosticLog, EnvMapError>;
+}
+
+impl PixelRows for EnvMap {
+    fn width(&self) -> usize {
+        self.width
+    }
+    fn height(&self) -> usize {
+        self.height
+    }
+    fn metadata(&self) -> &[(String, String)] {
+        &self.metadata
+    }
+    fn chromaticities(&self) -> Option<([[f64; 2]; 3], [f64; 2])> {
+        self.chromaticities
+    }
+    fn rows(&self, rows: Range<usize>, out: &mut [[f32; 3]]) -> Result<DiagnosticLog, EnvMapError> {
+        let w = self.width;
+        out.copy_from_slice(&self.pixels[rows.start * w..rows.end * w]);
+        check_finite(out, w, rows.start, None)?;
+        Ok(DiagnosticLog::new())
+    }
+}
+
+/// The first non-finite value of `out` (rows from `j0`) as an error.
+fn check_finite(
+    out: &[[f32; 3]],
+    w: usize,
+    j0: usize,
+    grid: Option<&PixelGrid>,
+) -> Result<(), EnvMapError> {
+    match out.iter().position(|p| !p.iter().all(|c| c.is_finite())) {
+        None => Ok(()),
+        Some(k) => {
+            let (i, j) = (k % w, j0 + k / w);
+            Err(EnvMapError::NonFinite {
+                i,
+                j,
+                direction_deg: grid
+                    .and_then(|g| g.angles(i, j))
+                    .map(|(z, a)| (z.to_degrees(), a.to_degrees())),
+                value: out[k],
+            })
+        }
+    }
+}
+
+/// Converts CIE XYZ (luminance, or relative luminance for relative units) to the map's encoding
+/// and units: one matrix, the encoding's times the units' scale.
 #[derive(Debug, Clone, Copy)]
 struct Encoder {
-    encoding: Encoding,
-    scale: f64,
+    matrix: Mat3,
 }
 
 impl Encoder {
     fn new(units: Units, encoding: Encoding) -> Self {
         let scale = match units {
             Units::Radiance => 1.0 / LUMINOUS_EFFICACY,
-            Units::Luminance => 1.0,
+            Units::Luminance | Units::Relative => 1.0,
         };
-        Self { encoding, scale }
+        let m = match encoding {
+            Encoding::LinearSrgb => XYZ_TO_SRGB,
+            Encoding::Aces => XYZ_TO_ACES2065_1,
+            Encoding::Grey => [[0.0, 1.0, 0.0]; 3],
+        };
+        Self {
+            matrix: m.map(|row| row.map(|c| c * scale)),
+        }
     }
 
     #[inline]
     fn encode(&self, xyz: [f64; 3]) -> [f64; 3] {
-        let v = match self.encoding {
-            Encoding::LinearSrgb => xyz_to_linear_srgb(xyz),
-            Encoding::Aces => xyz_to_aces2065_1(xyz, AcesAdaptation::None),
-            Encoding::Grey => [xyz[1]; 3],
-        };
-        [v[0] * self.scale, v[1] * self.scale, v[2] * self.scale]
+        mat3_mul_vec(&self.matrix, xyz)
+    }
+
+    #[inline]
+    fn encode_f32(&self, xyz: [f64; 3]) -> [f32; 3] {
+        let v = self.encode(xyz);
+        [v[0] as f32, v[1] as f32, v[2] as f32]
+    }
+
+    /// `out[k]` = the encoded value of `bulk[k]` ([`value_xyz`]), in a loop without branches.
+    fn encode_bulk(
+        &self,
+        bulk: &[BulkSample],
+        absolute: bool,
+        white: [f64; 2],
+        out: &mut [[f32; 3]],
+    ) {
+        for (p, b) in out.iter_mut().zip(bulk) {
+            *p = self.encode_f32(value_xyz(b, absolute, white));
+        }
     }
 }
 
-/// Absolute XYZ of a bulk value: luminance (or relative luminance for a relative sky) with the
-/// model's chromaticity or the white's.
+/// XYZ of a bulk value: its luminance (`absolute`) or its relative luminance, with the model's
+/// chromaticity or the white's.
 #[inline]
-fn bulk_xyz(b: &BulkSample, white: [f64; 2]) -> [f64; 3] {
-    let lum = if b.luminance.is_nan() {
-        b.relative
-    } else {
-        b.luminance
-    };
+fn value_xyz(b: &BulkSample, absolute: bool, white: [f64; 2]) -> [f64; 3] {
+    let lum = if absolute { b.luminance } else { b.relative };
     let (x, y) = if b.x.is_nan() {
         (white[0], white[1])
     } else {
@@ -262,213 +522,398 @@ fn bulk_xyz(b: &BulkSample, white: [f64; 2]) -> [f64; 3] {
     xyy_to_xyz(x, y, lum)
 }
 
-/// Renders the sky (and `sun`, if given) into an environment map.
+/// Whether a bulk value needs a closer look ([`check_sample`]): the test of
+/// [`skylum::field::bulk_diagnostics`].
+#[inline]
+fn suspicious(b: &BulkSample) -> bool {
+    !(b.relative >= 0.0 && b.relative.is_finite())
+        || b.luminance < 0.0
+        || b.luminance.is_infinite()
+        || b.x < 0.0
+        || b.y < 0.0
+        || b.x + b.y > 1.0
+        || b.x.is_infinite()
+        || b.y.is_infinite()
+}
+
+/// The sky's absolute scale: its zenith luminance when it has one that is a finite number.
+/// `Err` carries the value when the model gives a zenith luminance that is NaN or infinite (for
+/// example a CIE sky from `Dv` through Kittler & Darula's eq. 12 with the sun on the horizon).
+pub fn absolute_scale(sky: &Sky) -> Result<Option<f64>, f64> {
+    match sky.zenith().luminance {
+        None => Ok(None),
+        Some(v) if v.is_finite() => Ok(Some(v)),
+        Some(v) => Err(v),
+    }
+}
+
+/// Renders an environment map on demand, any band of rows at a time ([`PixelRows`]): the
+/// streaming writers use it so that memory does not grow with the map.
+#[derive(Debug)]
+pub struct EnvMapRenderer<'a> {
+    sky: &'a Sky,
+    opts: EnvMapOptions,
+    grid: PixelGrid,
+    enc: Encoder,
+    white: [f64; 2],
+    /// Sky values from luminance (true) or relative luminance.
+    absolute: bool,
+    /// Equirect: zenith angle of each row; the first `sky_rows` are sky.
+    zeniths: Vec<f64>,
+    sky_rows: usize,
+    azimuths: Vec<f64>,
+    /// The sun's pixels, sorted by (row, column): `pixel = keep x pixel + add`.
+    sun: Vec<(usize, usize, f64, [f64; 3])>,
+    /// The ground's value and its first row.
+    ground: Option<([f32; 3], usize)>,
+    metadata: Vec<(String, String)>,
+    chromaticities: Option<([[f64; 2]; 3], [f64; 2])>,
+    sky_diagnostics: DiagnosticLog,
+}
+
+impl<'a> EnvMapRenderer<'a> {
+    /// Checks the options against the sky and prepares everything that does not depend on the
+    /// row: the sun's pixels, the ground's value, the metadata.
+    ///
+    /// Refused ([`EnvMapError::Invalid`]): bad options; neither sky nor sun drawn; a sun on a
+    /// sky without an absolute scale; [`Units::Radiance`] or [`Units::Luminance`] for a sky
+    /// with relative luminance only, or whose zenith luminance is NaN or infinite
+    /// ([`absolute_scale`]).
+    pub fn new(
+        sky: &'a Sky,
+        model_spec: &str,
+        sun: Option<&SunDisc>,
+        opts: &EnvMapOptions,
+    ) -> Result<Self, EnvMapError> {
+        opts.check().map_err(EnvMapError::Invalid)?;
+        if !opts.include_sky && sun.is_none() {
+            return Err(EnvMapError::Invalid(
+                "neither the sky nor the sun is drawn: nothing to write".into(),
+            ));
+        }
+        let s = sky.sun();
+        let scale = match absolute_scale(sky) {
+            Ok(v) => v,
+            Err(lz) if opts.units != Units::Relative || sun.is_some() => {
+                return Err(EnvMapError::Invalid(format!(
+                    "{model_spec}: the sky's absolute scale is not available at sun zenith \
+                     {:.4} deg (zenith luminance {lz} cd/m^2); its pixels cannot be written in \
+                     absolute units (use --units relative without --sun, or give the zenith \
+                     luminance, e.g. Lz=)",
+                    s.zenith().to_degrees()
+                )))
+            }
+            Err(_) => None,
+        };
+        if sun.is_some() && scale.is_none() {
+            return Err(EnvMapError::Invalid(format!(
+                "the sun disc needs a sky with absolute luminance; {model_spec} is relative only \
+                 (give its zenith luminance, e.g. Lz= or Dv=)"
+            )));
+        }
+        if scale.is_none() && opts.units != Units::Relative {
+            return Err(EnvMapError::Invalid(format!(
+                "{model_spec} has relative luminance only (no absolute scale), so it cannot be \
+                 written in {} units: use --units relative (zenith = 1), or give its zenith \
+                 luminance (e.g. Lz= or Dv=)",
+                opts.units.name()
+            )));
+        }
+        let absolute = opts.units != Units::Relative;
+        // Relative units of an absolute sky: the sun and the ground divided by Lz too.
+        let sun_factor = match (absolute, scale) {
+            (false, Some(lz)) => 1.0 / lz,
+            _ => 1.0,
+        };
+        let (w, h) = (opts.width, opts.height);
+        let grid = opts.layout.grid(w, h);
+        let white = opts.white.chromaticity();
+        let enc = Encoder::new(opts.units, opts.encoding);
+        let zeniths: Vec<f64> = (0..h).map(|j| (j as f64 + 0.5) * PI / h as f64).collect();
+        // Rows down to the horizon (a row centred on it included) are sky.
+        let sky_rows = match opts.layout {
+            Layout::Equirect => zeniths.iter().take_while(|&&z| z <= FRAC_PI_2).count(),
+            Layout::Fisheye => h,
+        };
+        let azimuths: Vec<f64> = match opts.layout {
+            Layout::Equirect => (0..w)
+                .map(|i| grid.angles(i, 0).map_or(0.0, |(_, a)| a))
+                .collect(),
+            Layout::Fisheye => Vec::new(),
+        };
+
+        // The sun.
+        let mut sun_px = Vec::new();
+        let mut sun_note = "none".to_string();
+        if let Some(disc) = sun {
+            let xyz = disc.xyz().map(|c| c * sun_factor);
+            sun_px = sun_pixels(&grid, disc, enc.encode(xyz));
+            let [x, y] = disc.chromaticity();
+            sun_note = format!(
+                "disc of angular radius {:.4} deg ({:.4e} sr), uniform, luminance {:.6e} cd/m^2, \
+                 chromaticity x {x:.5} y {y:.5}; Preetham et al. 1999 spectral attenuation",
+                disc.radius().to_degrees(),
+                disc.solid_angle(),
+                disc.luminance()
+            );
+        }
+
+        // The ground.
+        let mut ground = None;
+        let mut ground_note = "black (zero radiance below the horizon)".to_string();
+        if let (Ground::Constant(albedo), Layout::Equirect) = (opts.ground, opts.layout) {
+            let sky_e = if opts.include_sky {
+                sky_horizontal_illuminance(sky, absolute, white)
+            } else {
+                [0.0; 3]
+            };
+            let sun_e = horizontal_illuminance_xyz_sun(sun);
+            let e: [f64; 3] = std::array::from_fn(|k| sky_e[k] + sun_e[k] * sun_factor);
+            let l = e.map(|c| albedo * c / PI);
+            ground = Some((enc.encode_f32(l), sky_rows));
+            ground_note = format!(
+                "Lambertian, albedo {albedo}, lit by {}: L = albedo E_h / pi with \
+                 E_h = {:.6e} ({})",
+                match (opts.include_sky, sun.is_some()) {
+                    (true, true) => "the sky and the sun",
+                    (true, false) => "the sky",
+                    _ => "the sun",
+                },
+                e[1],
+                if absolute {
+                    "Y, lx"
+                } else {
+                    "Y, relative to the zenith luminance"
+                }
+            );
+        } else if let (Ground::Constant(albedo), Layout::Fisheye) = (opts.ground, opts.layout) {
+            ground_note = format!("albedo {albedo} given, but a fisheye shows no ground");
+        }
+
+        let units = match (opts.units, scale) {
+            (Units::Radiance, _) => "W m^-2 sr^-1: CIE XYZ / 683 lm/W (Y x 683 lm/W = luminance \
+                 in cd/m^2; not Radiance's 179 lm/W convention)"
+                .to_string(),
+            (Units::Luminance, _) => "cd/m^2 (CIE Y = luminance)".to_string(),
+            (Units::Relative, Some(lz)) => format!(
+                "relative to the zenith luminance: CIE Y = luminance / {lz:.6e} cd/m^2 (Y = 1 at \
+                 the zenith)"
+            ),
+            (Units::Relative, None) => "relative to the zenith luminance: CIE Y = luminance / \
+                 zenith luminance (Y = 1 at the zenith; the sky has no absolute scale)"
+                .to_string(),
+        };
+        let (encoding, chromaticities) = match opts.encoding {
+            Encoding::LinearSrgb => (
+                "linear sRGB (IEC 61966-2-1 primaries, D65 white), no transfer curve",
+                Some((SRGB_PRIMARIES, SRGB_WHITE)),
+            ),
+            Encoding::Aces => (
+                "ACES2065-1 (SMPTE ST 2065-1, AP0), colorimetric: no chromatic adaptation",
+                Some((ACES_AP0_PRIMARIES, ACES_WHITE)),
+            ),
+            Encoding::Grey => ("grey: CIE Y in every channel", None),
+        };
+        let metadata = vec![
+            (
+                "software".into(),
+                format!("skylum {}", env!("CARGO_PKG_VERSION")),
+            ),
+            ("model".into(), model_spec.to_string()),
+            (
+                "sun_zenith_deg".into(),
+                format!("{:.6}", s.zenith().to_degrees()),
+            ),
+            (
+                "sun_azimuth_deg".into(),
+                format!("{:.6}", s.azimuth().to_degrees()),
+            ),
+            (
+                "sky".into(),
+                if opts.include_sky {
+                    "drawn".to_string()
+                } else {
+                    "not drawn (sun only)".to_string()
+                },
+            ),
+            ("sun_disc".into(), sun_note),
+            ("units".into(), units),
+            ("encoding".into(), encoding.to_string()),
+            (
+                "white".into(),
+                format!(
+                    "{} (x {:.5}, y {:.5}), the colour of models without chromaticity",
+                    opts.white.name(),
+                    white[0],
+                    white[1]
+                ),
+            ),
+            ("layout".into(), opts.layout.convention().to_string()),
+            ("ground".into(), ground_note),
+        ];
+        let mut sky_diagnostics = DiagnosticLog::new();
+        sky_diagnostics.extend(sky.diagnostics());
+        Ok(Self {
+            sky,
+            opts: opts.clone(),
+            grid,
+            enc,
+            white,
+            absolute,
+            zeniths,
+            sky_rows,
+            azimuths,
+            sun: sun_px,
+            ground,
+            metadata,
+            chromaticities,
+            sky_diagnostics,
+        })
+    }
+
+    /// The findings that do not depend on the direction (the sky's parameters, its zenith).
+    pub fn sky_diagnostics(&self) -> &DiagnosticLog {
+        &self.sky_diagnostics
+    }
+
+    /// The whole map in memory (`12 x width x height` bytes plus the sky's evaluation), with the
+    /// sky's findings and every direction's.
+    pub fn render(&self) -> Result<EnvMap, EnvMapError> {
+        let (w, h) = (self.opts.width, self.opts.height);
+        let mut pixels = vec![[0f32; 3]; w * h];
+        let log = self.rows(0..h, &mut pixels)?;
+        let mut diagnostics = self.sky_diagnostics.clone();
+        diagnostics.merge(log);
+        Ok(EnvMap {
+            width: w,
+            height: h,
+            pixels,
+            metadata: self.metadata.clone(),
+            chromaticities: self.chromaticities,
+            diagnostics,
+        })
+    }
+}
+
+impl PixelRows for EnvMapRenderer<'_> {
+    fn width(&self) -> usize {
+        self.opts.width
+    }
+    fn height(&self) -> usize {
+        self.opts.height
+    }
+    fn metadata(&self) -> &[(String, String)] {
+        &self.metadata
+    }
+    fn chromaticities(&self) -> Option<([[f64; 2]; 3], [f64; 2])> {
+        self.chromaticities
+    }
+
+    fn rows(&self, rows: Range<usize>, out: &mut [[f32; 3]]) -> Result<DiagnosticLog, EnvMapError> {
+        let w = self.opts.width;
+        let (j0, j1) = (rows.start, rows.end);
+        assert_eq!(out.len(), (j1 - j0) * w, "rows: output size");
+        // Outside the sky (a fisheye's corners, the ground) 0 unless drawn below.
+        let sky_end = match self.opts.layout {
+            Layout::Equirect if self.opts.include_sky => j1.min(self.sky_rows).max(j0),
+            _ => j0,
+        };
+        out[(sky_end - j0) * w..].fill([0.0; 3]);
+        let mut log = DiagnosticLog::new();
+        let name = self.sky.name();
+        let (enc, absolute, white) = (self.enc, self.absolute, self.white);
+        // The sky.
+        match self.opts.layout {
+            _ if !self.opts.include_sky => {}
+            Layout::Equirect => {
+                let js = j1.min(self.sky_rows);
+                if js > j0 {
+                    let zr = ZenithRows::new(self.zeniths[j0..js].to_vec(), self.azimuths.clone())
+                        .map_err(|e| EnvMapError::Invalid(e.to_string()))?;
+                    let mut bulk = vec![BulkSample::default(); zr.len()];
+                    evaluate_rows(self.sky, &zr, &mut bulk);
+                    enc.encode_bulk(&bulk, absolute, white, out);
+                    if bulk.iter().any(suspicious) {
+                        for (k, b) in bulk.iter().enumerate().filter(|(_, b)| suspicious(b)) {
+                            let d = zr.direction(k / w, k % w);
+                            log.extend(check_sample(name, &d, &b.to_sample()));
+                        }
+                    }
+                }
+            }
+            Layout::Fisheye => {
+                let mut index = Vec::new();
+                let mut dirs = Vec::new();
+                for j in j0..j1 {
+                    for i in 0..w {
+                        if let Some(d) = self.grid.direction(i, j) {
+                            index.push((j - j0) * w + i);
+                            dirs.push(d);
+                        }
+                    }
+                }
+                let mut bulk = vec![BulkSample::default(); dirs.len()];
+                evaluate_directions(self.sky, &dirs, &mut bulk);
+                for ((&k, b), d) in index.iter().zip(&bulk).zip(&dirs) {
+                    out[k] = enc.encode_f32(value_xyz(b, absolute, white));
+                    if suspicious(b) {
+                        log.extend(check_sample(name, d, &b.to_sample()));
+                    }
+                }
+            }
+        }
+        // The sun.
+        let first = self.sun.partition_point(|&(_, j, _, _)| j < j0);
+        for &(i, j, keep, add) in self.sun[first..].iter().take_while(|s| s.1 < j1) {
+            let p = &mut out[(j - j0) * w + i];
+            for k in 0..3 {
+                p[k] = (keep * p[k] as f64 + add[k]) as f32;
+            }
+        }
+        // The ground.
+        if let Some((v, from)) = self.ground {
+            let g0 = from.max(j0);
+            if g0 < j1 {
+                out[(g0 - j0) * w..].fill(v);
+            }
+        }
+        check_finite(out, w, j0, Some(&self.grid))?;
+        Ok(log)
+    }
+}
+
+/// Renders the sky (and `sun`, if given) into an environment map in memory
+/// ([`EnvMapRenderer::render`]).
 ///
-/// `model_spec` is recorded in the metadata. The caller checks the options first
-/// ([`EnvMapOptions::check`]); a sun needs an absolute sky (one with luminance), which is
-/// checked here.
+/// `model_spec` is recorded in the metadata. The options and the sky are checked as
+/// [`EnvMapRenderer::new`] says; a map with a NaN or infinite pixel is refused.
 pub fn render(
     sky: &Sky,
     model_spec: &str,
     sun: Option<&SunDisc>,
     opts: &EnvMapOptions,
-) -> Result<EnvMap, String> {
-    opts.check()?;
-    if !opts.include_sky && sun.is_none() {
-        return Err("neither the sky nor the sun is drawn: nothing to write".into());
-    }
-    let absolute = sky.zenith().luminance.is_some();
-    if sun.is_some() && !absolute {
-        return Err(format!(
-            "the sun disc needs a sky with absolute luminance; {model_spec} is relative only \
-             (give its zenith luminance, e.g. Lz= or Dv=)"
-        ));
-    }
-    let (w, h) = (opts.width, opts.height);
-    let grid = opts.layout.grid(w, h);
-    let white = opts.white.chromaticity();
-    let enc = Encoder::new(opts.units, opts.encoding);
-    let mut pixels = vec![[0f32; 3]; w * h];
-    let mut diagnostics = DiagnosticLog::new();
-    let to_f32 = |v: [f64; 3]| [v[0] as f32, v[1] as f32, v[2] as f32];
-
-    // The sky.
-    match opts.layout {
-        _ if !opts.include_sky => {}
-        Layout::Equirect => {
-            // Rows down to the horizon (a row centred on it included) are sky.
-            let sky_rows: Vec<f64> = (0..h)
-                .map(|j| (j as f64 + 0.5) * PI / h as f64)
-                .take_while(|&z| z <= FRAC_PI_2)
-                .collect();
-            let azimuths: Vec<f64> = (0..w)
-                .map(|i| grid.angles(i, 0).map_or(0.0, |(_, a)| a))
-                .collect();
-            let rows = ZenithRows::new(sky_rows, azimuths).map_err(|e| e.to_string())?;
-            let mut out = vec![BulkSample::default(); rows.len()];
-            evaluate_rows(sky, &rows, &mut out);
-            diagnostics.merge(bulk_diagnostics(sky, &rows, &out));
-            convert(&out, &mut pixels[..rows.len()], |b| {
-                to_f32(enc.encode(bulk_xyz(b, white)))
-            });
-        }
-        Layout::Fisheye => {
-            let mut index = Vec::new();
-            let mut dirs = Vec::new();
-            for j in 0..h {
-                for i in 0..w {
-                    if let Some(d) = grid.direction(i, j) {
-                        index.push(j * w + i);
-                        dirs.push(d);
-                    }
-                }
-            }
-            let mut out = vec![BulkSample::default(); dirs.len()];
-            evaluate_directions(sky, &dirs, &mut out);
-            diagnostics.extend(sky.diagnostics());
-            let name = sky.name();
-            for ((&k, b), d) in index.iter().zip(&out).zip(&dirs) {
-                pixels[k] = to_f32(enc.encode(bulk_xyz(b, white)));
-                if !(b.relative.is_finite() && b.relative >= 0.0) || b.luminance < 0.0 {
-                    diagnostics.extend(skylum::diagnostics::check_sample(name, d, &b.to_sample()));
-                }
-            }
-        }
-    }
-
-    // The sun.
-    let mut sun_note = "none".to_string();
-    if let Some(disc) = sun {
-        draw_sun(&grid, disc, &mut pixels, &enc);
-        let [x, y] = disc.chromaticity();
-        sun_note = format!(
-            "disc of angular radius {:.4} deg ({:.4e} sr), uniform, luminance {:.6e} cd/m^2, \
-             chromaticity x {x:.5} y {y:.5}; Preetham et al. 1999 spectral attenuation",
-            disc.radius().to_degrees(),
-            disc.solid_angle(),
-            disc.luminance()
-        );
-    }
-
-    // The ground.
-    let mut ground_note = "black (zero radiance below the horizon)".to_string();
-    if let (Ground::Constant(albedo), Layout::Equirect) = (opts.ground, opts.layout) {
-        let e = if opts.include_sky {
-            horizontal_illuminance_xyz(sky, sun, white)
-        } else {
-            horizontal_illuminance_xyz_sun(sun)
-        };
-        let l = [albedo * e[0] / PI, albedo * e[1] / PI, albedo * e[2] / PI];
-        let v = to_f32(enc.encode(l));
-        let first = (0..h)
-            .position(|j| (j as f64 + 0.5) * PI / h as f64 > FRAC_PI_2)
-            .unwrap_or(h);
-        pixels[first * w..].fill(v);
-        ground_note = format!(
-            "Lambertian, albedo {albedo}, lit by {}: L = albedo E_h / pi with \
-             E_h = {:.6e} (Y, lx or relative units)",
-            match (opts.include_sky, sun.is_some()) {
-                (true, true) => "the sky and the sun",
-                (true, false) => "the sky",
-                _ => "the sun",
-            },
-            e[1]
-        );
-    } else if let (Ground::Constant(albedo), Layout::Fisheye) = (opts.ground, opts.layout) {
-        ground_note = format!("albedo {albedo} given, but a fisheye shows no ground");
-    }
-
-    let units = match (absolute, opts.units) {
-        (false, _) => "relative to the zenith luminance (the sky has no absolute scale)",
-        (true, Units::Radiance) => {
-            "W m^-2 sr^-1: CIE XYZ / 683 lm/W (Y x 683 lm/W = luminance in cd/m^2; not Radiance's \
-             179 lm/W convention)"
-        }
-        (true, Units::Luminance) => "cd/m^2 (CIE Y = luminance)",
-    };
-    let (encoding, chromaticities) = match opts.encoding {
-        Encoding::LinearSrgb => (
-            "linear sRGB (IEC 61966-2-1 primaries, D65 white), no transfer curve",
-            Some((SRGB_PRIMARIES, SRGB_WHITE)),
-        ),
-        Encoding::Aces => (
-            "ACES2065-1 (SMPTE ST 2065-1, AP0), colorimetric: no chromatic adaptation",
-            Some((ACES_AP0_PRIMARIES, ACES_WHITE)),
-        ),
-        Encoding::Grey => ("grey: CIE Y in every channel", None),
-    };
-    let s = sky.sun();
-    let metadata = vec![
-        (
-            "software".into(),
-            format!("skylum {}", env!("CARGO_PKG_VERSION")),
-        ),
-        ("model".into(), model_spec.to_string()),
-        (
-            "sun_zenith_deg".into(),
-            format!("{:.6}", s.zenith().to_degrees()),
-        ),
-        (
-            "sun_azimuth_deg".into(),
-            format!("{:.6}", s.azimuth().to_degrees()),
-        ),
-        (
-            "sky".into(),
-            if opts.include_sky {
-                "drawn".to_string()
-            } else {
-                "not drawn (sun only)".to_string()
-            },
-        ),
-        ("sun_disc".into(), sun_note),
-        ("units".into(), units.to_string()),
-        ("encoding".into(), encoding.to_string()),
-        (
-            "white".into(),
-            format!(
-                "{} (x {:.5}, y {:.5}), the colour of models without chromaticity",
-                opts.white.name(),
-                white[0],
-                white[1]
-            ),
-        ),
-        ("layout".into(), opts.layout.convention().to_string()),
-        ("ground".into(), ground_note),
-    ];
-    Ok(EnvMap {
-        width: w,
-        height: h,
-        pixels,
-        metadata,
-        chromaticities,
-        diagnostics,
-    })
+) -> Result<EnvMap, EnvMapError> {
+    EnvMapRenderer::new(sky, model_spec, sun, opts)?.render()
 }
 
-/// `out[k] = f(&src[k])` on every core.
-fn convert(src: &[BulkSample], out: &mut [[f32; 3]], f: impl Fn(&BulkSample) -> [f32; 3] + Sync) {
-    use rayon::prelude::*;
-    out.par_chunks_mut(8192)
-        .zip(src.par_chunks(8192))
-        .for_each(|(o, s)| {
-            for (p, b) in o.iter_mut().zip(s) {
-                *p = f(b);
-            }
-        });
-}
-
-/// Horizontal illuminance (XYZ, `Y` in lx) from the sky, `int L cos Z d omega`
-/// ([`Quadrature::cos_weighted`]), plus the sun's `L Omega cos theta_s` when it is drawn.
-pub fn horizontal_illuminance_xyz(sky: &Sky, sun: Option<&SunDisc>, white: [f64; 2]) -> [f64; 3] {
+/// The sky's horizontal illuminance (XYZ) in luminance (`absolute`) or relative units.
+fn sky_horizontal_illuminance(sky: &Sky, absolute: bool, white: [f64; 2]) -> [f64; 3] {
     let q = Quadrature::default();
     let az0 = sky.sun().azimuth();
     let mut e = [0.0; 3];
     for (k, v) in e.iter_mut().enumerate() {
-        *v = q.cos_weighted(az0, |z, a| {
-            let d = SkyDirection::new(z, a).expect("quadrature nodes lie on the hemisphere");
-            bulk_xyz(&BulkSample::from_sample(&sky.sample(&d)), white)[k]
+        *v = q.cos_weighted(az0, |z, a| match SkyDirection::new(z, a) {
+            Ok(d) => value_xyz(&BulkSample::from_sample(&sky.sample(&d)), absolute, white)[k],
+            Err(_) => 0.0,
         });
     }
+    e
+}
+/// Horizontal illuminance (XYZ, `Y` in lx, or relative units for a relative sky) from the sky, `int L cos Z d omega`
+/// ([`Quadrature::cos_weighted`]), plus the sun's `L Omega cos theta_s` when it is drawn.
+pub fn horizontal_illuminance_xyz(sky: &Sky, sun: Option<&SunDisc>, white: [f64; 2]) -> [f64; 3] {
+    let absolute = sky.zenith().luminance.is_some();
+    let e = sky_horizontal_illuminance(sky, absolute, white);
     let s = horizontal_illuminance_xyz_sun(sun);
     [e[0] + s[0], e[1] + s[1], e[2] + s[2]]
 }
@@ -656,17 +1101,18 @@ pub fn visible_fraction(disc: &SunDisc) -> f64 {
     seen / all
 }
 
-/// Draws the disc: each touched pixel becomes `(1 - f) sky + f_n L_sun`, where `f` is its
-/// coverage and `f_n = f Omega_seen / sum(f Omega)` the coverage normalised so that the pixels
-/// hold the energy of the disc's visible part exactly (`Omega_seen` = solid angle times
-/// [`visible_fraction`]). If no subsample hit the disc, the pixel of its centre takes it.
-fn draw_sun(grid: &PixelGrid, disc: &SunDisc, pixels: &mut [[f32; 3]], enc: &Encoder) {
+/// The sun's pixels, sorted by (row, column), as `(i, j, keep, add)`: each touched pixel becomes
+/// `(1 - f) sky + f_n L_sun`, where `f` is its coverage and `f_n = f Omega_seen / sum(f Omega)`
+/// the coverage normalised so that the pixels hold the energy of the disc's visible part exactly
+/// (`Omega_seen` = solid angle times [`visible_fraction`]). If no subsample hit the disc, the
+/// pixel of its centre takes it. `l` is the disc's encoded value.
+fn sun_pixels(grid: &PixelGrid, disc: &SunDisc, l: [f64; 3]) -> Vec<(usize, usize, f64, [f64; 3])> {
     let mut cov = sun_coverage(grid, disc);
     if cov.is_empty() {
         let s = disc.sun();
         if let Some((px, py)) = grid.pixel_of(s.zenith(), s.azimuth()) {
-            let i = (px.floor() as usize).min(grid.width - 1);
-            let j = (py.floor() as usize).min(grid.height - 1);
+            let i = (px.floor().max(0.0) as usize).min(grid.width - 1);
+            let j = (py.floor().max(0.0) as usize).min(grid.height - 1);
             cov.push((i, j, 1.0));
         }
     }
@@ -675,91 +1121,341 @@ fn draw_sun(grid: &PixelGrid, disc: &SunDisc, pixels: &mut [[f32; 3]], enc: &Enc
         .map(|&(i, j, f)| f * pixel_solid_angle(grid, i, j))
         .sum();
     if weight <= 0.0 {
-        return;
+        return Vec::new();
     }
-    let l = enc.encode(disc.xyz());
     let seen = disc.solid_angle() * visible_fraction(disc);
-    for (i, j, f) in cov {
-        let fnorm = f * seen / weight;
-        let p = &mut pixels[j * grid.width + i];
-        for k in 0..3 {
-            p[k] = ((1.0 - f.min(1.0)) * p[k] as f64 + fnorm * l[k]) as f32;
+    cov.into_iter()
+        .map(|(i, j, f)| {
+            let fnorm = f * seen / weight;
+            (i, j, 1.0 - f.min(1.0), l.map(|c| fnorm * c))
+        })
+        .collect()
+}
+
+/// Renders `src` in strips of about [`STRIP_PIXELS`] pixels, each strip cut into tasks of
+/// `task_rows` rows done in parallel by `work(rows, pixels)`; the results come back in row order
+/// to `sink`, strip by strip, so that memory stays bounded. `progress(rows done, height)` after
+/// each strip.
+fn stream_rows<T: Send>(
+    src: &dyn PixelRows,
+    task_rows: usize,
+    work: impl Fn(Range<usize>, &[[f32; 3]]) -> Result<T, EnvMapError> + Sync,
+    mut sink: impl FnMut(T) -> Result<(), EnvMapError>,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<DiagnosticLog, EnvMapError> {
+    let (w, h) = (src.width(), src.height());
+    let tasks_per_strip = (STRIP_PIXELS / (w * task_rows)).max(1);
+    let tasks: Vec<Range<usize>> = (0..h)
+        .step_by(task_rows)
+        .map(|j| j..(j + task_rows).min(h))
+        .collect();
+    let mut log = DiagnosticLog::new();
+    for strip in tasks.chunks(tasks_per_strip) {
+        let done: Vec<Result<(T, DiagnosticLog), EnvMapError>> = strip
+            .par_iter()
+            .map(|rows| {
+                let mut px = vec![[0f32; 3]; rows.len() * w];
+                let l = src.rows(rows.clone(), &mut px)?;
+                Ok((work(rows.clone(), &px)?, l))
+            })
+            .collect();
+        for d in done {
+            let (t, l) = d?;
+            log.merge(l);
+            sink(t)?;
         }
+        progress(strip.last().map_or(h, |r| r.end), h);
+    }
+    Ok(log)
+}
+
+/// Writes an OpenEXR file (single part, scan lines, increasing y): 32-bit float `B`, `G`, `R`
+/// channels, the encoding's primaries in the standard `chromaticities` attribute, every metadata
+/// entry as a `string` attribute `skylum.NAME`, pixel data with `compression`. Rows are rendered
+/// and compressed in parallel, strip by strip ([`STRIP_PIXELS`]); `progress(rows, height)` after
+/// each strip. Returns the findings about the directions (for an [`EnvMapRenderer`]).
+///
+/// Reproducible: the header is built here with its attributes in name order (the order the
+/// OpenEXR library writes, its header being a sorted map) and the chunks in increasing y, so the
+/// same map gives the same bytes. The file appears atomically ([`write_atomically`]); a map with
+/// a non-finite pixel is refused and leaves nothing behind.
+pub fn write_exr(
+    src: &dyn PixelRows,
+    path: &Path,
+    compression: Compression,
+    mut progress: impl FnMut(usize, usize),
+) -> Result<DiagnosticLog, EnvMapError> {
+    let (w, h) = (src.width(), src.height());
+    let lpb = compression.lines_per_block();
+    let blocks = h.div_ceil(lpb);
+    let header = exr_header(src, compression);
+    // The exr crate's description of the layer, for its compressors.
+    let exr_header = exr::meta::header::Header::new(
+        exr::meta::attribute::Text::from("skylum"),
+        (w, h),
+        ["B", "G", "R"]
+            .into_iter()
+            .map(|n| {
+                exr::meta::attribute::ChannelDescription::new(
+                    n,
+                    exr::meta::attribute::SampleType::F32,
+                    false,
+                )
+            })
+            .collect(),
+    )
+    .with_encoding(
+        compression.exr(),
+        exr::meta::BlockDescription::ScanLines,
+        exr::meta::attribute::LineOrder::Increasing,
+    );
+    // A task: 16 (or 32) rows, one or more chunks.
+    let task_rows = lpb * (16 / lpb).max(1);
+    let mut outcome: Option<Result<DiagnosticLog, EnvMapError>> = None;
+    let written = write_atomically(path, |tmp| {
+        let file = std::fs::File::create(tmp).map_err(|e| e.to_string())?;
+        let mut out = std::io::BufWriter::with_capacity(1 << 20, file);
+        let io = |e: std::io::Error| EnvMapError::Invalid(e.to_string());
+        let mut run = || -> Result<DiagnosticLog, EnvMapError> {
+            out.write_all(&header).map_err(io)?;
+            out.write_all(&vec![0u8; 8 * blocks]).map_err(io)?;
+            let mut offsets: Vec<u64> = Vec::with_capacity(blocks);
+            let mut pos = (header.len() + 8 * blocks) as u64;
+            let log = stream_rows(
+                src,
+                task_rows,
+                |rows, px| {
+                    let mut chunks = Vec::new();
+                    for y0 in rows.clone().step_by(lpb) {
+                        let y1 = (y0 + lpb).min(rows.end);
+                        let part = &px[(y0 - rows.start) * w..(y1 - rows.start) * w];
+                        let data = match compression {
+                            Compression::None => planar_le(part, w),
+                            c => {
+                                let section = exr::meta::attribute::IntegerBounds::new(
+                                    (0, y0 as i32),
+                                    (w, y1 - y0),
+                                );
+                                c.exr()
+                                    .compress_image_section_to_le(
+                                        &exr_header,
+                                        planar_native(part, w),
+                                        section,
+                                    )
+                                    .map_err(|e| {
+                                        EnvMapError::Invalid(format!("EXR compression: {e}"))
+                                    })?
+                            }
+                        };
+                        chunks.push((y0, data));
+                    }
+                    Ok(chunks)
+                },
+                |chunks| {
+                    for (y0, data) in chunks {
+                        offsets.push(pos);
+                        out.write_all(&(y0 as i32).to_le_bytes()).map_err(io)?;
+                        out.write_all(&(data.len() as i32).to_le_bytes())
+                            .map_err(io)?;
+                        out.write_all(&data).map_err(io)?;
+                        pos += 8 + data.len() as u64;
+                    }
+                    Ok(())
+                },
+                &mut progress,
+            )?;
+            let mut table = Vec::with_capacity(8 * blocks);
+            for o in &offsets {
+                table.extend_from_slice(&o.to_le_bytes());
+            }
+            out.seek(SeekFrom::Start(header.len() as u64)).map_err(io)?;
+            out.write_all(&table).map_err(io)?;
+            out.flush().map_err(io)?;
+            Ok(log)
+        };
+        match run() {
+            Ok(log) => {
+                outcome = Some(Ok(log));
+                Ok(())
+            }
+            Err(EnvMapError::Invalid(m)) => Err(m),
+            Err(e) => {
+                let m = e.to_string();
+                outcome = Some(Err(e));
+                Err(m)
+            }
+        }
+    });
+    finish(written, outcome)
+}
+
+/// The writers' result: a refusal found while rendering wins over the write error it caused.
+fn finish(
+    written: Result<(), RenderError>,
+    outcome: Option<Result<DiagnosticLog, EnvMapError>>,
+) -> Result<DiagnosticLog, EnvMapError> {
+    match (written, outcome) {
+        (_, Some(Err(e))) => Err(e),
+        (Err(e), _) => Err(EnvMapError::Write(e)),
+        (Ok(()), Some(Ok(log))) => Ok(log),
+        (Ok(()), None) => Ok(DiagnosticLog::new()),
     }
 }
 
-/// Writes an OpenEXR file: 32-bit float RGB, uncompressed scan lines, the encoding's primaries
-/// in the standard `chromaticities` attribute, and every metadata entry as a text attribute
-/// `skylum.NAME`.
-pub fn write_exr(map: &EnvMap, path: &Path) -> Result<(), RenderError> {
-    use exr::meta::attribute::{AttributeValue, Chromaticities, Text};
-    use exr::prelude::*;
-    let (w, h) = (map.width, map.height);
-    let channels = SpecificChannels::rgb(|Vec2(x, y): Vec2<usize>| {
-        let p = map.pixels[y * w + x];
-        (p[0], p[1], p[2])
-    });
-    let mut attrs = LayerAttributes::named("skylum envmap");
-    attrs.software_name = Some(Text::from(
-        format!("skylum {}", env!("CARGO_PKG_VERSION")).as_str(),
+/// One block's pixels as OpenEXR lays them out: per line, all `B`, then all `G`, then all `R`
+/// (channels in name order), native-endian `f32`.
+fn planar_native(px: &[[f32; 3]], w: usize) -> Vec<u8> {
+    let mut v = Vec::with_capacity(px.len() * 12);
+    for line in px.chunks(w) {
+        for c in [2, 1, 0] {
+            for p in line {
+                v.extend_from_slice(&p[c].to_ne_bytes());
+            }
+        }
+    }
+    v
+}
+
+/// [`planar_native`] in little-endian bytes, the file's (uncompressed) layout.
+fn planar_le(px: &[[f32; 3]], w: usize) -> Vec<u8> {
+    let mut v = Vec::with_capacity(px.len() * 12);
+    for line in px.chunks(w) {
+        for c in [2, 1, 0] {
+            for p in line {
+                v.extend_from_slice(&p[c].to_le_bytes());
+            }
+        }
+    }
+    v
+}
+
+/// The OpenEXR header: magic number, version 2 (single-part scan lines; the long-names flag if a
+/// name exceeds 31 bytes), the attributes sorted by name, the terminating null byte (OpenEXR
+/// file layout, "Header").
+fn exr_header(src: &dyn PixelRows, compression: Compression) -> Vec<u8> {
+    let (w, h) = (src.width() as i32, src.height() as i32);
+    let mut attrs: Vec<(String, &'static str, Vec<u8>)> = Vec::new();
+    let mut channels = Vec::new();
+    for name in ["B", "G", "R"] {
+        channels.extend_from_slice(name.as_bytes());
+        channels.push(0);
+        channels.extend_from_slice(&2i32.to_le_bytes()); // FLOAT
+        channels.extend_from_slice(&[0, 0, 0, 0]); // pLinear, reserved
+        channels.extend_from_slice(&1i32.to_le_bytes()); // xSampling
+        channels.extend_from_slice(&1i32.to_le_bytes()); // ySampling
+    }
+    channels.push(0);
+    attrs.push(("channels".into(), "chlist", channels));
+    attrs.push((
+        "compression".into(),
+        "compression",
+        vec![compression.code()],
     ));
-    let layer = Layer::new(
-        (w, h),
-        attrs,
-        exr::prelude::Encoding::UNCOMPRESSED,
-        channels,
-    );
-    let mut image = Image::from_layer(layer);
-    if let Some((p, wh)) = map.chromaticities {
-        let v = |c: [f64; 2]| Vec2(c[0] as f32, c[1] as f32);
-        image.attributes.chromaticities = Some(Chromaticities {
-            red: v(p[0]),
-            green: v(p[1]),
-            blue: v(p[2]),
-            white: v(wh),
-        });
+    let window: Vec<u8> = [0, 0, w - 1, h - 1]
+        .iter()
+        .flat_map(|v: &i32| v.to_le_bytes())
+        .collect();
+    attrs.push(("dataWindow".into(), "box2i", window.clone()));
+    attrs.push(("displayWindow".into(), "box2i", window));
+    attrs.push(("lineOrder".into(), "lineOrder", vec![0])); // INCREASING_Y
+    attrs.push((
+        "pixelAspectRatio".into(),
+        "float",
+        1f32.to_le_bytes().to_vec(),
+    ));
+    attrs.push((
+        "screenWindowCenter".into(),
+        "v2f",
+        [0f32, 0.0].iter().flat_map(|v| v.to_le_bytes()).collect(),
+    ));
+    attrs.push((
+        "screenWindowWidth".into(),
+        "float",
+        1f32.to_le_bytes().to_vec(),
+    ));
+    if let Some((p, wh)) = src.chromaticities() {
+        let v: Vec<u8> = [p[0], p[1], p[2], wh]
+            .iter()
+            .flat_map(|c| [c[0] as f32, c[1] as f32])
+            .flat_map(|f| f.to_le_bytes())
+            .collect();
+        attrs.push(("chromaticities".into(), "chromaticities", v));
     }
-    for (k, v) in &map.metadata {
-        image.attributes.other.insert(
-            Text::from(format!("skylum.{k}").as_str()),
-            AttributeValue::Text(Text::from(v.as_str())),
-        );
+    for (k, v) in src.metadata() {
+        attrs.push((format!("skylum.{k}"), "string", v.as_bytes().to_vec()));
     }
-    write_atomically(path, |tmp| {
-        image
-            .write()
-            .non_parallel()
-            .to_file(tmp)
-            .map_err(|e| e.to_string())
-    })
+    attrs.sort_by(|a, b| a.0.cmp(&b.0));
+    attrs.dedup_by(|a, b| a.0 == b.0);
+    let long = attrs.iter().any(|(n, t, _)| n.len() > 31 || t.len() > 31);
+    let mut out = vec![0x76, 0x2f, 0x31, 0x01];
+    let version: u32 = 2 | if long { 0x400 } else { 0 };
+    out.extend_from_slice(&version.to_le_bytes());
+    for (name, ty, value) in attrs {
+        out.extend_from_slice(name.as_bytes());
+        out.push(0);
+        out.extend_from_slice(ty.as_bytes());
+        out.push(0);
+        out.extend_from_slice(&(value.len() as i32).to_le_bytes());
+        out.extend_from_slice(&value);
+    }
+    out.push(0);
+    out
 }
 
 /// Writes a Radiance HDR (RGBE) file: the `#?RADIANCE` header with `FORMAT=32-bit_rle_rgbe`,
-/// `PRIMARIES=` for a colour encoding, one `SKYLUM_NAME=value` line per metadata entry, then flat
-/// (not run-length encoded) scan lines from the top (`-Y H +X W`). RGBE holds no negative values:
-/// those are written as 0 (the EXR keeps them).
-pub fn write_hdr(map: &EnvMap, path: &Path) -> Result<(), RenderError> {
-    let mut bytes = Vec::with_capacity(map.width * map.height * 4 + 4096);
+/// `PRIMARIES=` for a colour encoding, one `SKYLUM_NAME=value` line per metadata entry (in the
+/// map's order), then flat (not run-length encoded) scan lines from the top (`-Y H +X W`),
+/// rendered strip by strip ([`STRIP_PIXELS`]). RGBE holds no negative values: those are written
+/// as 0 (the EXR keeps them). Same input, same bytes.
+pub fn write_hdr(
+    src: &dyn PixelRows,
+    path: &Path,
+    mut progress: impl FnMut(usize, usize),
+) -> Result<DiagnosticLog, EnvMapError> {
     let mut header = String::from("#?RADIANCE\n");
     header.push_str("FORMAT=32-bit_rle_rgbe\n");
-    if let Some((p, w)) = map.chromaticities {
+    if let Some((p, w)) = src.chromaticities() {
         header.push_str(&format!(
             "PRIMARIES= {} {} {} {} {} {} {} {}\n",
             p[0][0], p[0][1], p[1][0], p[1][1], p[2][0], p[2][1], w[0], w[1]
         ));
     }
-    for (k, v) in &map.metadata {
+    for (k, v) in src.metadata() {
         let v = v.replace('\n', " ");
         header.push_str(&format!("SKYLUM_{}={v}\n", k.to_ascii_uppercase()));
     }
-    header.push_str(&format!("\n-Y {} +X {}\n", map.height, map.width));
-    bytes.extend_from_slice(header.as_bytes());
-    for p in &map.pixels {
-        bytes.extend_from_slice(&rgbe(*p));
-    }
-    write_atomically(path, |tmp| {
-        std::fs::write(tmp, &bytes).map_err(|e| e.to_string())
-    })
+    header.push_str(&format!("\n-Y {} +X {}\n", src.height(), src.width()));
+    let mut outcome: Option<Result<DiagnosticLog, EnvMapError>> = None;
+    let written = write_atomically(path, |tmp| {
+        let file = std::fs::File::create(tmp).map_err(|e| e.to_string())?;
+        let mut out = std::io::BufWriter::with_capacity(1 << 20, file);
+        let io = |e: std::io::Error| EnvMapError::Invalid(e.to_string());
+        let mut run = || -> Result<DiagnosticLog, EnvMapError> {
+            out.write_all(header.as_bytes()).map_err(io)?;
+            let log = stream_rows(
+                src,
+                16,
+                |_, px| Ok(px.iter().flat_map(|p| rgbe(*p)).collect::<Vec<u8>>()),
+                |bytes| out.write_all(&bytes).map_err(io),
+                &mut progress,
+            )?;
+            out.flush().map_err(io)?;
+            Ok(log)
+        };
+        match run() {
+            Ok(log) => {
+                outcome = Some(Ok(log));
+                Ok(())
+            }
+            Err(EnvMapError::Invalid(m)) => Err(m),
+            Err(e) => {
+                let m = e.to_string();
+                outcome = Some(Err(e));
+                Err(m)
+            }
+        }
+    });
+    finish(written, outcome)
 }
 
 /// Ward's RGBE: a shared exponent `e` with `max(r, g, b) = m 2^e`, `m` in `[0.5, 1)`, and each
@@ -825,7 +1521,7 @@ mod tests {
         let o = opts(Layout::Equirect, 256, 128);
         let map = render(&sky, "preetham:T=2.5", None, &o).unwrap();
         let p = tmp("sky.exr");
-        write_exr(&map, &p).unwrap();
+        write_exr(&map, &p, Compression::None, |_, _| {}).unwrap();
         let back = image::open(&p).unwrap().to_rgb32f();
         assert_eq!(back.dimensions(), (256, 128));
         let grid = o.layout.grid(256, 128);
@@ -859,7 +1555,7 @@ mod tests {
         o.units = Units::Luminance;
         let map = render(&sky, "cie:type=12,Lz=5000", None, &o).unwrap();
         let p = tmp("sky.hdr");
-        write_hdr(&map, &p).unwrap();
+        write_hdr(&map, &p, |_, _| {}).unwrap();
         let back = image::open(&p).unwrap().to_rgb32f();
         assert_eq!(back.dimensions(), (128, 64));
         let grid = o.layout.grid(128, 64);

@@ -343,8 +343,16 @@ pub fn daylight_locus(cct_k: f64) -> Result<[f64; 2], Error> {
     Ok([x, y])
 }
 
-/// Chromaticity of CIE standard illuminant D65 (CIE 15:2004 table T.3, 2-degree observer).
-pub const D65_XY: [f64; 2] = [0.31272, 0.32903];
+/// Chromaticity of CIE standard illuminant D65, the one D65 white of skylum: `x = 0.3127,
+/// y = 0.3290`, as ITU-R BT.709-6 (item 1.4) and IEC 61966-2-1:1999 (table 1) define the white of
+/// Rec. 709 / sRGB, and as OpenEXR's default `chromaticities` and every sRGB file carry it.
+///
+/// CIE 15:2004 table T.3 gives the tabulated D65 spectrum's chromaticity to five decimals,
+/// 0.31272, 0.32903; the four-decimal value is its rounding and is the one colour encodings are
+/// built on. skylum used both once (the sky's white and the encoding's), so a D65 sky did not
+/// encode neutral (R, G, B apart by 3e-4); now the sky's white ([`White::D65`]), [`SRGB_WHITE`]
+/// and [`XYZ_TO_SRGB`] are all this constant.
+pub const D65_XY: [f64; 2] = [0.3127, 0.3290];
 
 /// A white: the chromaticity given to models that have luminance only (the CIE skies).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -475,15 +483,24 @@ pub fn rgb_to_xyz_matrix(primaries: [[f64; 2]; 3], white: [f64; 2]) -> Mat3 {
 
 /// sRGB (ITU-R BT.709) primaries, `[x, y]` of R, G, B (IEC 61966-2-1:1999 table 1).
 pub const SRGB_PRIMARIES: [[f64; 2]; 3] = [[0.64, 0.33], [0.30, 0.60], [0.15, 0.06]];
-/// sRGB white, D65 as IEC 61966-2-1:1999 rounds it.
-pub const SRGB_WHITE: [f64; 2] = [0.3127, 0.3290];
+/// sRGB white: [`D65_XY`] (IEC 61966-2-1:1999 table 1).
+pub const SRGB_WHITE: [f64; 2] = D65_XY;
 
-/// `XYZ -> linear sRGB`, the 4-decimal matrix printed in IEC 61966-2-1:1999 eq. (5) (white D65
-/// maps to `R = G = B`; `Y = 1` to about 1).
+/// `XYZ -> linear sRGB`: the inverse of the `RGB -> XYZ` matrix of the sRGB primaries and white
+/// [`D65_XY`] (SMPTE RP 177-1993 section 3.3, [`rgb_to_xyz_matrix`]), in full double precision
+/// (computed in exact rational arithmetic, then rounded to `f64`). IEC 61966-2-1:1999 eq. (5)
+/// prints a four-decimal matrix (3.2406, -1.5372, -0.4986, ...), within 4e-4 of this one, that
+/// sends D65 to `R, G, B = 0.99984, 1.00010, 1.00007`; this one sends it to `R = G = B` within
+/// 1e-15.
+#[allow(clippy::excessive_precision)]
 pub const XYZ_TO_SRGB: Mat3 = [
-    [3.2406, -1.5372, -0.4986],
-    [-0.9689, 1.8758, 0.0415],
-    [0.0557, -0.2040, 1.0570],
+    [3.2409699419045213, -1.5373831775700935, -0.4986107602930033],
+    [-0.9692436362808798, 1.8759675015077206, 0.04155505740717561],
+    [
+        0.05563007969699361,
+        -0.20397695888897657,
+        1.0569715142428786,
+    ],
 ];
 
 /// Linear sRGB (no transfer curve: scene-linear, for HDR files) from absolute XYZ. The scale is
@@ -603,6 +620,32 @@ mod tests {
     }
 
     #[test]
+    fn one_d65_white_encodes_neutral() {
+        // Issue 10 item 18: the sky's D65 and the encoding's are one constant, and the matrix
+        // sends it to R = G = B.
+        assert_eq!(White::D65.chromaticity(), SRGB_WHITE);
+        let [x, y] = D65_XY;
+        let rgb = xyz_to_linear_srgb([x / y, 1.0, (1.0 - x - y) / y]);
+        for c in rgb {
+            assert!((c - 1.0).abs() < 1e-12, "{rgb:?}");
+        }
+        // The literal is the inverse of the matrix built from the primaries and the white, and
+        // within 4e-4 of the four-decimal matrix printed in IEC 61966-2-1:1999 eq. (5).
+        let inv = mat3_inverse(&rgb_to_xyz_matrix(SRGB_PRIMARIES, D65_XY)).unwrap();
+        let iec = [
+            [3.2406, -1.5372, -0.4986],
+            [-0.9689, 1.8758, 0.0415],
+            [0.0557, -0.2040, 1.0570],
+        ];
+        for i in 0..3 {
+            for j in 0..3 {
+                assert!((inv[i][j] - XYZ_TO_SRGB[i][j]).abs() < 1e-13);
+                assert!((XYZ_TO_SRGB[i][j] - iec[i][j]).abs() <= 0.0004, "{i} {j}");
+            }
+        }
+    }
+
+    #[test]
     fn daylight_basis_reproduces_d65() {
         // The basis weighted for D65's chromaticity gives back that chromaticity (issue 6).
         let [x, y] = daylight_relative(0.3127, 0.3290).chromaticity();
@@ -646,23 +689,6 @@ mod tests {
         assert!(close(s.luminance(), 5000.0, 1e-9));
         let [x, y] = s.chromaticity();
         assert!(close(x, 0.28, 1e-3) && close(y, 0.29, 1e-3), "{x} {y}");
-    }
-
-    #[test]
-    fn srgb_matrix_matches_its_primaries() {
-        // The printed 4-decimal matrix against the inverse of the matrix derived from the
-        // primaries and white (SMPTE RP 177): 3.24097 vs 3.2406, so to 5e-4 (the standard's
-        // matrix was rounded from an older derivation).
-        let derived = mat3_inverse(&rgb_to_xyz_matrix(SRGB_PRIMARIES, SRGB_WHITE)).unwrap();
-        for i in 0..3 {
-            for j in 0..3 {
-                assert!(close(derived[i][j], XYZ_TO_SRGB[i][j], 5e-4), "{i}{j}");
-            }
-        }
-        let w = xyz_to_linear_srgb(xyy_to_xyz(0.3127, 0.3290, 1.0));
-        for c in w {
-            assert!(close(c, 1.0, 1e-3), "{w:?}");
-        }
     }
 
     #[test]

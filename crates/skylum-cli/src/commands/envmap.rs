@@ -4,10 +4,15 @@
 use crate::cli_error::CliError;
 use crate::commands::{parse_model, warn};
 use crate::sun_args::SunArgs;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use skylum::colour::White;
 use skylum::models::Model;
 use skylum::sunlight::SunDisc;
-use skylum_render::envmap::{self, Encoding, EnvMapOptions, Ground, Layout, Units, MAX_SIDE};
+use skylum_render::envmap::{
+    self, Compression, Encoding, EnvMapError, EnvMapOptions, EnvMapRenderer, Ground, Layout,
+    PixelRows, Units, MAX_SIDE,
+};
+use skylum_render::output;
 use std::path::{Path, PathBuf};
 
 #[derive(clap::Args, Debug)]
@@ -39,13 +44,25 @@ pub struct Args {
     /// White for models without colour (the CIE skies): D65 or a daylight CCT in K (4000..=25000).
     #[arg(long, value_name = "W", default_value = "D65")]
     white: String,
-    /// Units: radiance (W m^-2 sr^-1, XYZ / 683 lm/W) or luminance (cd/m^2).
-    #[arg(long, value_name = "U", default_value = "radiance")]
-    units: String,
+    /// Units: radiance (W m^-2 sr^-1, XYZ / 683 lm/W), luminance (cd/m^2) or relative (Y =
+    /// luminance / zenith luminance, 1 at the zenith). Default: radiance for a sky with an
+    /// absolute scale, relative for one without (e.g. cie:type=12 without Lz=/Dv=). A sky
+    /// without an absolute scale, or whose zenith luminance is not a number at this sun (e.g.
+    /// zenith=kd with the sun on the horizon), is refused in radiance or luminance units: its
+    /// pixels are never labelled absolute.
+    #[arg(long, value_name = "U")]
+    units: Option<String>,
     /// Colour encoding: srgb (linear Rec. 709), aces (ACES2065-1) or grey (luminance only).
     #[arg(long, value_name = "E", default_value = "srgb")]
     encoding: String,
-    /// The output file, .exr or .hdr.
+    /// OpenEXR compression of the 32-bit float pixels: none, rle, zips, zip, piz (lossless) or
+    /// pxr24 (floats rounded to 24 bits). Default rle: as fast as none, and the black ground
+    /// costs next to nothing; zip or piz give the smallest files, slower. Not for .hdr.
+    #[arg(long, value_name = "C")]
+    compression: Option<String>,
+    /// The output file, .exr or .hdr. Memory stays bounded at any size (rows are rendered and
+    /// written in strips); a map with a NaN or infinite pixel is refused and nothing is written.
+    /// The same command writes the same bytes.
     #[arg(short = 'o', long = "output", value_name = "FILE.exr|FILE.hdr")]
     output: PathBuf,
 }
@@ -91,7 +108,8 @@ pub fn parse_size(text: &str) -> Result<(usize, usize), CliError> {
 }
 
 pub fn run(args: Args) -> Result<(), CliError> {
-    // Everything the user typed is checked before any work.
+    // Everything the user typed is checked before any work: names, sizes, the output's folder,
+    // the model and the sun, and what the sky can give.
     let format = format_of(&args.output)?;
     let layout = Layout::from_name(&args.layout).ok_or_else(|| {
         CliError::input(format!(
@@ -109,14 +127,13 @@ pub fn run(args: Args) -> Result<(), CliError> {
     let ground =
         Ground::parse(&args.ground).map_err(|e| CliError::input(format!("--ground: {e}")))?;
     let white = White::parse(&args.white).map_err(|e| CliError::input(format!("--white: {e}")))?;
-    let units = match args.units.as_str() {
-        "radiance" => Units::Radiance,
-        "luminance" => Units::Luminance,
-        u => {
-            return Err(CliError::input(format!(
-                "--units {u}: expected radiance or luminance"
-            )))
-        }
+    let units = match args.units.as_deref() {
+        None => None,
+        Some(u) => Some(Units::from_name(u).ok_or_else(|| {
+            CliError::input(format!(
+                "--units {u}: expected radiance, luminance or relative"
+            ))
+        })?),
     };
     let encoding = match args.encoding.as_str() {
         "srgb" => Encoding::LinearSrgb,
@@ -128,26 +145,45 @@ pub fn run(args: Args) -> Result<(), CliError> {
             )))
         }
     };
-    let opts = EnvMapOptions {
-        layout,
-        width,
-        height,
-        ground,
-        white,
-        units,
-        encoding,
-        include_sky: !args.no_sky,
+    let compression = match (args.compression.as_deref(), format) {
+        (None, _) => Compression::default(),
+        (Some(c), Format::Hdr) => {
+            return Err(CliError::input(format!(
+                "--compression {c}: applies to .exr files only (a .hdr is written flat)"
+            )))
+        }
+        (Some(c), Format::Exr) => Compression::from_name(c).ok_or_else(|| {
+            CliError::input(format!(
+                "--compression {c}: expected {}",
+                Compression::ALL.map(|c| c.name()).join(", ")
+            ))
+        })?,
     };
     if args.no_sky && !args.sun_disc {
         return Err(CliError::input(
             "--no-sky without --sun: nothing to draw; add --sun for the sun alone",
         ));
     }
+    let mut opts = EnvMapOptions {
+        layout,
+        width,
+        height,
+        ground,
+        white,
+        units: units.unwrap_or_default(),
+        encoding,
+        include_sky: !args.no_sky,
+    };
     opts.check()
         .map_err(|e| CliError::input(format!("--size/--layout: {e}")))?;
+    output::check_output("-o", &args.output).map_err(CliError::input)?;
     let model = parse_model(&args.model)?;
     let sun = args.sun_position.sun()?;
     let sky = model.sky(sun)?;
+    if units.is_none() && sky.zenith().luminance.is_none() {
+        // A relative-only sky: relative units unless asked otherwise (then refused below).
+        opts.units = Units::Relative;
+    }
     let disc = if args.sun_disc {
         let t = match (&model, args.sun_turbidity) {
             (_, Some(t)) => t,
@@ -167,19 +203,48 @@ pub fn run(args: Args) -> Result<(), CliError> {
     } else {
         None
     };
-    let map = envmap::render(&sky, &model.spec(), disc.as_ref(), &opts)
-        .map_err(|e| CliError::input(format!("--model {}: {e}", model.spec())))?;
-    warn(&map.diagnostics);
-    let written = match format {
-        Format::Exr => envmap::write_exr(&map, &args.output),
-        Format::Hdr => envmap::write_hdr(&map, &args.output),
+    let spec = model.spec();
+    let renderer = EnvMapRenderer::new(&sky, &spec, disc.as_ref(), &opts)
+        .map_err(|e| CliError::input(format!("--model {spec}: {e}")))?;
+    warn(renderer.sky_diagnostics());
+    // A bar for maps that take more than a moment (about 1 s per 16 Mpixel on 2 cores).
+    let bar = (width * height >= 16 << 20).then(|| {
+        let bar = ProgressBar::with_draw_target(Some(height as u64), ProgressDrawTarget::stderr());
+        bar.set_style(
+            ProgressStyle::with_template("envmap [{bar:40}] {pos}/{len} rows")
+                .expect("valid template")
+                .progress_chars("=> "),
+        );
+        bar
+    });
+    let progress = |done: usize, _total: usize| {
+        if let Some(b) = &bar {
+            b.set_position(done as u64);
+        }
     };
-    written.map_err(|e| CliError::io("writing the map", std::io::Error::other(e.to_string())))?;
+    let written = match format {
+        Format::Exr => envmap::write_exr(&renderer, &args.output, compression, progress),
+        Format::Hdr => envmap::write_hdr(&renderer, &args.output, progress),
+    };
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    let log = match written {
+        Ok(log) => log,
+        Err(EnvMapError::Write(e)) => return Err(e.into()),
+        Err(e) => return Err(CliError::input(format!("--model {spec}: {e}"))),
+    };
+    warn(&log);
     crate::say!(
-        "wrote {} ({width}x{height} {}, {})",
+        "wrote {} ({width}x{height} {}{}, {})",
         args.output.display(),
         args.layout,
-        map.metadata
+        match format {
+            Format::Exr => format!(", {} compression", compression.name()),
+            Format::Hdr => String::new(),
+        },
+        renderer
+            .metadata()
             .iter()
             .find(|(k, _)| k == "units")
             .map(|(_, v)| v.as_str())
