@@ -154,3 +154,293 @@ fn bad_input_is_status_2_with_a_message() {
         "nothing written for bad input"
     );
 }
+
+fn run_ok(args: &[&str]) -> std::process::Output {
+    let out = skylum(args);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    out
+}
+
+/// The header of an EXR: every attribute's name, in file order.
+fn exr_attribute_names(bytes: &[u8]) -> Vec<String> {
+    let mut names = Vec::new();
+    let mut k = 8;
+    while bytes[k] != 0 {
+        let end = k + bytes[k..].iter().position(|&b| b == 0).unwrap();
+        names.push(String::from_utf8_lossy(&bytes[k..end]).into_owned());
+        let t = end + 1 + bytes[end + 1..].iter().position(|&b| b == 0).unwrap();
+        let size = i32::from_le_bytes(bytes[t + 1..t + 5].try_into().unwrap()) as usize;
+        k = t + 5 + size;
+    }
+    names
+}
+
+#[test]
+fn same_command_same_bytes() {
+    // Issue 10 item 14: the EXR attribute order varied from run to run; now the header is in
+    // name order and every byte repeats. The same for HDR, and for each compression.
+    for (name, extra) in [
+        ("r.exr", vec![]),
+        ("r-zip.exr", vec!["--compression", "zip"]),
+        ("r-piz.exr", vec!["--compression", "piz"]),
+        ("r.hdr", vec![]),
+    ] {
+        let p = tmp(name);
+        let mut runs = Vec::new();
+        for _ in 0..2 {
+            let mut a = vec![
+                "envmap",
+                "--model",
+                "preetham:T=2.5",
+                "--sun-zenith",
+                "50",
+                "--sun-azimuth",
+                "135",
+                "--sun",
+                "--size",
+                "256x128",
+                "-o",
+                p.to_str().unwrap(),
+            ];
+            a.extend_from_slice(&extra);
+            run_ok(&a);
+            runs.push(std::fs::read(&p).unwrap());
+        }
+        assert!(runs[0] == runs[1], "{name}: two runs wrote different bytes");
+        if name.ends_with(".exr") {
+            let names = exr_attribute_names(&runs[0]);
+            let mut sorted = names.clone();
+            sorted.sort();
+            assert_eq!(names, sorted, "attributes in name order");
+            assert!(names.contains(&"skylum.model".to_string()), "{names:?}");
+        }
+    }
+}
+
+#[test]
+fn non_finite_pixels_are_refused() {
+    // Issue 10 item 11: preetham:T=1e308 wrote 49,152 NaN/inf pixels of 98,304 with status 0.
+    // Now refused, status 2, nothing written: in absolute units its zenith luminance (inf) is
+    // no scale, and in relative units the pixels themselves are not numbers.
+    let p = tmp("nan.exr");
+    let o = p.to_str().unwrap();
+    let base = [
+        "envmap",
+        "--model",
+        "preetham:T=1e308",
+        "--sun-zenith",
+        "40",
+    ];
+    let mut a = base.to_vec();
+    a.extend_from_slice(&["--size", "256x128", "-o", o]);
+    assert_bad(&skylum(&a), &["absolute scale", "zenith luminance NaN"]);
+    a.extend_from_slice(&["--units", "relative"]);
+    assert_bad(&skylum(&a), &["not a finite number", "nothing was written"]);
+    assert!(!p.exists());
+    let h = tmp("nan.hdr");
+    let mut a = base.to_vec();
+    a.extend_from_slice(&["--units", "relative", "-o", h.to_str().unwrap()]);
+    assert_bad(&skylum(&a), &["not a finite number"]);
+    assert!(!h.exists());
+    // No temporary file is left behind either.
+    let left: Vec<_> = std::fs::read_dir(p.parent().unwrap())
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().contains("nan."))
+        .collect();
+    assert!(left.is_empty(), "{left:?}");
+}
+
+/// The value at the zenith of an equirect EXR (grey encoding): the mean of the top row, a ring
+/// round the zenith (the first-order gradient across it cancels).
+fn zenith_value(path: &std::path::Path) -> f32 {
+    let img = image::open(path).unwrap().to_rgb32f();
+    let w = img.width();
+    (0..w).map(|i| img.get_pixel(i, 0).0[1]).sum::<f32>() / w as f32
+}
+
+#[test]
+fn no_absolute_scale_is_never_labelled_absolute() {
+    // Issue 10 item 11: cie:type=12,Dv=20000,zenith=kd at sun zenith 90 has Lz = NaN; the map
+    // held the pixels of Lz = 1 labelled W m^-2 sr^-1. Now refused in absolute units, and
+    // written in relative units on request.
+    let p = tmp("kd.exr");
+    let o = p.to_str().unwrap();
+    let base = [
+        "envmap",
+        "--model",
+        "cie:type=12,Dv=20000,zenith=kd",
+        "--sun-zenith",
+        "90",
+        "--size",
+        "64x32",
+        "--encoding",
+        "grey",
+        "-o",
+        o,
+    ];
+    assert_bad(&skylum(&base), &["absolute scale", "--units relative"]);
+    let mut a = base.to_vec();
+    a.extend_from_slice(&["--units", "luminance"]);
+    assert_bad(&skylum(&a), &["absolute scale"]);
+    assert!(!p.exists());
+    let mut a = base.to_vec();
+    a.extend_from_slice(&["--units", "relative"]);
+    run_ok(&a);
+    let bytes = std::fs::read(&p).unwrap();
+    let t = String::from_utf8_lossy(&bytes);
+    assert!(t.contains("relative to the zenith luminance"), "units");
+    assert!(!t.contains("W m^-2 sr^-1"), "no absolute label");
+    // The top row is 2.8 deg from the zenith: within 2 % of 1.
+    let z = zenith_value(&p);
+    assert!((z - 1.0).abs() < 0.02, "{z}");
+}
+
+#[test]
+fn relative_sky_units_and_header_agree() {
+    // Issue 10 item 18: cie:type=12 (relative only) with --units radiance stored zenith = 1/683
+    // under "relative to the zenith luminance". Now a relative sky is written in relative units
+    // (zenith 1) by default, and radiance or luminance units for it are refused.
+    let p = tmp("rel.exr");
+    let o = p.to_str().unwrap();
+    let base = [
+        "envmap",
+        "--model",
+        "cie:type=12",
+        "--sun-zenith",
+        "40",
+        "--size",
+        "512x256",
+        "--encoding",
+        "grey",
+        "-o",
+        o,
+    ];
+    run_ok(&base);
+    let z = zenith_value(&p);
+    assert!((z - 1.0).abs() < 2e-3, "zenith {z}, expected 1 (relative)");
+    let t = String::from_utf8_lossy(&std::fs::read(&p).unwrap()).into_owned();
+    assert!(t.contains("Y = 1 at the zenith"));
+    for u in ["radiance", "luminance"] {
+        let mut a = base.to_vec();
+        a.extend_from_slice(&["--units", u]);
+        assert_bad(
+            &skylum(&a),
+            &["relative luminance only", "--units relative"],
+        );
+    }
+    // An absolute sky in relative units: zenith 1 as well, whatever its Lz.
+    let mut a = base.to_vec();
+    a[2] = "cie:type=12,Lz=8000";
+    a.extend_from_slice(&["--units", "relative"]);
+    run_ok(&a);
+    let z = zenith_value(&p);
+    assert!((z - 1.0).abs() < 2e-3, "zenith {z}");
+    let t = String::from_utf8_lossy(&std::fs::read(&p).unwrap()).into_owned();
+    assert!(
+        t.contains("luminance / 8.000000e3 cd/m^2"),
+        "the scale is stated"
+    );
+}
+
+#[test]
+fn a_d65_sky_is_encoded_neutral() {
+    // Issue 10 item 18: the sky's D65 (0.31272, 0.32903) and the encoding's (0.3127, 0.3290)
+    // differed, so a D65 sky came out R, G, B = 1.00004, 1.00001, 0.99973 (x Y). Now one D65:
+    // every pixel of a luminance-only sky has R = G = B to 1e-6.
+    let p = tmp("d65.exr");
+    run_ok(&[
+        "envmap",
+        "--model",
+        "cie:type=12,Lz=5000",
+        "--sun-zenith",
+        "40",
+        "--size",
+        "128x64",
+        "--white",
+        "D65",
+        "--units",
+        "luminance",
+        "-o",
+        p.to_str().unwrap(),
+    ]);
+    let img = image::open(&p).unwrap().to_rgb32f();
+    for (x, y, px) in img.enumerate_pixels().filter(|(_, y, _)| *y < 32) {
+        let [r, g, b] = px.0;
+        assert!(
+            (r / g - 1.0).abs() < 1e-6 && (b / g - 1.0).abs() < 1e-6,
+            "({x}, {y}): {:?}",
+            px.0
+        );
+    }
+}
+
+#[test]
+fn compression_choices_read_back() {
+    // Issue 10 item 18: --compression none|rle|zips|zip|piz|pxr24. The lossless ones read back
+    // exactly as the uncompressed file, pxr24 within its 24-bit rounding.
+    let run = |c: &str| -> (image::Rgb32FImage, u64) {
+        let p = tmp(&format!("c-{c}.exr"));
+        run_ok(&[
+            "envmap",
+            "--model",
+            "preetham:T=3",
+            "--sun-zenith",
+            "45",
+            "--sun",
+            "--size",
+            "256x128",
+            "--compression",
+            c,
+            "-o",
+            p.to_str().unwrap(),
+        ]);
+        let size = std::fs::metadata(&p).unwrap().len();
+        (image::open(&p).unwrap().to_rgb32f(), size)
+    };
+    let (plain, plain_size) = run("none");
+    for c in ["rle", "zips", "zip", "piz"] {
+        let (img, size) = run(c);
+        assert!(
+            img == plain,
+            "{c}: pixels differ from the uncompressed file"
+        );
+        assert!(size < plain_size, "{c}: {size} vs {plain_size} bytes");
+    }
+    let (img, _) = run("pxr24");
+    for (a, b) in img.pixels().zip(plain.pixels()) {
+        for k in 0..3 {
+            let (x, y) = (a.0[k], b.0[k]);
+            assert!((x - y).abs() <= y.abs() * 3.1e-5, "{x} vs {y}");
+        }
+    }
+    let o = tmp("bad.exr");
+    let o = o.to_str().unwrap();
+    let base = ["envmap", "--model", "preetham:T=3", "--sun-zenith", "40"];
+    let mut a = base.to_vec();
+    a.extend_from_slice(&["--compression", "lzw", "-o", o]);
+    assert_bad(
+        &skylum(&a),
+        &["--compression lzw", "none, rle, zips, zip, piz, pxr24"],
+    );
+    let h = tmp("bad.hdr");
+    let mut a = base.to_vec();
+    a.extend_from_slice(&["--compression", "zip", "-o", h.to_str().unwrap()]);
+    assert_bad(&skylum(&a), &["--compression zip", ".exr"]);
+}
+
+#[test]
+fn output_problems_are_found_before_work() {
+    // Issue 10 items 7 and 10: an output in a missing folder was found only when writing, after
+    // the render, with status 1; now it is status 2 before any work, like every bad input.
+    let missing = tmp("no-such-folder").join("sky.exr");
+    let base = ["envmap", "--model", "preetham:T=3", "--sun-zenith", "40"];
+    let mut a = base.to_vec();
+    a.extend_from_slice(&["-o", missing.to_str().unwrap()]);
+    assert_bad(&skylum(&a), &["-o", "does not exist"]);
+    let dir = tmp("a-folder.exr");
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut a = base.to_vec();
+    a.extend_from_slice(&["-o", dir.to_str().unwrap()]);
+    assert_bad(&skylum(&a), &["is a folder"]);
+}

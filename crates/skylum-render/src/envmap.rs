@@ -48,6 +48,7 @@ use std::f64::consts::{FRAC_PI_2, PI, TAU};
 use std::io::{Seek, SeekFrom, Write};
 use std::ops::Range;
 use std::path::Path;
+use std::sync::{Arc, Mutex};
 
 /// Largest width or height accepted, pixels.
 pub const MAX_SIDE: usize = 32768;
@@ -596,9 +597,9 @@ impl<'a> EnvMapRenderer<'a> {
             Ok(v) => v,
             Err(lz) if opts.units != Units::Relative || sun.is_some() => {
                 return Err(EnvMapError::Invalid(format!(
-                    "{model_spec}: the sky's absolute scale is not available at sun zenith \
-                     {:.4} deg (zenith luminance {lz} cd/m^2); its pixels cannot be written in \
-                     absolute units (use --units relative without --sun, or give the zenith \
+                    "the sky's absolute scale is not available at sun zenith {:.4} deg (zenith \
+                     luminance {lz} cd/m^2), so its pixels cannot be written in absolute units \
+                     or with a sun (use --units relative without --sun, or give the zenith \
                      luminance, e.g. Lz=)",
                     s.zenith().to_degrees()
                 )))
@@ -607,13 +608,13 @@ impl<'a> EnvMapRenderer<'a> {
         };
         if sun.is_some() && scale.is_none() {
             return Err(EnvMapError::Invalid(format!(
-                "the sun disc needs a sky with absolute luminance; {model_spec} is relative only \
+                "the sun disc needs a sky with absolute luminance; this sky is relative only \
                  (give its zenith luminance, e.g. Lz= or Dv=)"
             )));
         }
         if scale.is_none() && opts.units != Units::Relative {
             return Err(EnvMapError::Invalid(format!(
-                "{model_spec} has relative luminance only (no absolute scale), so it cannot be \
+                "the sky has relative luminance only (no absolute scale), so it cannot be \
                  written in {} units: use --units relative (zenith = 1), or give its zenith \
                  luminance (e.g. Lz= or Dv=)",
                 opts.units.name()
@@ -781,9 +782,16 @@ impl<'a> EnvMapRenderer<'a> {
     pub fn render(&self) -> Result<EnvMap, EnvMapError> {
         let (w, h) = (self.opts.width, self.opts.height);
         let mut pixels = vec![[0f32; 3]; w * h];
-        let log = self.rows(0..h, &mut pixels)?;
+        // Bands of 16 rows on every core.
+        let logs: Vec<Result<DiagnosticLog, EnvMapError>> = pixels
+            .par_chunks_mut(16 * w)
+            .enumerate()
+            .map(|(b, band)| self.rows(16 * b..16 * b + band.len() / w, band))
+            .collect();
         let mut diagnostics = self.sky_diagnostics.clone();
-        diagnostics.merge(log);
+        for log in logs {
+            diagnostics.merge(log?);
+        }
         Ok(EnvMap {
             width: w,
             height: h,
@@ -1211,6 +1219,8 @@ pub fn write_exr(
     );
     // A task: 16 (or 32) rows, one or more chunks.
     let task_rows = lpb * (16 / lpb).max(1);
+    type Uniform = Vec<(([u32; 3], usize), Arc<Vec<u8>>)>;
+    let uniform: Mutex<Uniform> = Mutex::new(Vec::new());
     let mut outcome: Option<Result<DiagnosticLog, EnvMapError>> = None;
     let written = write_atomically(path, |tmp| {
         let file = std::fs::File::create(tmp).map_err(|e| e.to_string())?;
@@ -1229,23 +1239,46 @@ pub fn write_exr(
                     for y0 in rows.clone().step_by(lpb) {
                         let y1 = (y0 + lpb).min(rows.end);
                         let part = &px[(y0 - rows.start) * w..(y1 - rows.start) * w];
-                        let data = match compression {
-                            Compression::None => planar_le(part, w),
-                            c => {
-                                let section = exr::meta::attribute::IntegerBounds::new(
-                                    (0, y0 as i32),
-                                    (w, y1 - y0),
-                                );
-                                c.exr()
-                                    .compress_image_section_to_le(
-                                        &exr_header,
-                                        planar_native(part, w),
-                                        section,
-                                    )
-                                    .map_err(|e| {
-                                        EnvMapError::Invalid(format!("EXR compression: {e}"))
-                                    })?
+                        let encode = || -> Result<Arc<Vec<u8>>, EnvMapError> {
+                            Ok(Arc::new(match compression {
+                                Compression::None => planar_le(part, w),
+                                c => {
+                                    let section = exr::meta::attribute::IntegerBounds::new(
+                                        (0, y0 as i32),
+                                        (w, y1 - y0),
+                                    );
+                                    c.exr()
+                                        .compress_image_section_to_le(
+                                            &exr_header,
+                                            planar_native(part, w),
+                                            section,
+                                        )
+                                        .map_err(|e| {
+                                            EnvMapError::Invalid(format!("EXR compression: {e}"))
+                                        })?
+                                }
+                            }))
+                        };
+                        // A block of one value (the ground, a fisheye's corners) encodes to the
+                        // same bytes wherever it is: encoded once per value and height.
+                        let bits = part[0].map(f32::to_bits);
+                        let data = if part.iter().all(|p| p.map(f32::to_bits) == bits) {
+                            let key = (bits, y1 - y0);
+                            let known = uniform.lock().ok().and_then(|u| {
+                                u.iter().find(|(k, _)| *k == key).map(|e| e.1.clone())
+                            });
+                            match known {
+                                Some(d) => d,
+                                None => {
+                                    let d = encode()?;
+                                    if let Ok(mut u) = uniform.lock() {
+                                        u.push((key, d.clone()));
+                                    }
+                                    d
+                                }
                             }
+                        } else {
+                            encode()?
                         };
                         chunks.push((y0, data));
                     }
@@ -1744,6 +1777,200 @@ mod tests {
         let want = 0.5 * horizontal_illuminance_xyz_sun(Some(&disc))[1] / PI / LUMINOUS_EFFICACY;
         // Linear sRGB G of a near-neutral colour is close to Y.
         assert!((g / want - 1.0).abs() < 0.1, "{g} vs {want}");
+    }
+
+    #[test]
+    fn exr_bytes_repeat_and_attributes_are_in_name_order() {
+        // Issue 10 item 14.
+        let sky = sky("preetham:T=2.5", 40.0, 135.0);
+        let o = opts(Layout::Equirect, 64, 32);
+        let map = render(&sky, "preetham:T=2.5", None, &o).unwrap();
+        let (a, b) = (tmp("rep-a.exr"), tmp("rep-b.exr"));
+        write_exr(&map, &a, Compression::Zip, |_, _| {}).unwrap();
+        write_exr(&map, &b, Compression::Zip, |_, _| {}).unwrap();
+        let bytes = std::fs::read(&a).unwrap();
+        assert_eq!(bytes, std::fs::read(&b).unwrap());
+        let mut names = Vec::new();
+        let mut k = 8;
+        while bytes[k] != 0 {
+            let end = k + bytes[k..].iter().position(|&c| c == 0).unwrap();
+            names.push(String::from_utf8_lossy(&bytes[k..end]).into_owned());
+            let t = end + 1 + bytes[end + 1..].iter().position(|&c| c == 0).unwrap();
+            k = t + 5 + i32::from_le_bytes(bytes[t + 1..t + 5].try_into().unwrap()) as usize;
+        }
+        let mut sorted = names.clone();
+        sorted.sort();
+        assert_eq!(names, sorted);
+        assert_eq!(names.len(), 8 + 1 + map.metadata.len(), "{names:?}");
+    }
+
+    /// A synthetic source that records the bands it is asked for.
+    struct Counting {
+        w: usize,
+        h: usize,
+        calls: std::sync::Mutex<Vec<Range<usize>>>,
+    }
+
+    impl PixelRows for Counting {
+        fn width(&self) -> usize {
+            self.w
+        }
+        fn height(&self) -> usize {
+            self.h
+        }
+        fn metadata(&self) -> &[(String, String)] {
+            &[]
+        }
+        fn chromaticities(&self) -> Option<([[f64; 2]; 3], [f64; 2])> {
+            None
+        }
+        fn rows(
+            &self,
+            rows: Range<usize>,
+            out: &mut [[f32; 3]],
+        ) -> Result<DiagnosticLog, EnvMapError> {
+            for (k, p) in out.iter_mut().enumerate() {
+                let (i, j) = (k % self.w, rows.start + k / self.w);
+                *p = [i as f32, j as f32, (i * j) as f32 * 0.5];
+            }
+            self.calls.lock().unwrap().push(rows);
+            Ok(DiagnosticLog::new())
+        }
+    }
+
+    #[test]
+    fn writers_stream_in_bounded_strips() {
+        // Issue 10 item 9: a 32768 x 32768 map allocated 12.9 GB and aborted. The writers now
+        // ask for at most 32 rows at a time and hold about STRIP_PIXELS pixels: here a 2048 x
+        // 2048 source (4 Mpixel, 4 strips) is written in bands and reads back exactly.
+        for c in [Compression::None, Compression::Zip, Compression::Piz] {
+            let src = Counting {
+                w: 2048,
+                h: 2048,
+                calls: Default::default(),
+            };
+            let p = tmp(&format!("stream-{}.exr", c.name()));
+            write_exr(&src, &p, c, |_, _| {}).unwrap();
+            let calls = src.calls.into_inner().unwrap();
+            assert!(calls.iter().all(|r| r.len() <= 32), "{c:?}");
+            assert_eq!(calls.iter().map(|r| r.len()).sum::<usize>(), 2048);
+            let back = image::open(&p).unwrap().to_rgb32f();
+            for (i, j) in [(0, 0), (2047, 0), (5, 1000), (2047, 2047), (1024, 1537)] {
+                let want = [i as f32, j as f32, (i * j) as f32 * 0.5];
+                assert_eq!(
+                    back.get_pixel(i as u32, j as u32).0,
+                    want,
+                    "{c:?} ({i}, {j})"
+                );
+            }
+        }
+        let src = Counting {
+            w: 300,
+            h: 7000,
+            calls: Default::default(),
+        };
+        let p = tmp("stream.hdr");
+        write_hdr(&src, &p, |_, _| {}).unwrap();
+        assert!(src.calls.lock().unwrap().iter().all(|r| r.len() <= 32));
+        assert_eq!(
+            image::open(&p).unwrap().to_rgb32f().dimensions(),
+            (300, 7000)
+        );
+    }
+
+    #[test]
+    fn a_non_finite_pixel_is_refused_and_nothing_written() {
+        // Issue 10 item 11.
+        let s = sky("preetham:T=2.5", 40.0, 135.0);
+        let o = opts(Layout::Equirect, 64, 32);
+        let mut map = render(&s, "preetham:T=2.5", None, &o).unwrap();
+        map.pixels[3 * 64 + 7][1] = f32::NAN;
+        for (p, r) in [
+            (
+                tmp("nan.exr"),
+                write_exr(&map, &tmp("nan.exr"), Compression::Rle, |_, _| {}),
+            ),
+            (tmp("nan.hdr"), write_hdr(&map, &tmp("nan.hdr"), |_, _| {})),
+        ] {
+            match r {
+                Err(EnvMapError::NonFinite { i: 7, j: 3, .. }) => {}
+                other => panic!("{other:?}"),
+            }
+            assert!(!p.exists());
+        }
+        // A sky whose values overflow: refused at render.
+        let huge = sky("preetham:T=1e308", 40.0, 0.0);
+        let mut o = opts(Layout::Equirect, 64, 32);
+        assert!(matches!(
+            render(&huge, "preetham:T=1e308", None, &o),
+            Err(EnvMapError::Invalid(_))
+        ));
+        o.units = Units::Relative;
+        assert!(matches!(
+            render(&huge, "preetham:T=1e308", None, &o),
+            Err(EnvMapError::NonFinite { .. })
+        ));
+    }
+
+    #[test]
+    fn units_follow_the_sky_scale() {
+        // Issue 10 items 11 and 18.
+        let rel = sky("cie:type=12", 40.0, 0.0);
+        let mut o = opts(Layout::Equirect, 64, 32);
+        o.encoding = Encoding::Grey;
+        for u in [Units::Radiance, Units::Luminance] {
+            o.units = u;
+            assert!(matches!(
+                render(&rel, "cie:type=12", None, &o),
+                Err(EnvMapError::Invalid(m)) if m.contains("relative luminance only")
+            ));
+        }
+        // Sun on the horizon, Lz by Kittler & Darula's eq. 12: NaN, no absolute scale.
+        let kd = sky("cie:type=12,Dv=20000,zenith=kd", 90.0, 0.0);
+        assert!(absolute_scale(&kd).is_err());
+        o.units = Units::Radiance;
+        assert!(render(&kd, "kd", None, &o).is_err());
+        o.units = Units::Relative;
+        let m = render(&kd, "kd", None, &o).unwrap();
+        assert!(m
+            .metadata
+            .iter()
+            .any(|(k, v)| k == "units" && v.contains("relative")));
+        // An absolute sky in relative units is its luminance map over Lz, the sun included.
+        let s = Sun::from_degrees(30.0, 90.0).unwrap();
+        let abs = Model::parse("preetham:T=3").unwrap().sky(s).unwrap();
+        let disc = SunDisc::preetham(s, 3.0).unwrap();
+        let lz = abs.zenith().luminance.unwrap();
+        let mut o = opts(Layout::Equirect, 256, 128);
+        o.ground = Ground::Constant(0.3);
+        o.units = Units::Luminance;
+        let lum = render(&abs, "p", Some(&disc), &o).unwrap();
+        o.units = Units::Relative;
+        let r = render(&abs, "p", Some(&disc), &o).unwrap();
+        for (a, b) in lum.pixels.iter().zip(&r.pixels) {
+            for k in 0..3 {
+                let want = a[k] as f64 / lz;
+                assert!(
+                    (b[k] as f64 - want).abs() <= 1e-6 * want.abs().max(1e-30),
+                    "{a:?} {b:?}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn a_d65_sky_is_neutral() {
+        // Issue 10 item 18: one D65 for the sky's white and the encoding's.
+        let sky = sky("cie:type=12,Lz=5000", 40.0, 0.0);
+        let mut o = opts(Layout::Equirect, 64, 32);
+        o.units = Units::Luminance;
+        let map = render(&sky, "cie", None, &o).unwrap();
+        for p in &map.pixels[..64 * 16] {
+            assert!(
+                (p[0] / p[1] - 1.0).abs() < 1e-6 && (p[2] / p[1] - 1.0).abs() < 1e-6,
+                "{p:?}"
+            );
+        }
     }
 
     #[test]
