@@ -678,7 +678,7 @@ mod tests {
         let sky = parse_capture("2013-05-27___12.00.00", &files, &opts).unwrap();
         assert_eq!(sky.samples.len(), 41);
         assert!(sky.samples[0].bad.is_some() && sky.bad_count() == 1);
-        assert!(sky.notes[0].contains("estimated"), "{:?}", sky.notes);
+        assert!(sky.notes[0].contains("azimuth offset"), "{:?}", sky.notes);
         // The brightest sample now sits at the sun's azimuth (to a fraction of a ring step).
         let peak = peak_azimuth(&sky).unwrap().to_degrees();
         let d = (peak - sun.azimuth_deg + 540.0).rem_euclid(360.0) - 180.0;
