@@ -25,6 +25,8 @@
 //! - [`spectrum`]: spectral sky radiance through the daylight basis, and colour for
 //!   luminance-only skies from a stated white;
 //! - [`sunlight`]: Preetham's spectrally attenuated sun and the solar disc;
+//! - [`weather`]: weather files (EPW, TMY3, `.wea`) and a year of skies as a sky matrix;
+//! - [`patches`]: Tregenza and Reinhart sky patches, numbered as Radiance numbers them;
 //! - bulk evaluation at full speed: [`field::evaluate_rows`] (every core with the default
 //!   feature `parallel`).
 //!
@@ -68,6 +70,7 @@ pub mod grid;
 pub mod integrate;
 pub mod measured;
 pub mod models;
+pub mod patches;
 pub mod perez;
 pub mod projection;
 pub mod sample;
@@ -75,5 +78,6 @@ pub mod spec;
 pub mod spectrum;
 pub mod sun;
 pub mod sunlight;
+pub mod weather;
 
 pub use error::Error;
