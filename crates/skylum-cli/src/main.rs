@@ -50,6 +50,10 @@ enum Command {
     Compare(commands::compare::Args),
     /// Fit a model (Preetham T, or the CIE type and Lz) to a measured scan or to another model.
     Fit(commands::fit::Args),
+    /// A year of skies from a weather file (EPW, TMY3, .wea) as a Radiance sky matrix.
+    Daymtx(commands::daymtx::Args),
+    /// A sky as a Radiance scene description (brightdata glow sky and the sun as a source).
+    Radiance(commands::radiance::Args),
 }
 
 fn run(cli: Cli) -> Result<(), CliError> {
@@ -64,6 +68,8 @@ fn run(cli: Cli) -> Result<(), CliError> {
         Command::Fit(a) => commands::fit::run(a),
         Command::Map(a) => commands::map::run(a),
         Command::Figures(a) => commands::figures::run(a),
+        Command::Daymtx(a) => commands::daymtx::run(a),
+        Command::Radiance(a) => commands::radiance::run(a),
     }
 }
 

@@ -4,7 +4,7 @@
 //! A Radiance header (Radiance *Reference Manual*, "Radiance file formats": the first line
 //! `#?RADIANCE`, then `NAME=value` lines and free text, ended by an empty line) with
 //! `NROWS=`, `NCOLS=`, `NCOMP=3`, `FORMAT=ascii|float|double` and, for the binary formats,
-//! `BYTEORDER=LittleEndian|BigEndian` (Radiance `fputendian`); then the values row after row,
+//! `BigEndian=0|1` (Radiance `fputendian`; `BYTEORDER=` is read too); then the values row after row,
 //! each row its columns in order, each element its R, G and B. ASCII values are separated by
 //! white space (skylum writes one element per line and an empty line after each row, as
 //! `gendaymtx`); binary values are IEEE 754 in the stated byte order (skylum writes the
@@ -65,12 +65,8 @@ fn header_text(h: &MatrixHeader, rows: usize, cols: usize, format: MatrixFormat)
     }
     s.push_str(&format!("NROWS={rows}\nNCOLS={cols}\nNCOMP=3\n"));
     if format != MatrixFormat::Ascii {
-        let order = if cfg!(target_endian = "little") {
-            "LittleEndian"
-        } else {
-            "BigEndian"
-        };
-        s.push_str(&format!("BYTEORDER={order}\n"));
+        let big = u8::from(cfg!(target_endian = "big"));
+        s.push_str(&format!("BigEndian={big}\n"));
     }
     s.push_str(&format!("FORMAT={}\n\n", format.name()));
     s
@@ -98,47 +94,60 @@ pub fn write_matrix<W: Write>(
 ) -> io::Result<()> {
     use rayon::prelude::*;
     w.write_all(header_text(header, rows, cols, format).as_bytes())?;
-    let row_bytes = |r: usize| -> Vec<u8> {
-        let mut b = Vec::with_capacity(cols * 3 * 8 + 2);
-        match format {
-            MatrixFormat::Float => {
-                for c in 0..cols {
-                    for v in get(r, c) {
-                        b.extend_from_slice(&v.to_ne_bytes());
-                    }
-                }
-            }
-            MatrixFormat::Double => {
-                for c in 0..cols {
-                    for v in get(r, c) {
-                        b.extend_from_slice(&f64::from(v).to_ne_bytes());
-                    }
-                }
-            }
-            MatrixFormat::Ascii => {
-                use std::fmt::Write as _;
-                let mut s = String::with_capacity(cols * 30);
-                for c in 0..cols {
-                    let [x, y, z] = get(r, c);
-                    let _ = writeln!(s, "{x:e} {y:e} {z:e}");
-                }
-                s.push('\n');
-                b = s.into_bytes();
-            }
-        }
-        b
-    };
-    let batch = 32;
+    // Rows in batches. Within a batch, column chunks in parallel, each formatting its part of
+    // every row of the batch, gathering the elements column by column (the source may be
+    // stored column-major, as a sky matrix is); then the parts are written row by row.
+    let batch = 64;
+    let chunk = 512;
     let mut start = 0;
     while start < rows {
         let end = (start + batch).min(rows);
-        let bufs: Vec<Vec<u8>> = (start..end).into_par_iter().map(row_bytes).collect();
-        for b in bufs {
-            w.write_all(&b)?;
+        let parts: Vec<Vec<Vec<u8>>> = (0..cols.div_ceil(chunk))
+            .into_par_iter()
+            .map(|k| {
+                let (c0, c1) = (k * chunk, ((k + 1) * chunk).min(cols));
+                let mut segs: Vec<Vec<u8>> = (start..end)
+                    .map(|_| Vec::with_capacity((c1 - c0) * 24))
+                    .collect();
+                for c in c0..c1 {
+                    for (seg, r) in segs.iter_mut().zip(start..end) {
+                        push(seg, get(r, c), format);
+                    }
+                }
+                segs
+            })
+            .collect();
+        for r in 0..end - start {
+            for p in &parts {
+                w.write_all(&p[r])?;
+            }
+            if format == MatrixFormat::Ascii {
+                w.write_all(b"\n")?;
+            }
         }
         start = end;
     }
     w.flush()
+}
+
+#[inline]
+fn push(b: &mut Vec<u8>, v: [f32; 3], format: MatrixFormat) {
+    match format {
+        MatrixFormat::Float => {
+            for x in v {
+                b.extend_from_slice(&x.to_ne_bytes());
+            }
+        }
+        MatrixFormat::Double => {
+            for x in v {
+                b.extend_from_slice(&f64::from(x).to_ne_bytes());
+            }
+        }
+        MatrixFormat::Ascii => {
+            use std::io::Write as _;
+            let _ = writeln!(b, "{:e} {:e} {:e}", v[0], v[1], v[2]);
+        }
+    }
 }
 
 /// A matrix read back.
@@ -204,7 +213,10 @@ pub fn read_matrix(bytes: &[u8]) -> Result<Matrix, String> {
     let format = val("FORMAT=")
         .and_then(|f| MatrixFormat::parse(&f))
         .ok_or("FORMAT= is missing or not ascii/float/double")?;
-    let big = val("BYTEORDER=").is_some_and(|b| b.eq_ignore_ascii_case("BigEndian"));
+    let big = val("BigEndian=").map_or_else(
+        || val("BYTEORDER=").is_some_and(|b| b.eq_ignore_ascii_case("BigEndian")),
+        |b| b == "1",
+    );
     let n = rows * cols * ncomp;
     let body = &bytes[pos..];
     let data: Vec<f64> = match format {

@@ -2,12 +2,14 @@
 
 pub mod cie_types;
 pub mod compare;
+pub mod daymtx;
 pub mod envmap;
 pub mod eval;
 pub mod figures;
 pub mod fit;
 pub mod map;
 pub mod models;
+pub mod radiance;
 pub mod sun;
 pub mod zenith;
 

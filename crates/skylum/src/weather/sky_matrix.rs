@@ -53,7 +53,7 @@ use crate::models::perez_allweather::{
     sky_brightness, sky_clearness, Clamps, DEFAULT_DEW_POINT_C,
 };
 use crate::models::Model;
-use crate::patches::{sky_means, PatchRule, SkyPatches};
+use crate::patches::{sky_means, PatchNodes, PatchRule, SkyPatches};
 use crate::perez::PerezCoefficients;
 use std::f64::consts::{FRAC_PI_2, PI};
 
@@ -714,46 +714,106 @@ impl Ctx<'_> {
 
 /// Means of the (unnormalised) Perez function over every sky patch into `out[1..]`: the coarse
 /// rule, the fine one near the sun; gradation once per zenith ring; `gamma` from the
-/// half-angle form and `exp`/`atan` from skylum's branch-free versions. Negative values are set
-/// to 0; returns whether there were any.
+/// half-angle form and `exp`/`atan` from skylum's branch-free versions, in one flat loop over
+/// the nodes (compiled for AVX2 too, chosen at run time). Negative values are set to 0;
+/// returns whether there were any.
 fn perez_means(rule: &PatchRule, k: &PerezCoefficients, s: [f64; 3], out: &mut [f64]) -> bool {
-    let PerezCoefficients { a, b, c, d, e } = *k;
-    let grad = |rc: &[f64]| -> Vec<f64> {
-        rc.iter()
+    let PerezCoefficients { a, b, .. } = *k;
+    let grad = |nodes: &PatchNodes, r: std::ops::Range<usize>, g: &mut Vec<f64>| {
+        let ring: Vec<f64> = nodes
+            .ring_cos
+            .iter()
             .map(|&ct| 1.0 + a * fastmath::exp(b / ct))
-            .collect()
+            .collect();
+        g.clear();
+        g.extend(nodes.ring[r].iter().map(|&i| ring[i as usize]));
     };
-    let gc = grad(&rule.coarse.ring_cos);
-    let mut gf: Option<Vec<f64>> = None;
-    let mut neg = false;
-    let eval = |nodes: &crate::patches::PatchNodes, g: &[f64], r: std::ops::Range<usize>| {
-        let mut sum = 0.0;
-        let mut neg = false;
-        for i in r {
-            let (x, y, z) = (nodes.x[i], nodes.y[i], nodes.z[i]);
-            let (dx, dy, dz) = (x - s[0], y - s[1], z - s[2]);
-            let (px, py, pz) = (x + s[0], y + s[1], z + s[2]);
-            let num = (dx * dx + dy * dy + dz * dz).sqrt();
-            let den = (px * px + py * py + pz * pz).sqrt();
-            let gamma = 2.0 * fastmath::atan_ratio(num, den);
-            let cg = (x * s[0] + y * s[1] + z * s[2]).clamp(-1.0, 1.0);
-            let f = g[nodes.ring[i] as usize] * (1.0 + c * fastmath::exp(d * gamma) + e * cg * cg);
-            neg |= f < 0.0;
-            sum += f.max(0.0) * nodes.w[i];
-        }
-        (sum, neg)
-    };
+    let n = rule.coarse.x.len();
+    let mut g = Vec::with_capacity(n);
+    let mut v = vec![0.0; n];
+    grad(&rule.coarse, 0..n, &mut g);
+    let mut neg = flat(&rule.coarse, 0..n, &g, k, s, &mut v);
+    let c = &rule.coarse;
     for (i, o) in out.iter_mut().enumerate().skip(1) {
+        *o = v[c.range(i)].iter().sum();
+    }
+    // The patches near the sun, again with the fine rule.
+    let f = &rule.fine;
+    for i in 1..out.len() {
         let cen = rule.centres[i];
-        let near = cen[0] * s[0] + cen[1] * s[1] + cen[2] * s[2] > rule.near_sun_cos[i];
-        let (v, ng) = if near {
-            let g = gf.get_or_insert_with(|| grad(&rule.fine.ring_cos));
-            eval(&rule.fine, g, rule.fine.range(i))
-        } else {
-            eval(&rule.coarse, &gc, rule.coarse.range(i))
-        };
-        *o = v;
-        neg |= ng;
+        if cen[0] * s[0] + cen[1] * s[1] + cen[2] * s[2] > rule.near_sun_cos[i] {
+            let r = f.range(i);
+            grad(f, r.clone(), &mut g);
+            v.resize(r.len(), 0.0);
+            neg |= flat(f, r, &g, k, s, &mut v);
+            out[i] = v.iter().sum();
+        }
+    }
+    neg
+}
+
+/// `w F(theta, gamma)` for the nodes `r` of `nodes` into `out` (`g`: the gradation of each
+/// node), negative values set to 0; whether there were any.
+fn flat(
+    nodes: &PatchNodes,
+    r: std::ops::Range<usize>,
+    g: &[f64],
+    k: &PerezCoefficients,
+    s: [f64; 3],
+    out: &mut [f64],
+) -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2 (checked just above).
+            return unsafe { flat_avx2(nodes, r, g, k, s, out) };
+        }
+    }
+    flat_loop(nodes, r, g, k, s, out)
+}
+
+/// [`flat_loop`] compiled with AVX2.
+///
+/// # Safety
+///
+/// Only on a CPU with AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn flat_avx2(
+    nodes: &PatchNodes,
+    r: std::ops::Range<usize>,
+    g: &[f64],
+    k: &PerezCoefficients,
+    s: [f64; 3],
+    out: &mut [f64],
+) -> bool {
+    flat_loop(nodes, r, g, k, s, out)
+}
+
+#[inline(always)]
+fn flat_loop(
+    nodes: &PatchNodes,
+    r: std::ops::Range<usize>,
+    g: &[f64],
+    k: &PerezCoefficients,
+    s: [f64; 3],
+    out: &mut [f64],
+) -> bool {
+    let PerezCoefficients { c, d, e, .. } = *k;
+    let n = r.len();
+    let (x, y, z) = (&nodes.x[r.clone()], &nodes.y[r.clone()], &nodes.z[r.clone()]);
+    let (g, out) = (&g[..n], &mut out[..n]);
+    for i in 0..n {
+        let cg = (x[i] * s[0] + y[i] * s[1] + z[i] * s[2]).min(1.0).max(-1.0);
+        // gamma = 2 atan(|v - s| / |v + s|), |v -+ s|^2 = 2 -+ 2 cos gamma for unit vectors.
+        let gamma = 2.0 * fastmath::atan_ratio((1.0 - cg).sqrt(), (1.0 + cg).sqrt());
+        out[i] = g[i] * (1.0 + c * fastmath::exp(d * gamma) + e * cg * cg);
+    }
+    let w = &nodes.w[r];
+    let mut neg = false;
+    for (o, &w) in out.iter_mut().zip(w) {
+        neg |= *o < 0.0;
+        *o = o.max(0.0) * w;
     }
     neg
 }

@@ -1,0 +1,288 @@
+//! `skylum daymtx`: a year of skies from a weather file as a Radiance sky matrix, interchangeable
+//! with `gendaymtx`'s (one column per time step, one row per patch, the ground first).
+
+use crate::cli_error::CliError;
+use crate::commands::warn;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use skylum::models::perez_allweather::Clamps;
+use skylum::patches::SkyPatches;
+use skylum::weather::sky_matrix::{
+    sky_matrix, HourStatus, OutputUnits, SkyMatrixOptions, SkyShape, SolarPosition, SunMode,
+};
+use skylum_radiance::matrix::{MatrixFormat, MatrixHeader};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// The weather file: EnergyPlus .epw, TMY3 .csv or Radiance .wea (told apart by content).
+    #[arg(long, value_name = "FILE")]
+    weather: PathBuf,
+    /// Sky patches: tregenza (145 + ground) or reinhart:N (MF:N; reinhart:4 has 2305 + ground).
+    #[arg(long, value_name = "P", default_value = "tregenza")]
+    patches: String,
+    /// The sky's distribution: perez (the all-weather sky of each hour's irradiances, as
+    /// gendaymtx), or any model spec (e.g. cie:type=16), scaled to each hour's diffuse
+    /// illuminance.
+    #[arg(long, value_name = "SPEC", default_value = "perez")]
+    model: String,
+    /// Only the sky (no sun in the patches; gendaymtx -s).
+    #[arg(long, conflicts_with = "sun_only")]
+    sky_only: bool,
+    /// Only the sun (no sky, no ground; gendaymtx -d).
+    #[arg(long)]
+    sun_only: bool,
+    /// Records to use, 1-based and inclusive: N, or FROM..TO (e.g. 1..24 for January 1st).
+    #[arg(long, value_name = "RANGE")]
+    hours: Option<String>,
+    /// Units: radiance (W m^-2 sr^-1 = cd/m^2 / 179, as gendaymtx), luminance (cd/m^2), or
+    /// solar (gendaymtx -O1).
+    #[arg(long, value_name = "U", default_value = "radiance")]
+    output_units: String,
+    /// Matrix format: ascii, float or double (as gendaymtx -of / -od).
+    #[arg(long, value_name = "F", default_value = "ascii")]
+    format: String,
+    /// Ground reflectance: one value or R,G,B (gendaymtx -g).
+    #[arg(long, value_name = "RHO", default_value = "0.2")]
+    ground_reflectance: String,
+    /// Sky colour R,G,B (gendaymtx -c; gendaymtx's default is 0.96,1.004,1.118).
+    #[arg(long, value_name = "R,G,B", default_value = "1,1,1")]
+    sky_colour: String,
+    /// gendaymtx's limits on the Perez sky (radiance) or the model as published (none).
+    #[arg(long, value_name = "C", default_value = "radiance")]
+    clamps: String,
+    /// Solar position: radiance (Radiance's sun.c, as gendaymtx) or spa (NREL SPA).
+    #[arg(long, value_name = "A", default_value = "radiance")]
+    solar_position: String,
+    /// The output matrix file, or - for standard output.
+    #[arg(short = 'o', long = "output", value_name = "FILE")]
+    output: PathBuf,
+}
+
+fn colour(flag: &str, text: &str, one_ok: bool) -> Result<[f64; 3], CliError> {
+    let bad = || {
+        CliError::input(format!(
+            "{flag} {text}: expected {}R,G,B with each value >= 0",
+            if one_ok { "one value or " } else { "" }
+        ))
+    };
+    let v: Vec<f64> = text
+        .split(',')
+        .map(|s| s.trim().parse::<f64>().map_err(|_| bad()))
+        .collect::<Result<_, _>>()?;
+    if v.iter().any(|x| !(x.is_finite() && *x >= 0.0)) {
+        return Err(bad());
+    }
+    match v.as_slice() {
+        [x] if one_ok => Ok([*x; 3]),
+        [r, g, b] => Ok([*r, *g, *b]),
+        _ => Err(bad()),
+    }
+}
+
+/// `N` or `FROM..TO` (1-based inclusive) into a 0-based half-open range.
+pub fn parse_hours(text: &str) -> Result<std::ops::Range<usize>, CliError> {
+    let bad = || {
+        CliError::input(format!(
+            "--hours {text}: expected N or FROM..TO, record numbers from 1 (e.g. 1..24)"
+        ))
+    };
+    let num = |s: &str| s.trim().parse::<usize>().ok().filter(|&n| n >= 1);
+    let (a, b) = match text.split_once("..") {
+        Some((a, b)) => (num(a).ok_or_else(bad)?, num(b).ok_or_else(bad)?),
+        None => {
+            let n = num(text).ok_or_else(bad)?;
+            (n, n)
+        }
+    };
+    if b < a {
+        return Err(bad());
+    }
+    Ok(a - 1..b)
+}
+
+fn check_output(path: &Path) -> Result<(), CliError> {
+    if path == Path::new("-") {
+        return Ok(());
+    }
+    if path.is_dir() {
+        return Err(CliError::input(format!(
+            "-o {}: is a folder; give a file name",
+            path.display()
+        )));
+    }
+    let parent = path.parent().filter(|p| !p.as_os_str().is_empty());
+    if let Some(p) = parent {
+        if !p.is_dir() {
+            return Err(CliError::input(format!(
+                "-o {}: the folder {} does not exist",
+                path.display(),
+                p.display()
+            )));
+        }
+    }
+    Ok(())
+}
+
+pub fn run(args: Args) -> Result<(), CliError> {
+    // Every option is checked before the weather file is read or any sky computed.
+    let patches = SkyPatches::parse(&args.patches)
+        .map_err(|e| CliError::input(format!("--patches: {e}")))?;
+    let shape = if args.model.trim() == "perez" {
+        SkyShape::Perez
+    } else {
+        SkyShape::Model(crate::commands::parse_model(&args.model)?)
+    };
+    let units = match args.output_units.as_str() {
+        "radiance" => OutputUnits::Radiance,
+        "luminance" => OutputUnits::Luminance,
+        "solar" => OutputUnits::Solar,
+        u => {
+            return Err(CliError::input(format!(
+                "--output-units {u}: expected radiance, luminance or solar"
+            )))
+        }
+    };
+    let format = MatrixFormat::parse(&args.format).ok_or_else(|| {
+        CliError::input(format!(
+            "--format {}: expected ascii, float or double",
+            args.format
+        ))
+    })?;
+    let clamps = match args.clamps.as_str() {
+        "radiance" => Clamps::Radiance,
+        "none" => Clamps::None,
+        c => {
+            return Err(CliError::input(format!(
+                "--clamps {c}: expected radiance or none"
+            )))
+        }
+    };
+    let solar_position = match args.solar_position.as_str() {
+        "radiance" => SolarPosition::Radiance,
+        "spa" => SolarPosition::Spa,
+        a => {
+            return Err(CliError::input(format!(
+                "--solar-position {a}: expected radiance or spa"
+            )))
+        }
+    };
+    let records = args.hours.as_deref().map(parse_hours).transpose()?;
+    let opts = SkyMatrixOptions {
+        shape,
+        sky: !args.sun_only,
+        sun: if args.sky_only {
+            SunMode::None
+        } else {
+            SunMode::Patches
+        },
+        units,
+        clamps,
+        solar_position,
+        ground_reflectance: colour("--ground-reflectance", &args.ground_reflectance, true)?,
+        sky_colour: colour("--sky-colour", &args.sky_colour, false)?,
+        sun_colour: [1.0; 3],
+        records,
+    };
+    check_output(&args.output)?;
+    let text = std::fs::read_to_string(&args.weather).map_err(|e| {
+        CliError::input(format!(
+            "--weather {}: cannot read: {e}",
+            args.weather.display()
+        ))
+    })?;
+    let source = args.weather.display().to_string();
+    let weather = skylum::weather::read(&source, &text).map_err(|e| CliError::input(e.to_string()))?;
+    if let Some(r) = &opts.records {
+        if r.end > weather.records.len() {
+            return Err(CliError::input(format!(
+                "--hours {}: {} has {} records",
+                args.hours.as_deref().unwrap_or(""),
+                source,
+                weather.records.len()
+            )));
+        }
+    }
+    let start = Instant::now();
+    let ncols = opts.records.as_ref().map_or(weather.records.len(), |r| r.len());
+    let bar = ProgressBar::with_draw_target(Some(ncols as u64), ProgressDrawTarget::stderr());
+    bar.set_style(
+        ProgressStyle::with_template("daymtx [{bar:40}] {pos}/{len} time steps")
+            .expect("valid template")
+            .progress_chars("=> "),
+    );
+    let m = sky_matrix(&weather, &patches, &opts, &|n| bar.inc(n as u64))?;
+    bar.finish_and_clear();
+    warn(&m.diagnostics);
+    let argv: Vec<String> = std::env::args().collect();
+    let s = &weather.site;
+    let header = MatrixHeader {
+        lines: vec![
+            argv.join(" "),
+            format!(
+                "skylum daymtx: {} ({}, {}): lat {} N, lon {} E, time zone UTC{:+}, {} m; {} \
+                 time steps x {} patches ({}; row 0 the ground)",
+                source,
+                weather.format.name(),
+                s.name,
+                s.latitude_deg,
+                s.longitude_deg,
+                s.time_zone_h,
+                s.elevation_m,
+                m.cols(),
+                m.rows(),
+                patches.name()
+            ),
+            format!(
+                "skylum daymtx: units {}; patch values are means over each patch; sky {}; \
+                 clamps {}; solar position {}",
+                match units {
+                    OutputUnits::Radiance =>
+                        "Radiance visible radiance W m^-2 sr^-1 = cd/m^2 / 179 lm/W",
+                    OutputUnits::Luminance => "luminance cd/m^2",
+                    OutputUnits::Solar => "solar radiance W m^-2 sr^-1 (gendaymtx -O1)",
+                },
+                args.model,
+                args.clamps,
+                args.solar_position
+            ),
+        ],
+        latlong: Some((s.latitude_deg, s.longitude_deg)),
+    };
+    let write = |w: &mut dyn Write| -> std::io::Result<()> {
+        skylum_radiance::write_sky_matrix(std::io::BufWriter::with_capacity(1 << 20, w), &m, &header, format)
+    };
+    if args.output == Path::new("-") {
+        let stdout = std::io::stdout();
+        let mut lock = stdout.lock();
+        match write(&mut lock) {
+            Ok(()) => {}
+            Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => return Ok(()),
+            Err(e) => return Err(CliError::io("writing to standard output", e)),
+        }
+    } else {
+        skylum_render::canvas::write_atomically(&args.output, |tmp| {
+            let mut f = std::fs::File::create(tmp).map_err(|e| e.to_string())?;
+            write(&mut f).map_err(|e| e.to_string())
+        })
+        .map_err(|e| CliError::io("writing the matrix", std::io::Error::other(e.to_string())))?;
+    }
+    let count = |st: HourStatus| m.columns().iter().filter(|c| c.status == st).count();
+    eprintln!(
+        "skylum: {} {}x{} ({} skies, {} night, {} missing, {} not reproducible) in {:.2} s",
+        if args.output == Path::new("-") {
+            "wrote the matrix".to_string()
+        } else {
+            format!("wrote {}", args.output.display())
+        },
+        m.rows(),
+        m.cols(),
+        count(HourStatus::Sky),
+        count(HourStatus::Night),
+        count(HourStatus::Missing),
+        count(HourStatus::Irreproducible),
+        start.elapsed().as_secs_f64()
+    );
+    Ok(())
+}

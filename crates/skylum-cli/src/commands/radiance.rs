@@ -1,0 +1,127 @@
+//! `skylum radiance`: a skylum sky as a Radiance scene description (`FILE.rad` with its
+//! `FILE.dat` and `FILE.cal`), for `oconv`, `rpict` and `rtrace`.
+
+use crate::cli_error::CliError;
+use crate::commands::{parse_model, warn};
+use crate::sun_args::SunArgs;
+use skylum::diagnostics::DiagnosticLog;
+use skylum::models::perez_allweather::{direct_efficacy, precipitable_water, Conditions};
+use skylum::models::{Model, Sky};
+use skylum::sunlight::SunDisc;
+use skylum_radiance::scene::{scene, SceneOptions};
+use std::path::PathBuf;
+
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// The model, as NAME[:key=value,...] with an absolute level (e.g. cie:type=12,Dv=20000).
+    #[arg(long, value_name = "SPEC")]
+    model: String,
+    #[command(flatten)]
+    sun_position: SunArgs,
+    /// Direct normal illuminance of the sun, lx (default: Preetham's attenuated sun for
+    /// preetham, the Perez 1990 direct efficacy for perez:dni=..., dnv for perez:dnv=...;
+    /// other models have no sun unless given). 0 leaves the sun out.
+    #[arg(long, value_name = "LX")]
+    sun_dnv: Option<f64>,
+    /// Ground reflectance, 0..=1.
+    #[arg(long, value_name = "RHO", default_value_t = 0.2)]
+    ground_reflectance: f64,
+    /// Grid step of the sky data, degrees (0 < step <= 10), in zenith angle and azimuth.
+    #[arg(long, value_name = "DEG", default_value_t = 1.0)]
+    resolution: f64,
+    /// The scene file, FILE.rad; FILE.dat and FILE.cal are written next to it.
+    #[arg(short = 'o', long = "output", value_name = "FILE.rad")]
+    output: PathBuf,
+}
+
+fn default_dnv(model: &Model, sky: &Sky) -> Result<Option<f64>, CliError> {
+    Ok(match (model, sky) {
+        (Model::Preetham(p), _) => Some(
+            SunDisc::preetham(sky.sun(), p.turbidity())
+                .map_err(CliError::from)?
+                .normal_illuminance(),
+        ),
+        (Model::PerezAllWeather(m), Sky::PerezAllWeather(s)) => match m.conditions() {
+            Conditions::Irradiance {
+                dni, dew_point_c, ..
+            } => {
+                let w = precipitable_water(dew_point_c);
+                let eff = direct_efficacy(s.bin(), w, sky.sun().zenith(), s.delta());
+                Some(dni * eff.max(0.0))
+            }
+            Conditions::Illuminance { dnv, .. } => Some(dnv),
+            Conditions::Indices { .. } => None,
+        },
+        _ => None,
+    })
+}
+
+pub fn run(args: Args) -> Result<(), CliError> {
+    let ext = args
+        .output
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(|e| e.to_ascii_lowercase());
+    if ext.as_deref() != Some("rad") {
+        return Err(CliError::input(format!(
+            "-o {}: a Radiance scene; give a file name ending in .rad",
+            args.output.display()
+        )));
+    }
+    if let Some(p) = args.output.parent().filter(|p| !p.as_os_str().is_empty()) {
+        if !p.is_dir() {
+            return Err(CliError::input(format!(
+                "-o {}: the folder {} does not exist",
+                args.output.display(),
+                p.display()
+            )));
+        }
+    }
+    if let Some(v) = args.sun_dnv {
+        if !(v.is_finite() && v >= 0.0) {
+            return Err(CliError::input(format!(
+                "--sun-dnv {v}: expected a direct normal illuminance >= 0 lx"
+            )));
+        }
+    }
+    let model = parse_model(&args.model)?;
+    let sun = args.sun_position.sun()?;
+    let sky = model.sky(sun)?;
+    let mut log = DiagnosticLog::new();
+    log.extend(sky.diagnostics());
+    warn(&log);
+    let sun_dnv = match args.sun_dnv {
+        Some(v) => Some(v),
+        None => default_dnv(&model, &sky)?,
+    };
+    let stem = args
+        .output
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "sky".into());
+    let opts = SceneOptions {
+        stem: stem.clone(),
+        spec: model.spec(),
+        sun_dnv,
+        ground_reflectance: args.ground_reflectance,
+        step_deg: (args.resolution, args.resolution),
+    };
+    let files = scene(&sky, &opts).map_err(|e| CliError::input(format!("--model/--resolution/--ground-reflectance: {e}")))?;
+    for (ext, text) in [("dat", &files.dat), ("cal", &files.cal), ("rad", &files.rad)] {
+        let path = args.output.with_extension(ext);
+        skylum_render::canvas::write_atomically(&path, |tmp| {
+            std::fs::write(tmp, text).map_err(|e| e.to_string())
+        })
+        .map_err(|e| CliError::io("writing the scene", std::io::Error::other(e.to_string())))?;
+    }
+    eprintln!(
+        "skylum: wrote {} with {stem}.dat and {stem}.cal (sky {:.0} lx horizontal{})",
+        args.output.display(),
+        files.sky_illuminance,
+        match sun_dnv {
+            Some(v) if v > 0.0 => format!(", sun {v:.0} lx direct normal"),
+            _ => ", no sun".into(),
+        }
+    );
+    Ok(())
+}
