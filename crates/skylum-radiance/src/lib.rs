@@ -24,5 +24,20 @@ pub fn write_sky_matrix<W: std::io::Write>(
     header: &matrix::MatrixHeader,
     format: matrix::MatrixFormat,
 ) -> std::io::Result<()> {
-    matrix::write_matrix(w, header, m.rows(), m.cols(), format, |r, c| m.get(r, c))
+    matrix::write_blocks(w, header, m.rows(), m.cols(), format, |r0, r1, c, out| {
+        let (grey, sun, [sky, sunc, ground]) = m.column_parts(c);
+        for (o, (r, &g)) in out.iter_mut().zip((r0..r1).zip(&grey[r0..r1])) {
+            let k = if r == 0 { ground } else { sky };
+            *o = [g * k[0], g * k[1], g * k[2]];
+        }
+        for &(p, v) in sun {
+            let p = p as usize;
+            if v != 0.0 && p >= r0.max(1) && p < r1 {
+                let o = &mut out[p - r0];
+                for (x, s) in o.iter_mut().zip(sunc) {
+                    *x += v * s;
+                }
+            }
+        }
+    })
 }

@@ -85,18 +85,35 @@ fn header_text(h: &MatrixHeader, rows: usize, cols: usize, format: MatrixFormat)
 /// assert_eq!(m.get(1, 2), [1.0, 2.0, 0.5]);
 /// ```
 pub fn write_matrix<W: Write>(
-    mut w: W,
+    w: W,
     header: &MatrixHeader,
     rows: usize,
     cols: usize,
     format: MatrixFormat,
     get: impl Fn(usize, usize) -> [f32; 3] + Sync,
 ) -> io::Result<()> {
+    write_blocks(w, header, rows, cols, format, |r0, r1, c, out| {
+        for (o, r) in out.iter_mut().zip(r0..r1) {
+            *o = get(r, c);
+        }
+    })
+}
+
+/// As [`write_matrix`], with the elements given a column at a time for a block of rows:
+/// `fill(r0, r1, col, out)` puts the elements `(r0..r1, col)` into `out` (for sources stored
+/// column by column, such as a sky matrix).
+pub fn write_blocks<W: Write>(
+    mut w: W,
+    header: &MatrixHeader,
+    rows: usize,
+    cols: usize,
+    format: MatrixFormat,
+    fill: impl Fn(usize, usize, usize, &mut [[f32; 3]]) + Sync,
+) -> io::Result<()> {
     use rayon::prelude::*;
     w.write_all(header_text(header, rows, cols, format).as_bytes())?;
     // Rows in batches. Within a batch, column chunks in parallel, each formatting its part of
-    // every row of the batch, gathering the elements column by column (the source may be
-    // stored column-major, as a sky matrix is); then the parts are written row by row.
+    // every row of the batch; then the parts are written row by row.
     let batch = 64;
     let chunk = 512;
     let mut start = 0;
@@ -106,12 +123,19 @@ pub fn write_matrix<W: Write>(
             .into_par_iter()
             .map(|k| {
                 let (c0, c1) = (k * chunk, ((k + 1) * chunk).min(cols));
+                let per = match format {
+                    MatrixFormat::Float => 12,
+                    MatrixFormat::Double => 24,
+                    MatrixFormat::Ascii => 48,
+                };
                 let mut segs: Vec<Vec<u8>> = (start..end)
-                    .map(|_| Vec::with_capacity((c1 - c0) * 24))
+                    .map(|_| Vec::with_capacity((c1 - c0) * per))
                     .collect();
+                let mut vals = vec![[0f32; 3]; end - start];
                 for c in c0..c1 {
-                    for (seg, r) in segs.iter_mut().zip(start..end) {
-                        push(seg, get(r, c), format);
+                    fill(start, end, c, &mut vals);
+                    for (seg, v) in segs.iter_mut().zip(&vals) {
+                        push(seg, *v, format);
                     }
                 }
                 segs
@@ -134,9 +158,8 @@ pub fn write_matrix<W: Write>(
 fn push(b: &mut Vec<u8>, v: [f32; 3], format: MatrixFormat) {
     match format {
         MatrixFormat::Float => {
-            for x in v {
-                b.extend_from_slice(&x.to_ne_bytes());
-            }
+            let (x, y, z) = (v[0].to_ne_bytes(), v[1].to_ne_bytes(), v[2].to_ne_bytes());
+            b.extend_from_slice(&[x[0], x[1], x[2], x[3], y[0], y[1], y[2], y[3], z[0], z[1], z[2], z[3]]);
         }
         MatrixFormat::Double => {
             for x in v {

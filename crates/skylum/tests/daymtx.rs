@@ -265,3 +265,34 @@ fn the_sun_goes_into_four_patches_with_its_illuminance() {
     }
     assert!(n > 20);
 }
+
+#[test]
+fn fast_kernel_equals_the_plain_per_direction_path() {
+    use skylum::weather::sky_matrix::Kernel;
+    let w = read("g.epw", &epw()).unwrap();
+    for spec in ["tregenza", "reinhart:4"] {
+        let p = SkyPatches::parse(spec).unwrap();
+        let fast = matrix(&w, &p, &SkyMatrixOptions::default());
+        let plain = matrix(
+            &w,
+            &p,
+            &SkyMatrixOptions {
+                kernel: Kernel::Plain,
+                ..Default::default()
+            },
+        );
+        let mut worst = 0.0f64;
+        for c in 0..fast.cols() {
+            for r in 0..fast.rows() {
+                let (a, b) = (fast.get(r, c)[1] as f64, plain.get(r, c)[1] as f64);
+                if b > 0.0 {
+                    worst = worst.max((a / b - 1.0).abs());
+                } else {
+                    assert_eq!(a, 0.0);
+                }
+            }
+        }
+        // f32 output: equal to its rounding.
+        assert!(worst < 1e-6, "{spec}: {worst}");
+    }
+}

@@ -184,6 +184,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
         sky_colour: colour("--sky-colour", &args.sky_colour, false)?,
         sun_colour: [1.0; 3],
         records,
+        kernel: Default::default(),
     };
     check_output(&args.output)?;
     let text = std::fs::read_to_string(&args.weather).map_err(|e| {

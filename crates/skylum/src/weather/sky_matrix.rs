@@ -108,6 +108,17 @@ pub enum SkyShape {
     Model(Model),
 }
 
+/// How the Perez patch means are computed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Kernel {
+    /// One flat vectorised loop over the quadrature nodes (default).
+    #[default]
+    Fast,
+    /// The model's own per-direction code ([`crate::models::Sky::sample`] through
+    /// [`crate::patches::sky_means`]): the same values, for checks and benchmarks.
+    Plain,
+}
+
 /// Options of [`sky_matrix`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct SkyMatrixOptions {
@@ -132,6 +143,8 @@ pub struct SkyMatrixOptions {
     pub sun_colour: [f64; 3],
     /// Records to use, 0-based half-open (`None`: all).
     pub records: Option<std::ops::Range<usize>>,
+    /// Fast or plain evaluation of the Perez sky.
+    pub kernel: Kernel,
 }
 
 impl Default for SkyMatrixOptions {
@@ -147,6 +160,7 @@ impl Default for SkyMatrixOptions {
             sky_colour: [1.0; 3],
             sun_colour: [1.0; 3],
             records: None,
+            kernel: Kernel::Fast,
         }
     }
 }
@@ -244,6 +258,18 @@ impl SkyMatrix {
         }
         let (a, b) = (self.sky_colour, self.sun_colour);
         [g * a[0] + s * b[0], g * a[1] + s * b[1], g * a[2] + s * b[2]]
+    }
+
+    /// The grey values of column `col` (patch 0 the ground before its reflectance, then the
+    /// sky without colour and without the sun), the sun's shares `(patch, value)` in it, and
+    /// the colours `(sky, sun, ground)`: what [`SkyMatrix::get`] combines.
+    pub fn column_parts(&self, col: usize) -> (&[f32], &[(u32, f32); 4], [[f32; 3]; 3]) {
+        let n = self.patches.len();
+        (
+            &self.grey[col * n..(col + 1) * n],
+            &self.sun[col],
+            [self.sky_colour, self.sun_colour, self.ground],
+        )
     }
 
     /// The grey sky value (no sun, no colour) of patch `row` at `col`.
@@ -635,7 +661,11 @@ impl Ctx<'_> {
                         delta
                     };
                     let (_, kf) = coefficients(z, eps, delta_dist);
-                    if perez_means(self.rule, &kf, sv, &mut means) {
+                    let neg = match self.opts.kernel {
+                        Kernel::Fast => perez_means(self.rule, &kf, sv, &mut means),
+                        Kernel::Plain => plain_perez_means(self, z, sun.azimuth, eps, delta_dist, &mut means),
+                    };
+                    if neg {
                         counts.add(5, line);
                     }
                     true
@@ -719,35 +749,65 @@ impl Ctx<'_> {
 /// returns whether there were any.
 fn perez_means(rule: &PatchRule, k: &PerezCoefficients, s: [f64; 3], out: &mut [f64]) -> bool {
     let PerezCoefficients { a, b, .. } = *k;
-    let grad = |nodes: &PatchNodes, r: std::ops::Range<usize>, g: &mut Vec<f64>| {
-        let ring: Vec<f64> = nodes
+    let rings = |nodes: &PatchNodes| -> Vec<f64> {
+        nodes
             .ring_cos
             .iter()
             .map(|&ct| 1.0 + a * fastmath::exp(b / ct))
-            .collect();
+            .collect()
+    };
+    let per_node = |ring: &[f64], nodes: &PatchNodes, r: std::ops::Range<usize>, g: &mut Vec<f64>| {
         g.clear();
         g.extend(nodes.ring[r].iter().map(|&i| ring[i as usize]));
     };
-    let n = rule.coarse.x.len();
+    let c = &rule.coarse;
+    let n = c.x.len();
     let mut g = Vec::with_capacity(n);
     let mut v = vec![0.0; n];
-    grad(&rule.coarse, 0..n, &mut g);
-    let mut neg = flat(&rule.coarse, 0..n, &g, k, s, &mut v);
-    let c = &rule.coarse;
+    per_node(&rings(c), c, 0..n, &mut g);
+    let mut neg = flat(c, 0..n, &g, k, s, &mut v);
     for (i, o) in out.iter_mut().enumerate().skip(1) {
         *o = v[c.range(i)].iter().sum();
     }
     // The patches near the sun, again with the fine rule.
     let f = &rule.fine;
+    let mut fine_rings: Option<Vec<f64>> = None;
     for i in 1..out.len() {
         let cen = rule.centres[i];
         if cen[0] * s[0] + cen[1] * s[1] + cen[2] * s[2] > rule.near_sun_cos[i] {
+            let ring = fine_rings.get_or_insert_with(|| rings(f));
             let r = f.range(i);
-            grad(f, r.clone(), &mut g);
+            per_node(ring, f, r.clone(), &mut g);
             v.resize(r.len(), 0.0);
             neg |= flat(f, r, &g, k, s, &mut v);
             out[i] = v.iter().sum();
         }
+    }
+    neg
+}
+
+/// The plain path of [`perez_means`]: the relative Perez all-weather sky of the model module,
+/// sampled per direction by [`sky_means`]. Negative means are set to 0 (the fast path clamps
+/// per node, so the two agree where the function is nowhere negative).
+fn plain_perez_means(ctx: &Ctx, z: f64, azimuth: f64, eps: f64, delta: f64, out: &mut [f64]) -> bool {
+    use crate::models::perez_allweather::{Conditions, PerezAllWeather};
+    let m = PerezAllWeather::new(
+        Conditions::Indices {
+            epsilon: eps,
+            delta,
+            dv: None,
+        },
+        Clamps::None,
+    );
+    let sky = match (m, Sun::new(z, azimuth)) {
+        (Ok(m), Ok(s)) => crate::models::Sky::PerezAllWeather(m.at(s)),
+        _ => return false,
+    };
+    let means = sky_means(ctx.patches, ctx.rule, &sky);
+    let mut neg = false;
+    for (o, v) in out.iter_mut().zip(means).skip(1) {
+        neg |= v < 0.0;
+        *o = v.max(0.0);
     }
     neg
 }
@@ -805,8 +865,9 @@ fn flat_loop(
     let (g, out) = (&g[..n], &mut out[..n]);
     for i in 0..n {
         let cg = (x[i] * s[0] + y[i] * s[1] + z[i] * s[2]).min(1.0).max(-1.0);
-        // gamma = 2 atan(|v - s| / |v + s|), |v -+ s|^2 = 2 -+ 2 cos gamma for unit vectors.
-        let gamma = 2.0 * fastmath::atan_ratio((1.0 - cg).sqrt(), (1.0 + cg).sqrt());
+        // gamma = 2 atan(|v - s| / |v + s|), |v -+ s|^2 = 2 -+ 2 cos gamma for unit vectors
+        // (nodes lie above the horizon and the sun on or above it, so 1 + cos gamma > 0).
+        let gamma = 2.0 * fastmath::atan_ratio(((1.0 - cg) / (1.0 + cg)).sqrt(), 1.0);
         out[i] = g[i] * (1.0 + c * fastmath::exp(d * gamma) + e * cg * cg);
     }
     let w = &nodes.w[r];
