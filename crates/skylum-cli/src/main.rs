@@ -8,6 +8,7 @@
 mod cli_error;
 mod commands;
 mod directions;
+mod limits;
 mod measured_io;
 mod sun_args;
 
@@ -21,11 +22,14 @@ use std::process::ExitCode;
     name = "skylum",
     version,
     about = "skylum: analytic skylight models (Preetham, CIE 2003, Perez, Hosek-Wilkie) and how far to trust them",
-    long_about = None
+    long_about = None,
+    after_help = cli_error::EXIT_STATUS_HELP
 )]
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    #[arg(long = "memory-limit", value_name = "SIZE", global = true, help = limits::MEMORY_LIMIT_HELP)]
+    memory_limit: Option<String>,
 }
 
 #[derive(Subcommand, Debug)]
@@ -57,6 +61,7 @@ enum Command {
 }
 
 fn run(cli: Cli) -> Result<(), CliError> {
+    limits::init(cli.memory_limit.as_deref())?;
     match cli.command {
         Command::Models(a) => commands::models::run(a),
         Command::Zenith(a) => commands::zenith::run(a),
@@ -74,11 +79,20 @@ fn run(cli: Cli) -> Result<(), CliError> {
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            // Help and version go to standard output (status 0), usage errors to standard error
+            // (status 2). A closed or full stream is ignored: never a panic on a stream.
+            let _ = e.print();
+            return ExitCode::from(e.exit_code().clamp(0, 255) as u8);
+        }
+    };
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
+        Err(e) if e.is_quiet() => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("skylum: error: {e}");
+            crate::say!("error: {e}");
             ExitCode::from(e.status())
         }
     }
