@@ -48,7 +48,11 @@ fn every_format_reads_back_the_same_matrix() {
             o.to_str().unwrap(),
         ]);
         assert!(out.status.success(), "{}", text(&out.stderr));
-        assert!(text(&out.stderr).contains("146x24"), "{}", text(&out.stderr));
+        assert!(
+            text(&out.stderr).contains("146x24"),
+            "{}",
+            text(&out.stderr)
+        );
         let m = read_matrix(&std::fs::read(&o).unwrap()).unwrap();
         assert_eq!((m.rows, m.cols, m.ncomp), (146, 24, 3));
         assert!(m.header.iter().any(|l| l == &format!("FORMAT={f}")));
@@ -93,7 +97,15 @@ fn refusals_name_the_flag_or_the_line() {
     let o = d.join("x.mtx");
     let os = o.to_str().unwrap();
     assert_bad(
-        &skylum(&["daymtx", "--weather", ws, "--patches", "reinhart:0", "-o", os]),
+        &skylum(&[
+            "daymtx",
+            "--weather",
+            ws,
+            "--patches",
+            "reinhart:0",
+            "-o",
+            os,
+        ]),
         &["--patches", "reinhart:N"],
     );
     assert_bad(
@@ -161,7 +173,15 @@ fn radiance_scene_files() {
         &["relative only", "Lz="],
     );
     assert_bad(
-        &skylum(&["radiance", "--model", "cie:type=12,Lz=5000", "--sun-zenith", "40", "-o", "x.png"]),
+        &skylum(&[
+            "radiance",
+            "--model",
+            "cie:type=12,Lz=5000",
+            "--sun-zenith",
+            "40",
+            "-o",
+            "x.png",
+        ]),
         &[".rad"],
     );
     std::fs::remove_dir_all(&d).ok();

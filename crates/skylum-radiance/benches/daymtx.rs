@@ -28,7 +28,9 @@ fn year_epw() -> String {
             doy += 1;
             let decl = 0.4093 * (std::f64::consts::TAU / 365.0 * (doy as f64 - 81.0)).sin();
             for h in 1..=24 {
-                seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                seed = seed
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
                 let u = (seed >> 11) as f64 / (1u64 << 53) as f64;
                 cloud = (cloud + (u - 0.5) * 0.5).clamp(0.0, 1.0);
                 let st = h as f64 - 0.5 + (lon - 15.0 * tz) / 15.0;
@@ -68,8 +70,7 @@ fn daymtx(c: &mut Criterion) {
             let w = read("year.epw", black_box(&text)).unwrap();
             let m = sky_matrix(&w, &p, &SkyMatrixOptions::default(), &|_| {}).unwrap();
             buf.clear();
-            write_sky_matrix(&mut buf, &m, &MatrixHeader::default(), MatrixFormat::Float)
-                .unwrap();
+            write_sky_matrix(&mut buf, &m, &MatrixHeader::default(), MatrixFormat::Float).unwrap();
             black_box(buf.len())
         })
     });

@@ -159,7 +159,9 @@ fn push(b: &mut Vec<u8>, v: [f32; 3], format: MatrixFormat) {
     match format {
         MatrixFormat::Float => {
             let (x, y, z) = (v[0].to_ne_bytes(), v[1].to_ne_bytes(), v[2].to_ne_bytes());
-            b.extend_from_slice(&[x[0], x[1], x[2], x[3], y[0], y[1], y[2], y[3], z[0], z[1], z[2], z[3]]);
+            b.extend_from_slice(&[
+                x[0], x[1], x[2], x[3], y[0], y[1], y[2], y[3], z[0], z[1], z[2], z[3],
+            ]);
         }
         MatrixFormat::Double => {
             for x in v {
@@ -246,7 +248,10 @@ pub fn read_matrix(bytes: &[u8]) -> Result<Matrix, String> {
         MatrixFormat::Ascii => {
             let text = std::str::from_utf8(body).map_err(|_| "ASCII data is not text")?;
             text.split_ascii_whitespace()
-                .map(|t| t.parse::<f64>().map_err(|_| format!("'{t}' is not a number")))
+                .map(|t| {
+                    t.parse::<f64>()
+                        .map_err(|_| format!("'{t}' is not a number"))
+                })
                 .collect::<Result<_, _>>()?
         }
         MatrixFormat::Float => body
@@ -297,7 +302,11 @@ mod tests {
             let v = (r * 7 + c) as f32 * 0.37 + 1e-6;
             [v, 2.0 * v, v / 3.0]
         };
-        for f in [MatrixFormat::Ascii, MatrixFormat::Float, MatrixFormat::Double] {
+        for f in [
+            MatrixFormat::Ascii,
+            MatrixFormat::Float,
+            MatrixFormat::Double,
+        ] {
             let mut buf = Vec::new();
             let h = MatrixHeader {
                 lines: vec!["skylum daymtx test".into()],
@@ -306,8 +315,14 @@ mod tests {
             write_matrix(&mut buf, &h, 5, 40, f, get).unwrap();
             let m = read_matrix(&buf).unwrap();
             assert_eq!((m.rows, m.cols, m.ncomp), (5, 40, 3));
-            assert!(m.header.iter().any(|l| l == &format!("FORMAT={}", f.name())));
-            assert!(m.header.iter().any(|l| l == "LATLONG= 39.74000000 -105.18000000"));
+            assert!(m
+                .header
+                .iter()
+                .any(|l| l == &format!("FORMAT={}", f.name())));
+            assert!(m
+                .header
+                .iter()
+                .any(|l| l == "LATLONG= 39.74000000 -105.18000000"));
             for r in 0..5 {
                 for c in 0..40 {
                     let got = m.get(r, c).map(|v| v as f32);
@@ -319,9 +334,11 @@ mod tests {
 
     #[test]
     fn bad_files_are_refused() {
-        assert!(read_matrix(b"#?RADIANCE\nNROWS=2\nNCOLS=2\nNCOMP=3\nFORMAT=ascii\n\n1 2 3\n")
-            .unwrap_err()
-            .contains("3 values"));
+        assert!(
+            read_matrix(b"#?RADIANCE\nNROWS=2\nNCOLS=2\nNCOMP=3\nFORMAT=ascii\n\n1 2 3\n")
+                .unwrap_err()
+                .contains("3 values")
+        );
         assert!(read_matrix(b"P6\n").is_err());
     }
 }

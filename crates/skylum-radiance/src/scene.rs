@@ -101,11 +101,7 @@ pub fn scene(sky: &Sky, o: &SceneOptions) -> Result<SceneFiles, String> {
     let rows = ZenithRows::new(zen, az).map_err(|e| e.to_string())?;
     let mut vals = vec![BulkSample::default(); rows.len()];
     evaluate_rows(sky, &rows, &mut vals);
-    let mut dat = format!(
-        "2\n0 90 {}\n0 360 {}\n",
-        rows.height(),
-        rows.width()
-    );
+    let mut dat = format!("2\n0 90 {}\n0 360 {}\n", rows.height(), rows.width());
     for r in 0..rows.height() {
         let line: Vec<String> = (0..rows.width())
             .map(|c| {
@@ -193,7 +189,10 @@ mod tests {
     #[test]
     fn data_file_has_the_grid_and_the_values() {
         let sun = Sun::from_degrees(30.0, 90.0).unwrap();
-        let sky = Model::parse("cie:type=16,Lz=1790").unwrap().sky(sun).unwrap();
+        let sky = Model::parse("cie:type=16,Lz=1790")
+            .unwrap()
+            .sky(sun)
+            .unwrap();
         let o = SceneOptions {
             stem: "s".into(),
             spec: "cie:type=16,Lz=1790".into(),
@@ -206,11 +205,23 @@ mod tests {
         assert_eq!(l.next(), Some("2"));
         assert_eq!(l.next(), Some("0 90 10"));
         assert_eq!(l.next(), Some("0 360 37"));
-        let zenith: Vec<f64> = l.next().unwrap().split(' ').map(|v| v.parse().unwrap()).collect();
+        let zenith: Vec<f64> = l
+            .next()
+            .unwrap()
+            .split(' ')
+            .map(|v| v.parse().unwrap())
+            .collect();
         assert_eq!(zenith.len(), 37);
         assert!((zenith[0] - 10.0).abs() < 1e-5, "{}", zenith[0]); // 1790 / 179
-        // Moon & Spencer: the horizon is a third of the zenith.
-        let horizon: Vec<f64> = f.dat.lines().last().unwrap().split(' ').map(|v| v.parse().unwrap()).collect();
+                                                                   // Moon & Spencer: the horizon is a third of the zenith.
+        let horizon: Vec<f64> = f
+            .dat
+            .lines()
+            .last()
+            .unwrap()
+            .split(' ')
+            .map(|v| v.parse().unwrap())
+            .collect();
         assert!((horizon[15] - 10.0 / 3.0).abs() < 1e-5);
         // E = 7 pi / 9 Lz.
         assert!((f.sky_illuminance / (7.0 * PI / 9.0 * 1790.0) - 1.0).abs() < 1e-6);

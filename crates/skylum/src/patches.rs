@@ -477,7 +477,11 @@ fn nodes(patches: &SkyPatches, spacing: f64, factor: usize) -> PatchNodes {
 /// The mean over each sky patch of a function of the direction (unit vector, x east, y north,
 /// z up), with the coarse rule everywhere; index 0 (the ground) is left at 0. For the sky of a
 /// model prefer [`sky_means`], which refines near the sun and evaluates in bulk.
-pub fn patch_means(patches: &SkyPatches, rule: &PatchRule, f: impl Fn([f64; 3]) -> f64) -> Vec<f64> {
+pub fn patch_means(
+    patches: &SkyPatches,
+    rule: &PatchRule,
+    f: impl Fn([f64; 3]) -> f64,
+) -> Vec<f64> {
     let n = &rule.coarse;
     let mut out = vec![0.0; patches.len()];
     for (i, o) in out.iter_mut().enumerate().skip(1) {
@@ -503,6 +507,7 @@ pub fn patch_means(patches: &SkyPatches, rule: &PatchRule, f: impl Fn([f64; 3]) 
 /// assert!(m[145] > m[1] && (m[145] - 3000.0).abs() < 3000.0 * 0.01);
 /// # Ok::<(), skylum::Error>(())
 /// ```
+#[allow(clippy::needless_range_loop)] // patch indices address several arrays
 pub fn sky_means(patches: &SkyPatches, rule: &PatchRule, sky: &crate::models::Sky) -> Vec<f64> {
     use crate::field::{evaluate_directions, BulkSample};
     let pick = |b: &BulkSample| {
@@ -563,7 +568,10 @@ mod tests {
             let p = SkyPatches::reinhart(mf).unwrap();
             let sum: f64 = p.patches()[1..].iter().map(|q| q.solid_angle).sum();
             assert!((sum - TAU).abs() < 1e-12, "MF {mf}: {sum}");
-            let proj: f64 = p.patches()[1..].iter().map(|q| q.projected_solid_angle).sum();
+            let proj: f64 = p.patches()[1..]
+                .iter()
+                .map(|q| q.projected_solid_angle)
+                .sum();
             assert!((proj - PI).abs() < 1e-12, "MF {mf}: {proj}");
             // Each against an independent numerical integral of sin(theta) over the patch.
             let rule = PatchRule::new(&p);
@@ -575,7 +583,11 @@ mod tests {
                     .map(|k| (t0 + (k as f64 + 0.5) * h).sin() * h)
                     .sum::<f64>()
                     * q.azimuth_width;
-                assert!((num / q.solid_angle - 1.0).abs() < 1e-6, "patch {}", q.index);
+                assert!(
+                    (num / q.solid_angle - 1.0).abs() < 1e-6,
+                    "patch {}",
+                    q.index
+                );
                 // Mean of cos(theta) over the patch = projected / solid angle.
                 let m = patch_means(&p, &rule, |v| v[2])[q.index];
                 assert!(
@@ -617,7 +629,11 @@ mod tests {
                 let azi = (i as f64 * 0.414_213_562_3).fract() * 360.0;
                 let (a, z) = (alt.to_radians(), azi.to_radians());
                 let v = [a.cos() * z.sin(), a.cos() * z.cos(), a.sin()];
-                assert_eq!(p.find(v), rbin(f64::from(mf), alt, azi), "MF {mf} {alt} {azi}");
+                assert_eq!(
+                    p.find(v),
+                    rbin(f64::from(mf), alt, azi),
+                    "MF {mf} {alt} {azi}"
+                );
             }
             // Each centre lies in its own patch.
             for q in &p.patches()[1..] {
@@ -634,7 +650,11 @@ mod tests {
             assert!((sw - 2.0).abs() < 1e-13);
             let deg = 2 * n - 1;
             let v: f64 = g.iter().map(|(x, w)| w * x.powi(deg as i32 - 1)).sum();
-            let exact = if (deg - 1) % 2 == 0 { 2.0 / deg as f64 } else { 0.0 };
+            let exact = if (deg - 1) % 2 == 0 {
+                2.0 / deg as f64
+            } else {
+                0.0
+            };
             assert!((v - exact).abs() < 1e-13, "n {n}");
         }
     }

@@ -14,7 +14,10 @@ use skylum::weather::{read, Weather};
 /// A few days of plausible hourly data: `(month, day, hour 1..=24, dni, dhi, dew point)`.
 fn hours() -> Vec<(u32, u32, u32, f64, f64, f64)> {
     let mut out = Vec::new();
-    for (k, &(mo, d)) in [(1u32, 15u32), (3, 21), (6, 21), (9, 2), (12, 20)].iter().enumerate() {
+    for (k, &(mo, d)) in [(1u32, 15u32), (3, 21), (6, 21), (9, 2), (12, 20)]
+        .iter()
+        .enumerate()
+    {
         for h in 1..=24u32 {
             let t = h as f64 - 0.5;
             let day = (-((t - 12.3) / 3.8).powi(2)).exp();
@@ -60,7 +63,9 @@ fn tmy3() -> String {
          GHI (W/m^2),DNI (W/m^2),DHI (W/m^2),Dew-point (C)\n"
     );
     for (mo, d, h, dni, dhi, td) in hours() {
-        s.push_str(&format!("{mo:02}/{d:02}/2001,{h:02}:00,0,{dni},{dhi},{td:.1}\n"));
+        s.push_str(&format!(
+            "{mo:02}/{d:02}/2001,{h:02}:00,0,{dni},{dhi},{td:.1}\n"
+        ));
     }
     s
 }
@@ -112,7 +117,11 @@ fn patches_give_back_the_diffuse_illuminance() {
                 let e: f64 = (1..m.rows())
                     .map(|i| m.sky_value(i, c) as f64 * k * p.patch(i).projected_solid_angle)
                     .sum();
-                assert!((e / col.dv - 1.0).abs() < 1e-5, "{spec} col {c}: {e} vs {}", col.dv);
+                assert!(
+                    (e / col.dv - 1.0).abs() < 1e-5,
+                    "{spec} col {c}: {e} vs {}",
+                    col.dv
+                );
                 // With solid angle x cosine at the patch centre: within cos(alpha/2) of it
                 // (0.55 % for Tregenza's 12 deg rows, 0.15 % for MF:2, 0.04 % for MF:4).
                 let e2: f64 = (1..m.rows())
@@ -164,7 +173,10 @@ fn overcast_model_patches_match_closed_form_integrals() {
     for i in 1..p.len() {
         let want = dv * mean(i) / norm;
         let got = m.sky_value(i, c) as f64;
-        assert!((got / want - 1.0).abs() < 2e-6, "patch {i}: {got} vs {want}");
+        assert!(
+            (got / want - 1.0).abs() < 2e-6,
+            "patch {i}: {got} vs {want}"
+        );
     }
 }
 
@@ -260,7 +272,7 @@ fn the_sun_goes_into_four_patches_with_its_illuminance() {
                 e += d * p.patch(r).solid_angle;
             }
         }
-        assert!(changed <= 4 && changed >= 1);
+        assert!((1..=4).contains(&changed));
         assert!((e * WHITE_EFFICACY / col.nv - 1.0).abs() < 1e-4, "col {c}");
     }
     assert!(n > 20);

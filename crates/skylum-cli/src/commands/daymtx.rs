@@ -106,29 +106,13 @@ fn check_output(path: &Path) -> Result<(), CliError> {
     if path == Path::new("-") {
         return Ok(());
     }
-    if path.is_dir() {
-        return Err(CliError::input(format!(
-            "-o {}: is a folder; give a file name",
-            path.display()
-        )));
-    }
-    let parent = path.parent().filter(|p| !p.as_os_str().is_empty());
-    if let Some(p) = parent {
-        if !p.is_dir() {
-            return Err(CliError::input(format!(
-                "-o {}: the folder {} does not exist",
-                path.display(),
-                p.display()
-            )));
-        }
-    }
-    Ok(())
+    skylum_render::output::check_output("-o", path).map_err(CliError::input)
 }
 
 pub fn run(args: Args) -> Result<(), CliError> {
     // Every option is checked before the weather file is read or any sky computed.
-    let patches = SkyPatches::parse(&args.patches)
-        .map_err(|e| CliError::input(format!("--patches: {e}")))?;
+    let patches =
+        SkyPatches::parse(&args.patches).map_err(|e| CliError::input(format!("--patches: {e}")))?;
     let shape = if args.model.trim() == "perez" {
         SkyShape::Perez
     } else {
@@ -194,7 +178,8 @@ pub fn run(args: Args) -> Result<(), CliError> {
         ))
     })?;
     let source = args.weather.display().to_string();
-    let weather = skylum::weather::read(&source, &text).map_err(|e| CliError::input(e.to_string()))?;
+    let weather =
+        skylum::weather::read(&source, &text).map_err(|e| CliError::input(e.to_string()))?;
     if let Some(r) = &opts.records {
         if r.end > weather.records.len() {
             return Err(CliError::input(format!(
@@ -206,7 +191,10 @@ pub fn run(args: Args) -> Result<(), CliError> {
         }
     }
     let start = Instant::now();
-    let ncols = opts.records.as_ref().map_or(weather.records.len(), |r| r.len());
+    let ncols = opts
+        .records
+        .as_ref()
+        .map_or(weather.records.len(), |r| r.len());
     let bar = ProgressBar::with_draw_target(Some(ncols as u64), ProgressDrawTarget::stderr());
     bar.set_style(
         ProgressStyle::with_template("daymtx [{bar:40}] {pos}/{len} time steps")
@@ -252,25 +240,29 @@ pub fn run(args: Args) -> Result<(), CliError> {
         latlong: Some((s.latitude_deg, s.longitude_deg)),
     };
     let write = |w: &mut dyn Write| -> std::io::Result<()> {
-        skylum_radiance::write_sky_matrix(std::io::BufWriter::with_capacity(1 << 20, w), &m, &header, format)
+        skylum_radiance::write_sky_matrix(
+            std::io::BufWriter::with_capacity(1 << 20, w),
+            &m,
+            &header,
+            format,
+        )
     };
     if args.output == Path::new("-") {
         let stdout = std::io::stdout();
         let mut lock = stdout.lock();
         match write(&mut lock) {
             Ok(()) => {}
-            Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => return Ok(()),
             Err(e) => return Err(CliError::io("writing to standard output", e)),
         }
     } else {
-        skylum_render::canvas::write_atomically(&args.output, |tmp| {
+        skylum_render::output::write_atomically(&args.output, |tmp| {
             let mut f = std::fs::File::create(tmp).map_err(|e| e.to_string())?;
             write(&mut f).map_err(|e| e.to_string())
         })
-        .map_err(|e| CliError::io("writing the matrix", std::io::Error::other(e.to_string())))?;
+        .map_err(|e| CliError::write(e.to_string()))?;
     }
     let count = |st: HourStatus| m.columns().iter().filter(|c| c.status == st).count();
-    eprintln!(
+    crate::say!(
         "skylum: {} {}x{} ({} skies, {} night, {} missing, {} not reproducible) in {:.2} s",
         if args.output == Path::new("-") {
             "wrote the matrix".to_string()

@@ -57,25 +57,11 @@ fn default_dnv(model: &Model, sky: &Sky) -> Result<Option<f64>, CliError> {
 }
 
 pub fn run(args: Args) -> Result<(), CliError> {
-    let ext = args
-        .output
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(|e| e.to_ascii_lowercase());
-    if ext.as_deref() != Some("rad") {
-        return Err(CliError::input(format!(
-            "-o {}: a Radiance scene; give a file name ending in .rad",
-            args.output.display()
-        )));
-    }
-    if let Some(p) = args.output.parent().filter(|p| !p.as_os_str().is_empty()) {
-        if !p.is_dir() {
-            return Err(CliError::input(format!(
-                "-o {}: the folder {} does not exist",
-                args.output.display(),
-                p.display()
-            )));
-        }
+    skylum_render::output::check_extension("-o", &args.output, &["rad"])
+        .map_err(CliError::input)?;
+    for ext in ["rad", "dat", "cal"] {
+        skylum_render::output::check_output("-o", &args.output.with_extension(ext))
+            .map_err(CliError::input)?;
     }
     if let Some(v) = args.sun_dnv {
         if !(v.is_finite() && v >= 0.0) {
@@ -106,15 +92,20 @@ pub fn run(args: Args) -> Result<(), CliError> {
         ground_reflectance: args.ground_reflectance,
         step_deg: (args.resolution, args.resolution),
     };
-    let files = scene(&sky, &opts).map_err(|e| CliError::input(format!("--model/--resolution/--ground-reflectance: {e}")))?;
-    for (ext, text) in [("dat", &files.dat), ("cal", &files.cal), ("rad", &files.rad)] {
-        let path = args.output.with_extension(ext);
-        skylum_render::canvas::write_atomically(&path, |tmp| {
-            std::fs::write(tmp, text).map_err(|e| e.to_string())
-        })
-        .map_err(|e| CliError::io("writing the scene", std::io::Error::other(e.to_string())))?;
+    let files = scene(&sky, &opts)
+        .map_err(|e| CliError::input(format!("--model/--resolution/--ground-reflectance: {e}")))?;
+    // The three files as one unit, the scene last.
+    let mut set = skylum_render::output::OutputSet::new();
+    for (ext, text) in [
+        ("dat", &files.dat),
+        ("cal", &files.cal),
+        ("rad", &files.rad),
+    ] {
+        set.text(&args.output.with_extension(ext), text)
+            .map_err(|e| CliError::write(e.to_string()))?;
     }
-    eprintln!(
+    set.commit().map_err(|e| CliError::write(e.to_string()))?;
+    crate::say!(
         "skylum: wrote {} with {stem}.dat and {stem}.cal (sky {:.0} lx horizontal{})",
         args.output.display(),
         files.sky_illuminance,

@@ -126,7 +126,10 @@ pub fn read(source: &str, text: &str) -> Result<Weather, ReadError> {
         return Err(ReadError { problems });
     }
     if records.is_empty() {
-        return Err(one(lines.len().max(8), "no data records after the header".into()));
+        return Err(one(
+            lines.len().max(8),
+            "no data records after the header".into(),
+        ));
     }
     Ok(Weather {
         source: source.to_string(),
@@ -239,8 +242,14 @@ mod tests {
         assert_eq!(w.site.time_zone_h, 1.0);
         assert_eq!(w.site.longitude_deg, 13.4);
         let (a, b) = (&w.records[0], &w.records[1]);
-        assert_eq!((a.hour, a.dew_point_c, a.dni_w_m2, a.dhi_w_m2), (0.5, None, None, Some(0.0)));
-        assert_eq!((b.hour, b.dew_point_c, b.dhi_w_m2), (23.5, Some(-3.5), None));
+        assert_eq!(
+            (a.hour, a.dew_point_c, a.dni_w_m2, a.dhi_w_m2),
+            (0.5, None, None, Some(0.0))
+        );
+        assert_eq!(
+            (b.hour, b.dew_point_c, b.dhi_w_m2),
+            (23.5, Some(-3.5), None)
+        );
         assert_eq!(a.dnv_lx, None);
         assert_eq!(a.line, 9);
     }

@@ -179,7 +179,11 @@ pub struct Weather {
 /// assert_eq!(w.records[0].dni_w_m2, Some(850.0));
 /// ```
 pub fn read(source: &str, text: &str) -> Result<Weather, ReadError> {
-    let first = text.lines().next().unwrap_or("").trim_start_matches('\u{feff}');
+    let first = text
+        .lines()
+        .next()
+        .unwrap_or("")
+        .trim_start_matches('\u{feff}');
     if first.to_ascii_uppercase().starts_with("LOCATION,") {
         epw::read(source, text)
     } else if first.to_ascii_lowercase().starts_with("place") {

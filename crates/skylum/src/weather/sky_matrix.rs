@@ -257,13 +257,17 @@ impl SkyMatrix {
             }
         }
         let (a, b) = (self.sky_colour, self.sun_colour);
-        [g * a[0] + s * b[0], g * a[1] + s * b[1], g * a[2] + s * b[2]]
+        [
+            g * a[0] + s * b[0],
+            g * a[1] + s * b[1],
+            g * a[2] + s * b[2],
+        ]
     }
 
     /// The grey values of column `col` (patch 0 the ground before its reflectance, then the
     /// sky without colour and without the sun), the sun's shares `(patch, value)` in it, and
     /// the colours `(sky, sun, ground)`: what [`SkyMatrix::get`] combines.
-    pub fn column_parts(&self, col: usize) -> (&[f32], &[(u32, f32); 4], [[f32; 3]; 3]) {
+    pub fn column_parts(&self, col: usize) -> ColumnParts<'_> {
         let n = self.patches.len();
         (
             &self.grey[col * n..(col + 1) * n],
@@ -277,6 +281,10 @@ impl SkyMatrix {
         self.grey[col * self.patches.len() + row]
     }
 }
+
+/// What [`SkyMatrix::column_parts`] gives: grey values, the sun's shares, `[sky, sun, ground]`
+/// colours.
+pub type ColumnParts<'a> = (&'a [f32], &'a [(u32, f32); 4], [[f32; 3]; 3]);
 
 /// The per-hour inputs after the sequential pass (dew point history, leap day).
 struct HourInput {
@@ -432,7 +440,11 @@ pub fn sky_matrix(
             nv: 0.0,
         });
     }
-    let work = |(((out, s), col), k): (((&mut [f32], &mut [(u32, f32); 4]), &mut Column), usize)| {
+    type Job<'a> = (
+        ((&'a mut [f32], &'a mut [(u32, f32); 4]), &'a mut Column),
+        usize,
+    );
+    let work = |(((out, s), col), k): Job| {
         let mut counts = Counts::default();
         ctx.column(k, &inputs[k], out, s, col, &mut counts);
         counts
@@ -583,7 +595,14 @@ impl Ctx<'_> {
         if alt <= 0.0 {
             counts.add(2, line);
         }
-        if !sun_in_sky && dir > if photometric { 20.0 * WHITE_EFFICACY } else { 20.0 } {
+        if !sun_in_sky
+            && dir
+                > if photometric {
+                    20.0 * WHITE_EFFICACY
+                } else {
+                    20.0
+                }
+        {
             counts.add(3, line);
         }
         let mut clamped = false;
@@ -627,7 +646,7 @@ impl Ctx<'_> {
                 }
                 eb = 0.0;
             }
-            if !(ed > 0.0) && dif > 0.0 {
+            if (ed.is_nan() || ed <= 0.0) && dif > 0.0 {
                 return self.irreproducible(col, counts, line);
             }
             (eps, delta, dif * ed, dir * eb)
@@ -663,7 +682,9 @@ impl Ctx<'_> {
                     let (_, kf) = coefficients(z, eps, delta_dist);
                     let neg = match self.opts.kernel {
                         Kernel::Fast => perez_means(self.rule, &kf, sv, &mut means),
-                        Kernel::Plain => plain_perez_means(self, z, sun.azimuth, eps, delta_dist, &mut means),
+                        Kernel::Plain => {
+                            plain_perez_means(self, z, sun.azimuth, eps, delta_dist, &mut means)
+                        }
                     };
                     if neg {
                         counts.add(5, line);
@@ -675,7 +696,7 @@ impl Ctx<'_> {
                         means = sky_means(self.patches, self.rule, &sky);
                         let mut neg = false;
                         for v in &mut means {
-                            if !(*v >= 0.0) {
+                            if v.is_nan() || *v < 0.0 {
                                 neg = true;
                                 *v = 0.0;
                             }
@@ -747,6 +768,7 @@ impl Ctx<'_> {
 /// half-angle form and `exp`/`atan` from skylum's branch-free versions, in one flat loop over
 /// the nodes (compiled for AVX2 too, chosen at run time). Negative values are set to 0;
 /// returns whether there were any.
+#[allow(clippy::needless_range_loop)] // patch indices address several arrays
 fn perez_means(rule: &PatchRule, k: &PerezCoefficients, s: [f64; 3], out: &mut [f64]) -> bool {
     let PerezCoefficients { a, b, .. } = *k;
     let rings = |nodes: &PatchNodes| -> Vec<f64> {
@@ -756,10 +778,11 @@ fn perez_means(rule: &PatchRule, k: &PerezCoefficients, s: [f64; 3], out: &mut [
             .map(|&ct| 1.0 + a * fastmath::exp(b / ct))
             .collect()
     };
-    let per_node = |ring: &[f64], nodes: &PatchNodes, r: std::ops::Range<usize>, g: &mut Vec<f64>| {
-        g.clear();
-        g.extend(nodes.ring[r].iter().map(|&i| ring[i as usize]));
-    };
+    let per_node =
+        |ring: &[f64], nodes: &PatchNodes, r: std::ops::Range<usize>, g: &mut Vec<f64>| {
+            g.clear();
+            g.extend(nodes.ring[r].iter().map(|&i| ring[i as usize]));
+        };
     let c = &rule.coarse;
     let n = c.x.len();
     let mut g = Vec::with_capacity(n);
@@ -789,7 +812,14 @@ fn perez_means(rule: &PatchRule, k: &PerezCoefficients, s: [f64; 3], out: &mut [
 /// The plain path of [`perez_means`]: the relative Perez all-weather sky of the model module,
 /// sampled per direction by [`sky_means`]. Negative means are set to 0 (the fast path clamps
 /// per node, so the two agree where the function is nowhere negative).
-fn plain_perez_means(ctx: &Ctx, z: f64, azimuth: f64, eps: f64, delta: f64, out: &mut [f64]) -> bool {
+fn plain_perez_means(
+    ctx: &Ctx,
+    z: f64,
+    azimuth: f64,
+    eps: f64,
+    delta: f64,
+    out: &mut [f64],
+) -> bool {
     use crate::models::perez_allweather::{Conditions, PerezAllWeather};
     let m = PerezAllWeather::new(
         Conditions::Indices {
@@ -861,9 +891,14 @@ fn flat_loop(
 ) -> bool {
     let PerezCoefficients { c, d, e, .. } = *k;
     let n = r.len();
-    let (x, y, z) = (&nodes.x[r.clone()], &nodes.y[r.clone()], &nodes.z[r.clone()]);
+    let (x, y, z) = (
+        &nodes.x[r.clone()],
+        &nodes.y[r.clone()],
+        &nodes.z[r.clone()],
+    );
     let (g, out) = (&g[..n], &mut out[..n]);
     for i in 0..n {
+        #[allow(clippy::manual_clamp)] // min/max vectorise; clamp's NaN assertion does not
         let cg = (x[i] * s[0] + y[i] * s[1] + z[i] * s[2]).min(1.0).max(-1.0);
         // gamma = 2 atan(|v - s| / |v + s|), |v -+ s|^2 = 2 -+ 2 cos gamma for unit vectors
         // (nodes lie above the horizon and the sun on or above it, so 1 + cos gamma > 0).

@@ -150,9 +150,19 @@ fn record(
             (Some(h), Some(m)) if (0..=24).contains(&h) && (0..60).contains(&m) => {
                 h as f64 + m as f64 / 60.0 - 0.5
             }
-            _ => return Err(format!("time = '{}' is not HH:MM (01:00..24:00)", get(time))),
+            _ => {
+                return Err(format!(
+                    "time = '{}' is not HH:MM (01:00..24:00)",
+                    get(time)
+                ))
+            }
         },
-        _ => return Err(format!("time = '{}' is not HH:MM (01:00..24:00)", get(time))),
+        _ => {
+            return Err(format!(
+                "time = '{}' is not HH:MM (01:00..24:00)",
+                get(time)
+            ))
+        }
     };
     if hour < 0.0 {
         return Err(format!(

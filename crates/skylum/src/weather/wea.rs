@@ -39,7 +39,11 @@ pub fn read(source: &str, text: &str) -> Result<Weather, ReadError> {
     ];
     let mut vals = Vec::new();
     for (k, key) in keys.iter().enumerate() {
-        let l = lines.get(k).copied().unwrap_or("").trim_start_matches('\u{feff}');
+        let l = lines
+            .get(k)
+            .copied()
+            .unwrap_or("")
+            .trim_start_matches('\u{feff}');
         let rest = l
             .trim()
             .strip_prefix(key)
@@ -66,29 +70,28 @@ pub fn read(source: &str, text: &str) -> Result<Weather, ReadError> {
     };
     site.check(source, 2).map_err(ReadError::one)?;
     let units = vals[5].parse::<u32>().ok();
-    let photometric = match units {
-        Some(1) => false,
-        Some(3) => true,
-        Some(2) => {
-            return Err(one(
+    let photometric =
+        match units {
+            Some(1) => false,
+            Some(3) => true,
+            Some(2) => return Err(one(
                 6,
                 "weather_data_file_units 2 is ambiguous (direct horizontal irradiance in Radiance \
                  6's loadEPW.c, illuminance in older gendaymtx): rewrite the file with units 1 \
                  (direct normal and diffuse horizontal irradiance, W/m^2) or 3 (the same as \
                  illuminance, lx)"
                     .into(),
-            ))
-        }
-        _ => {
-            return Err(one(
-                6,
-                format!(
-                    "weather_data_file_units = '{}' is not valid: expected 1 (W/m^2) or 3 (lx)",
-                    vals[5]
-                ),
-            ))
-        }
-    };
+            )),
+            _ => {
+                return Err(one(
+                    6,
+                    format!(
+                        "weather_data_file_units = '{}' is not valid: expected 1 (W/m^2) or 3 (lx)",
+                        vals[5]
+                    ),
+                ))
+            }
+        };
     let mut records = Vec::new();
     let mut problems = Vec::new();
     for (k, raw) in lines.iter().enumerate().skip(6) {
@@ -167,10 +170,21 @@ mod tests {
     fn photometric_and_refusals() {
         let t = HEAD.replace("units 1", "units 3") + "6 21 12.5 85000 11000\n";
         let w = read("g.wea", &t).unwrap();
-        assert_eq!((w.records[0].dnv_lx, w.records[0].dni_w_m2), (Some(85000.0), None));
+        assert_eq!(
+            (w.records[0].dnv_lx, w.records[0].dni_w_m2),
+            (Some(85000.0), None)
+        );
         let e = read("g.wea", &HEAD.replace("units 1", "units 2")).unwrap_err();
-        assert!(e.to_string().starts_with("g.wea:6: weather_data_file_units 2"), "{e}");
-        let e = read("g.wea", &format!("{HEAD}6 31 12.5 1 1\n6 1 25 1 1\n6 1 2 -1 1\n")).unwrap_err();
+        assert!(
+            e.to_string()
+                .starts_with("g.wea:6: weather_data_file_units 2"),
+            "{e}"
+        );
+        let e = read(
+            "g.wea",
+            &format!("{HEAD}6 31 12.5 1 1\n6 1 25 1 1\n6 1 2 -1 1\n"),
+        )
+        .unwrap_err();
         let lines: Vec<_> = e.problems.iter().map(|p| p.line.unwrap()).collect();
         assert_eq!(lines, vec![7, 8, 9], "{e}");
     }
