@@ -244,7 +244,7 @@ impl SkyPatches {
     /// use skylum::patches::SkyPatches;
     /// let t = SkyPatches::tregenza();
     /// assert_eq!(t.find([0.0, 1.0, 0.01]), 1);   // north at the horizon: patch 1
-    /// assert_eq!(t.find([1.0, 0.0, 0.01]), 8);   // east: a quarter of the way round the 30
+    /// assert_eq!(t.find([1.0, 0.0, 0.01]), 9);   // east: patch 1 + 30 / 4 = 9 (each 12 deg)
     /// assert_eq!(t.find([0.0, 0.0, 1.0]), 145);  // the zenith
     /// assert_eq!(t.find([0.0, 0.0, -1.0]), 0);   // the ground
     /// ```
