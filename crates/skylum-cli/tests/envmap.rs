@@ -233,7 +233,7 @@ fn non_finite_pixels_are_refused() {
     ];
     let mut a = base.to_vec();
     a.extend_from_slice(&["--size", "256x128", "-o", o]);
-    assert_bad(&skylum(&a), &["absolute scale", "zenith luminance NaN"]);
+    assert_bad(&skylum(&a), &["absolute scale", "zenith luminance is NaN"]);
     a.extend_from_slice(&["--units", "relative"]);
     assert_bad(&skylum(&a), &["not a finite number", "nothing was written"]);
     assert!(!p.exists());
@@ -443,4 +443,30 @@ fn output_problems_are_found_before_work() {
     let mut a = base.to_vec();
     a.extend_from_slice(&["-o", dir.to_str().unwrap()]);
     assert_bad(&skylum(&a), &["is a folder"]);
+}
+
+#[test]
+fn memory_is_bounded_and_checked_before_work() {
+    // Issue 10 item 9: --size 32768x32768 was accepted, allocated 12.9 GB and aborted. The map is
+    // now written in strips: its need (about 86 MB on 2 threads) is far below the default limit, and a limit
+    // below it is honoured before any work, with status 2 and the estimate.
+    let p = tmp("huge.exr");
+    let out = skylum(&[
+        "envmap",
+        "--model",
+        "preetham:T=3",
+        "--sun-zenith",
+        "40",
+        "--size",
+        "32768x32768",
+        "--memory-limit",
+        "20M",
+        "-o",
+        p.to_str().unwrap(),
+    ]);
+    assert_bad(
+        &out,
+        &["--size 32768x32768", "needs about 86 MB", "--memory-limit"],
+    );
+    assert!(!p.exists());
 }

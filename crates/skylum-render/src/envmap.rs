@@ -15,8 +15,8 @@
 //!   (`XYZ / 683 lm/W`, W m^-2 sr^-1 weighted by the CIE 1931 functions, the convention of Hosek &
 //!   Wilkie's XYZ/RGB output), [`Units::Luminance`] (cd/m^2) or [`Units::Relative`] (`Y` = luminance
 //!   / zenith luminance, 1 at the zenith). A sky with relative luminance only, or whose absolute
-//!   scale is not available (a zenith luminance that is NaN or infinite), is written in relative
-//!   units or not at all: its pixels are never labelled absolute.
+//!   scale is not valid for its sun ([`Sky::absolute_scale`]), is written in relative units or
+//!   not at all: its pixels are never labelled absolute.
 //! - The sun ([`skylum::sunlight::SunDisc`]) is drawn with its true angular size. Its pixels
 //!   are found by supersampling each pixel near the disc; the coverages are then normalised so
 //!   that the map holds exactly the disc's energy, `L_sun x solid angle`, whatever the resolution
@@ -25,7 +25,8 @@
 //!   and nothing is written.
 //! - Memory is bounded: [`EnvMapRenderer`] renders any band of rows on demand, and
 //!   [`write_exr`] / [`write_hdr`] render, encode and write the map in strips of about
-//!   [`STRIP_PIXELS`] pixels (a 32768 x 32768 map needs about 100 MB, not 13 GB). The same input
+//!   [`STRIP_PIXELS`] pixels ([`streaming_memory_bytes`]: a 32768 x 32768 map needs about
+//!   100 MB on 2 threads, not 13 GB). The same input
 //!   gives the same bytes: the EXR header is written by skylum, attributes in name order (as the
 //!   OpenEXR library itself writes them), chunks in increasing y.
 
@@ -41,7 +42,7 @@ use skylum::diagnostics::{check_sample, DiagnosticLog};
 use skylum::field::{evaluate_directions, evaluate_rows, BulkSample, ZenithRows};
 use skylum::grid::PixelGrid;
 use skylum::integrate::Quadrature;
-use skylum::models::Sky;
+use skylum::models::{AbsoluteScale, Sky};
 use skylum::projection::{Orientation, Projection};
 use skylum::sunlight::SunDisc;
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
@@ -537,17 +538,6 @@ fn suspicious(b: &BulkSample) -> bool {
         || b.y.is_infinite()
 }
 
-/// The sky's absolute scale: its zenith luminance when it has one that is a finite number.
-/// `Err` carries the value when the model gives a zenith luminance that is NaN or infinite (for
-/// example a CIE sky from `Dv` through Kittler & Darula's eq. 12 with the sun on the horizon).
-pub fn absolute_scale(sky: &Sky) -> Result<Option<f64>, f64> {
-    match sky.zenith().luminance {
-        None => Ok(None),
-        Some(v) if v.is_finite() => Ok(Some(v)),
-        Some(v) => Err(v),
-    }
-}
-
 /// Renders an environment map on demand, any band of rows at a time ([`PixelRows`]): the
 /// streaming writers use it so that memory does not grow with the map.
 #[derive(Debug)]
@@ -578,8 +568,9 @@ impl<'a> EnvMapRenderer<'a> {
     ///
     /// Refused ([`EnvMapError::Invalid`]): bad options; neither sky nor sun drawn; a sun on a
     /// sky without an absolute scale; [`Units::Radiance`] or [`Units::Luminance`] for a sky
-    /// with relative luminance only, or whose zenith luminance is NaN or infinite
-    /// ([`absolute_scale`]).
+    /// with relative luminance only, or whose absolute scale is not valid for this sun
+    /// ([`Sky::absolute_scale`]: a zenith formula outside its range, a zenith luminance that is
+    /// not a positive finite number).
     pub fn new(
         sky: &'a Sky,
         model_spec: &str,
@@ -593,18 +584,20 @@ impl<'a> EnvMapRenderer<'a> {
             ));
         }
         let s = sky.sun();
-        let scale = match absolute_scale(sky) {
-            Ok(v) => v,
-            Err(lz) if opts.units != Units::Relative || sun.is_some() => {
+        let scale = match sky.absolute_scale() {
+            AbsoluteScale::Absolute(lz) => Some(lz),
+            AbsoluteScale::RelativeOnly => None,
+            AbsoluteScale::Invalid { reason, .. }
+                if opts.units != Units::Relative || sun.is_some() =>
+            {
                 return Err(EnvMapError::Invalid(format!(
-                    "the sky's absolute scale is not available at sun zenith {:.4} deg (zenith \
-                     luminance {lz} cd/m^2), so its pixels cannot be written in absolute units \
-                     or with a sun (use --units relative without --sun, or give the zenith \
-                     luminance, e.g. Lz=)",
+                    "the sky's absolute scale is not valid at sun zenith {:.4} deg ({reason}), \
+                     so its pixels cannot be written in absolute units or with a sun (use \
+                     --units relative without --sun, or give the zenith luminance, e.g. Lz=)",
                     s.zenith().to_degrees()
                 )))
             }
-            Err(_) => None,
+            AbsoluteScale::Invalid { .. } => None,
         };
         if sun.is_some() && scale.is_none() {
             return Err(EnvMapError::Invalid(
@@ -702,7 +695,7 @@ impl<'a> EnvMapRenderer<'a> {
                  the zenith)"
             ),
             (Units::Relative, None) => "relative to the zenith luminance: CIE Y = luminance / \
-                 zenith luminance (Y = 1 at the zenith; the sky has no absolute scale)"
+                 zenith luminance (Y = 1 at the zenith; the sky has no valid absolute scale)"
                 .to_string(),
         };
         let (encoding, chromaticities) = match opts.encoding {
@@ -1141,6 +1134,35 @@ fn sun_pixels(grid: &PixelGrid, disc: &SunDisc, l: [f64; 3]) -> Vec<(usize, usiz
         .collect()
 }
 
+/// Rows per task of the streaming writers (16, or one 32-line PIZ block).
+fn task_rows(lines_per_block: usize) -> usize {
+    lines_per_block * (16 / lines_per_block).max(1)
+}
+
+/// Rows per strip: as many tasks as fit in [`STRIP_PIXELS`], at least one.
+fn strip_rows(width: usize, task_rows: usize) -> usize {
+    task_rows * (STRIP_PIXELS / (width * task_rows)).max(1)
+}
+
+/// Bytes a pixel of a task in progress holds at most: the pixel (12), the sky's bulk value (32),
+/// its planar copy for the encoder (12) and the compressor's working copy (12).
+pub const TASK_BYTES_PER_PIXEL: u64 = 68;
+
+/// The memory the streaming writers ([`write_exr`], [`write_hdr`] over an [`EnvMapRenderer`])
+/// need for a map of `width x height`, bytes: the encoded bytes of one strip ([`STRIP_PIXELS`],
+/// or 16-32 full rows when the map is wider; at most 12 bytes a pixel, the `exr` crate storing a
+/// block uncompressed when compression would not make it smaller), the tasks in progress (one
+/// per thread, [`TASK_BYTES_PER_PIXEL`]), the row angles and the offset table. It does not grow
+/// with the height.
+pub fn streaming_memory_bytes(width: usize, height: usize, compression: Compression) -> u64 {
+    let task = task_rows(compression.lines_per_block());
+    let rows = strip_rows(width.max(1), task).min(height);
+    let threads = rayon::current_num_threads().min(rows.div_ceil(task)).max(1);
+    let strip = (rows * width) as u64 * 12;
+    let tasks = (threads * task.min(height) * width) as u64 * TASK_BYTES_PER_PIXEL;
+    strip + tasks + 8 * (width + 2 * height) as u64 + (1 << 20)
+}
+
 /// Renders `src` in strips of about [`STRIP_PIXELS`] pixels, each strip cut into tasks of
 /// `task_rows` rows done in parallel by `work(rows, pixels)`; the results come back in row order
 /// to `sink`, strip by strip, so that memory stays bounded. `progress(rows done, height)` after
@@ -1153,7 +1175,7 @@ fn stream_rows<T: Send>(
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<DiagnosticLog, EnvMapError> {
     let (w, h) = (src.width(), src.height());
-    let tasks_per_strip = (STRIP_PIXELS / (w * task_rows)).max(1);
+    let tasks_per_strip = strip_rows(w, task_rows) / task_rows;
     let tasks: Vec<Range<usize>> = (0..h)
         .step_by(task_rows)
         .map(|j| j..(j + task_rows).min(h))
@@ -1219,7 +1241,7 @@ pub fn write_exr(
         exr::meta::attribute::LineOrder::Increasing,
     );
     // A task: 16 (or 32) rows, one or more chunks.
-    let task_rows = lpb * (16 / lpb).max(1);
+    let task_rows = task_rows(lpb);
     type Uniform = Vec<(([u32; 3], usize), Arc<Vec<u8>>)>;
     let uniform: Mutex<Uniform> = Mutex::new(Vec::new());
     let mut outcome: Option<Result<DiagnosticLog, EnvMapError>> = None;
@@ -1468,7 +1490,7 @@ pub fn write_hdr(
             out.write_all(header.as_bytes()).map_err(io)?;
             let log = stream_rows(
                 src,
-                16,
+                task_rows(1),
                 |_, px| Ok(px.iter().flat_map(|p| rgbe(*p)).collect::<Vec<u8>>()),
                 |bytes| out.write_all(&bytes).map_err(io),
                 &mut progress,
@@ -1928,7 +1950,7 @@ mod tests {
         }
         // Sun on the horizon, Lz by Kittler & Darula's eq. 12: NaN, no absolute scale.
         let kd = sky("cie:type=12,Dv=20000,zenith=kd", 90.0, 0.0);
-        assert!(absolute_scale(&kd).is_err());
+        assert!(matches!(kd.absolute_scale(), AbsoluteScale::Invalid { .. }));
         o.units = Units::Radiance;
         assert!(render(&kd, "kd", None, &o).is_err());
         o.units = Units::Relative;

@@ -176,11 +176,24 @@ pub fn run(args: Args) -> Result<(), CliError> {
     };
     opts.check()
         .map_err(|e| CliError::input(format!("--size/--layout: {e}")))?;
+    // Memory: rows are rendered and written in strips, so the need is small at any size; it is
+    // still checked against --memory-limit / SKYLUM_MEMORY_LIMIT like every command's.
+    crate::limits::check_memory(
+        &format!("--size {width}x{height}: the map, written in strips,"),
+        envmap::streaming_memory_bytes(
+            width,
+            height,
+            match format {
+                Format::Exr => compression,
+                Format::Hdr => Compression::None,
+            },
+        ),
+    )?;
     output::check_output("-o", &args.output).map_err(CliError::input)?;
     let model = parse_model(&args.model)?;
     let sun = args.sun_position.sun()?;
     let sky = model.sky(sun)?;
-    if units.is_none() && sky.zenith().luminance.is_none() {
+    if units.is_none() && sky.absolute_scale() == skylum::models::AbsoluteScale::RelativeOnly {
         // A relative-only sky: relative units unless asked otherwise (then refused below).
         opts.units = Units::Relative;
     }
