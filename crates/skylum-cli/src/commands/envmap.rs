@@ -41,15 +41,16 @@ pub struct Args {
     /// Below the horizon: black, or constant:ALBEDO (a Lambertian ground lit by the sky).
     #[arg(long, value_name = "G", default_value = "black")]
     ground: String,
-    /// White for models without colour (the CIE skies): D65 or a daylight CCT in K (4000..=25000).
+    /// White for models without colour (the CIE skies): D65 (x 0.3127, y 0.3290, the white of
+    /// sRGB, so a D65 sky is R = G = B) or a daylight CCT in K (4000..=25000).
     #[arg(long, value_name = "W", default_value = "D65")]
     white: String,
     /// Units: radiance (W m^-2 sr^-1, XYZ / 683 lm/W), luminance (cd/m^2) or relative (Y =
     /// luminance / zenith luminance, 1 at the zenith). Default: radiance for a sky with an
     /// absolute scale, relative for one without (e.g. cie:type=12 without Lz=/Dv=). A sky
-    /// without an absolute scale, or whose zenith luminance is not a number at this sun (e.g.
-    /// zenith=kd with the sun on the horizon), is refused in radiance or luminance units: its
-    /// pixels are never labelled absolute.
+    /// without an absolute scale, or whose scale is not valid at this sun (zenith=kd or Tv= with
+    /// the sun on the horizon, a zenith luminance that is not a positive finite number), is
+    /// refused in radiance or luminance units: its pixels are never labelled absolute.
     #[arg(long, value_name = "U")]
     units: Option<String>,
     /// Colour encoding: srgb (linear Rec. 709), aces (ACES2065-1) or grey (luminance only).
@@ -61,7 +62,8 @@ pub struct Args {
     #[arg(long, value_name = "C")]
     compression: Option<String>,
     /// The output file, .exr or .hdr. Memory stays bounded at any size (rows are rendered and
-    /// written in strips); a map with a NaN or infinite pixel is refused and nothing is written.
+    /// written in strips; the need is checked against --memory-limit); a map with a NaN or
+    /// infinite pixel is refused (status 2) and nothing is written.
     /// The same command writes the same bytes.
     #[arg(short = 'o', long = "output", value_name = "FILE.exr|FILE.hdr")]
     output: PathBuf,
