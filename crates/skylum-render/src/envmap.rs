@@ -1936,6 +1936,23 @@ mod tests {
     }
 
     #[test]
+    fn a_failed_write_is_a_write_error() {
+        // Issue 10 items 7/10: a write that fails late is EnvMapError::Write (the CLI's status 1
+        // through From<RenderError>), not a refusal of the input.
+        let s = sky("preetham:T=2.5", 40.0, 135.0);
+        let map = render(&s, "p", None, &opts(Layout::Equirect, 16, 8)).unwrap();
+        let p = tmp("no-such-folder").join("x.exr");
+        assert!(matches!(
+            write_exr(&map, &p, Compression::Rle, |_, _| {}),
+            Err(EnvMapError::Write(_))
+        ));
+        assert!(matches!(
+            write_hdr(&map, &p.with_extension("hdr"), |_, _| {}),
+            Err(EnvMapError::Write(_))
+        ));
+    }
+
+    #[test]
     fn units_follow_the_sky_scale() {
         // Issue 10 items 11 and 18.
         let rel = sky("cie:type=12", 40.0, 0.0);
