@@ -251,6 +251,8 @@ type EvalOut<'py> = (
     Vec<DiagTuple>,
 );
 
+type SpectrumOut<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>);
+
 #[pymethods]
 impl NativeSky {
     #[new]
@@ -356,7 +358,7 @@ impl NativeSky {
         azimuth_deg: PyReadonlyArray1<'py, f64>,
         white: &str,
         band: &str,
-    ) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
+    ) -> PyResult<SpectrumOut<'py>> {
         let white = White::parse(white).map_err(|e| value_error(format!("white: {e}")))?;
         let band = match band {
             "visible" => Band::Visible,
