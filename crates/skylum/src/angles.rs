@@ -35,10 +35,13 @@ impl SkyDirection {
                 Range::finite("deg"),
             ));
         }
-        Ok(Self {
-            zenith,
-            azimuth: azimuth.rem_euclid(TAU),
-        })
+        // Already in 0..2pi (the common case) it is its own remainder: skip the division.
+        let azimuth = if (0.0..TAU).contains(&azimuth) {
+            azimuth
+        } else {
+            azimuth.rem_euclid(TAU)
+        };
+        Ok(Self { zenith, azimuth })
     }
 
     /// As [`SkyDirection::new`], with both angles in degrees.
