@@ -217,30 +217,58 @@ struct NativeSky {
     sky: Sky,
 }
 
-/// Which input a bad direction came from, its flat index, and the library's message.
-fn first_bad(z: &[f64], a: &[f64]) -> Option<(usize, &'static str, String)> {
-    let i = (0..z.len())
-        .into_par_iter()
-        .position_first(|i| SkyDirection::from_degrees(z[i], a[i]).is_err())?;
+/// The directions of flat degree arrays, built in parallel, or the first bad one: which input,
+/// its flat index, and the library's message.
+fn directions(z: &[f64], a: &[f64]) -> Result<Vec<SkyDirection>, (usize, &'static str, String)> {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    const CHUNK: usize = 16 * 1024;
+    let first = AtomicUsize::new(usize::MAX);
+    let mut dirs = vec![SkyDirection::ZENITH; z.len()];
+    dirs.par_chunks_mut(CHUNK).enumerate().for_each(|(c, out)| {
+        let start = c * CHUNK;
+        for (k, o) in out.iter_mut().enumerate() {
+            let i = start + k;
+            match SkyDirection::from_degrees(z[i], a[i]) {
+                Ok(d) => *o = d,
+                Err(_) => {
+                    first.fetch_min(i, Ordering::Relaxed);
+                    return;
+                }
+            }
+        }
+    });
+    let i = first.into_inner();
+    if i == usize::MAX {
+        return Ok(dirs);
+    }
     let e = SkyDirection::from_degrees(z[i], a[i]).expect_err("found bad");
     let which = match &e {
         skylum::Error::OutOfRange { parameter, .. } if parameter == "view azimuth" => "azimuth_deg",
         _ => "zenith_deg",
     };
-    Some((i, which, e.to_string()))
+    Err((i, which, e.to_string()))
 }
 
-fn directions(z: &[f64], a: &[f64]) -> Vec<SkyDirection> {
-    (0..z.len())
-        .into_par_iter()
-        .map(|i| SkyDirection::from_degrees(z[i], a[i]).expect("checked by first_bad"))
-        .collect()
-}
-
-fn column(out: &[BulkSample], f: impl Fn(&BulkSample) -> f64 + Sync + Send) -> Vec<f64> {
-    let mut v = Vec::with_capacity(out.len());
-    out.par_iter().map(f).collect_into_vec(&mut v);
-    v
+/// The four columns of bulk output, in one parallel pass.
+fn columns(out: &[BulkSample]) -> [Vec<f64>; 4] {
+    const CHUNK: usize = 16 * 1024;
+    let n = out.len();
+    let mut cols = [vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]];
+    let [l, r, x, y] = &mut cols;
+    out.par_chunks(CHUNK)
+        .zip(l.par_chunks_mut(CHUNK))
+        .zip(r.par_chunks_mut(CHUNK))
+        .zip(x.par_chunks_mut(CHUNK))
+        .zip(y.par_chunks_mut(CHUNK))
+        .for_each(|((((o, l), r), x), y)| {
+            for (k, b) in o.iter().enumerate() {
+                l[k] = b.luminance;
+                r[k] = b.relative;
+                x[k] = b.x;
+                y[k] = b.y;
+            }
+        });
+    cols
 }
 
 type EvalOut<'py> = (
@@ -317,10 +345,7 @@ impl NativeSky {
         }
         let sky = &self.sky;
         let result = py.detach(|| {
-            if let Some(bad) = first_bad(z, a) {
-                return Err(bad);
-            }
-            let dirs = directions(z, a);
+            let dirs = directions(z, a)?;
             let mut out = vec![BulkSample::default(); dirs.len()];
             evaluate_directions(sky, &dirs, &mut out);
             // The sky's own findings are reported once, by the Sky; keep the directions'.
@@ -329,16 +354,10 @@ impl NativeSky {
                 .into_iter()
                 .filter(|d| d.4.is_some())
                 .collect();
-            let cols = (
-                column(&out, |b| b.luminance),
-                column(&out, |b| b.relative),
-                column(&out, |b| b.x),
-                column(&out, |b| b.y),
-            );
-            Ok((cols, found))
+            Ok((columns(&out), found))
         });
         match result {
-            Ok(((l, r, x, y), d)) => Ok((
+            Ok(([l, r, x, y], d)) => Ok((
                 PyArray1::from_vec(py, l),
                 PyArray1::from_vec(py, r),
                 PyArray1::from_vec(py, x),
@@ -378,12 +397,10 @@ impl NativeSky {
         }
         let z = zenith_deg.as_slice().map_err(value_error)?;
         let a = azimuth_deg.as_slice().map_err(value_error)?;
-        if let Some((i, which, msg)) = first_bad(z, a) {
-            return Err(PyValueError::new_err((msg, i, which)));
-        }
+        let dirs =
+            directions(z, a).map_err(|(i, which, msg)| PyValueError::new_err((msg, i, which)))?;
         let sky = &self.sky;
         let (wl, values) = py.detach(|| {
-            let dirs = directions(z, a);
             let spectra: Vec<_> = dirs
                 .par_iter()
                 .map(|d| sky_spectral_radiance(sky, d, white, band).expect("absolute sky"))
@@ -596,12 +613,11 @@ impl NativeTarget {
                 l.len()
             )));
         }
-        if let Some((i, which, msg)) = first_bad(z, a) {
-            return Err(PyValueError::new_err((msg, i, which)));
-        }
+        let dirs =
+            directions(z, a).map_err(|(i, which, msg)| PyValueError::new_err((msg, i, which)))?;
         let sun = Sun::from_degrees(sun_zenith, sun_azimuth)
             .map_err(|e| value_error(format!("sun_zenith/sun_azimuth: {e}")))?;
-        let samples = directions(z, a)
+        let samples = dirs
             .into_iter()
             .zip(l)
             .enumerate()
@@ -909,6 +925,41 @@ fn _figures(
         .collect())
 }
 
+/// For the benchmark (`bench/bench_eval.py`): the seconds each of `repeats` runs of the bare
+/// Rust bulk path ([`evaluate_directions`] on directions already built, into a buffer already
+/// allocated) takes on the directions of flat degree arrays, in this process, so that the
+/// Python call can be held against it in the same run.
+#[pyfunction]
+fn _bench_bulk(
+    py: Python<'_>,
+    spec: &str,
+    sun_zenith: f64,
+    sun_azimuth: f64,
+    zenith_deg: PyReadonlyArray1<'_, f64>,
+    azimuth_deg: PyReadonlyArray1<'_, f64>,
+    repeats: usize,
+) -> PyResult<Vec<f64>> {
+    let sky = NativeSky::new(spec, sun_zenith, sun_azimuth)?.sky;
+    let z = zenith_deg.as_slice().map_err(value_error)?;
+    let a = azimuth_deg.as_slice().map_err(value_error)?;
+    if z.len() != a.len() {
+        return Err(value_error("zenith_deg and azimuth_deg need one length"));
+    }
+    let dirs =
+        directions(z, a).map_err(|(i, which, msg)| PyValueError::new_err((msg, i, which)))?;
+    Ok(py.detach(|| {
+        let mut out = vec![BulkSample::default(); dirs.len()];
+        (0..repeats)
+            .map(|_| {
+                let t = std::time::Instant::now();
+                evaluate_directions(&sky, &dirs, &mut out);
+                std::hint::black_box(&out);
+                t.elapsed().as_secs_f64()
+            })
+            .collect()
+    }))
+}
+
 /// The native module.
 #[pymodule]
 fn _skylum(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -923,6 +974,7 @@ fn _skylum(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(_compare, m)?)?;
     m.add_function(wrap_pyfunction!(_envmap, m)?)?;
     m.add_function(wrap_pyfunction!(_figures, m)?)?;
+    m.add_function(wrap_pyfunction!(_bench_bulk, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

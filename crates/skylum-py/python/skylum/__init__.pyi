@@ -1,0 +1,245 @@
+"""Type stubs of skylum (see __init__.py for the documentation and sources)."""
+
+import datetime
+import os
+from typing import Dict, List, Literal, Optional, Sequence, Tuple, Union, overload
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+_Time = Union[str, datetime.datetime]
+_Path = Union[str, "os.PathLike[str]"]
+_F64 = npt.NDArray[np.float64]
+
+class SkylumWarning(UserWarning): ...
+
+class Diagnostic:
+    kind: str
+    model: str
+    message: str
+    count: int
+    zenith_deg: Optional[float]
+    azimuth_deg: Optional[float]
+    text: str
+
+class EvalResult:
+    luminance: _F64
+    relative: _F64
+    x: _F64
+    y: _F64
+    diagnostics: List[Diagnostic]
+
+class Zenith:
+    luminance: float
+    relative: float
+    x: float
+    y: float
+
+class Spectrum:
+    wavelengths_nm: _F64
+    values: _F64
+
+class Sky:
+    def __init__(
+        self,
+        spec: str,
+        sun_zenith: Optional[float] = None,
+        sun_azimuth: Optional[float] = None,
+        *,
+        lat: Optional[float] = None,
+        lon: Optional[float] = None,
+        time: Optional[_Time] = None,
+        sun_algorithm: Literal["spa", "preetham"] = "spa",
+    ) -> None: ...
+    @property
+    def spec(self) -> str: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def sun_zenith(self) -> float: ...
+    @property
+    def sun_azimuth(self) -> float: ...
+    @property
+    def diagnostics(self) -> List[Diagnostic]: ...
+    def eval(self, zenith_deg: npt.ArrayLike, azimuth_deg: npt.ArrayLike) -> EvalResult: ...
+    def zenith(self) -> Zenith: ...
+    def spectrum(
+        self,
+        zenith_deg: npt.ArrayLike,
+        azimuth_deg: npt.ArrayLike,
+        white: str = "D65",
+        band: Literal["visible", "full"] = "visible",
+    ) -> Spectrum: ...
+
+def models() -> List[dict]: ...
+
+class SunPosition:
+    zenith_deg: float
+    azimuth_deg: float
+    @property
+    def above_horizon(self) -> bool: ...
+
+def sun(
+    lat: float,
+    lon: float,
+    time: _Time,
+    algorithm: Literal["spa", "preetham"] = "spa",
+    *,
+    elevation: float = 0.0,
+    pressure: float = 1013.25,
+    temperature: float = 15.0,
+    delta_t: Optional[float] = None,
+    refraction: bool = True,
+) -> SunPosition: ...
+
+class Comparison:
+    a: str
+    b: str
+    sun_zenith: float
+    sun_azimuth: float
+    quantity: str
+    cells: int
+    stats: Optional[Dict[str, float]]
+    diagnostics: List[Diagnostic]
+
+def compare(
+    a: str,
+    b: str,
+    sun_zenith: Optional[float] = None,
+    sun_azimuth: Optional[float] = None,
+    *,
+    lat: Optional[float] = None,
+    lon: Optional[float] = None,
+    time: Optional[_Time] = None,
+    sun_algorithm: Literal["spa", "preetham"] = "spa",
+    grid: int = 90,
+) -> Comparison: ...
+
+class Measured:
+    zenith_deg: _F64
+    azimuth_deg: _F64
+    luminance: _F64
+    x: _F64
+    y: _F64
+    solid_angle: _F64
+    bad: npt.NDArray[np.bool_]
+    @property
+    def name(self) -> str: ...
+    @property
+    def sun_zenith(self) -> Optional[float]: ...
+    @property
+    def sun_azimuth(self) -> Optional[float]: ...
+    @property
+    def time(self) -> Optional[str]: ...
+    @property
+    def site(self) -> Optional[Tuple[float, float, float]]: ...
+    @property
+    def notes(self) -> List[str]: ...
+    @property
+    def illuminance(self) -> float: ...
+    @property
+    def bad_reasons(self) -> List[Optional[str]]: ...
+    def __len__(self) -> int: ...
+
+def read_measured(
+    path: _Path,
+    *,
+    kider_azimuth: Literal["ccw", "cw"] = "ccw",
+    kider_azimuth_offset: Optional[float] = None,
+    bad: Sequence[int] = (),
+    sun_zenith: Optional[float] = None,
+    sun_azimuth: Optional[float] = None,
+    sun_algorithm: Literal["spa", "preetham"] = "spa",
+) -> Measured: ...
+
+class Candidate:
+    spec: str
+    error: float
+    scale: float
+
+class FitResult:
+    model: str
+    target: str
+    measure: str
+    best: Candidate
+    runner_up: Optional[Candidate]
+    curve: List[Tuple[float, float]]
+    samples: int
+    excluded: int
+    sun_zenith: float
+    sun_azimuth: float
+    diagnostics: List[Diagnostic]
+    @property
+    def spec(self) -> str: ...
+
+def fit(
+    model: Literal["preetham", "preetham-cie", "cie"],
+    to: Union[str, "os.PathLike[str]", Measured, None] = None,
+    *,
+    zenith_deg: Optional[npt.ArrayLike] = None,
+    azimuth_deg: Optional[npt.ArrayLike] = None,
+    luminance: Optional[npt.ArrayLike] = None,
+    sun_zenith: Optional[float] = None,
+    sun_azimuth: Optional[float] = None,
+    lat: Optional[float] = None,
+    lon: Optional[float] = None,
+    time: Optional[_Time] = None,
+    sun_algorithm: Literal["spa", "preetham"] = "spa",
+    error: Literal["relative", "absolute"] = "relative",
+    grid: int = 90,
+    **measured_options: object,
+) -> FitResult: ...
+
+@overload
+def envmap(
+    spec: str,
+    sun_zenith: Optional[float] = None,
+    sun_azimuth: Optional[float] = None,
+    *,
+    lat: Optional[float] = None,
+    lon: Optional[float] = None,
+    time: Optional[_Time] = None,
+    sun_algorithm: Literal["spa", "preetham"] = "spa",
+    sun: bool = False,
+    sky: bool = True,
+    sun_turbidity: Optional[float] = None,
+    layout: Literal["equirect", "fisheye"] = "equirect",
+    size: Optional[Tuple[int, int]] = None,
+    ground: str = "black",
+    white: str = "D65",
+    units: Literal["radiance", "luminance"] = "radiance",
+    encoding: Literal["srgb", "aces", "grey"] = "srgb",
+    metadata: Literal[False] = False,
+) -> npt.NDArray[np.float32]: ...
+@overload
+def envmap(
+    spec: str,
+    sun_zenith: Optional[float] = None,
+    sun_azimuth: Optional[float] = None,
+    *,
+    lat: Optional[float] = None,
+    lon: Optional[float] = None,
+    time: Optional[_Time] = None,
+    sun_algorithm: Literal["spa", "preetham"] = "spa",
+    sun: bool = False,
+    sky: bool = True,
+    sun_turbidity: Optional[float] = None,
+    layout: Literal["equirect", "fisheye"] = "equirect",
+    size: Optional[Tuple[int, int]] = None,
+    ground: str = "black",
+    white: str = "D65",
+    units: Literal["radiance", "luminance"] = "radiance",
+    encoding: Literal["srgb", "aces", "grey"] = "srgb",
+    metadata: Literal[True] = ...,
+) -> Tuple[npt.NDArray[np.float32], Dict[str, str]]: ...
+
+class Figure:
+    id: str
+    title: str
+    image: str
+    files: List[str]
+    diagnostics: List[str]
+
+def figures(out_dir: _Path, measured: Sequence[_Path] = ()) -> List[Figure]: ...
