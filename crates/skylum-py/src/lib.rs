@@ -17,7 +17,7 @@ use skylum::angles::{SkyDirection, Sun};
 use skylum::colour::White;
 use skylum::diagnostics::DiagnosticLog;
 use skylum::field::{directions_diagnostics, evaluate_directions, BulkSample};
-use skylum::fit::{fit_cie, fit_preetham, Candidate, Measure, Target};
+use skylum::fit::{fit_cie, fit_preetham, Candidate, Measure, Search, Target};
 use skylum::measured::kider::{AzimuthOffset, KiderAzimuth};
 use skylum::measured::{MeasuredSample, MeasuredSky};
 use skylum::models::{catalogue, Model, Sky};
@@ -671,17 +671,30 @@ fn candidate(py: Python<'_>, c: &Candidate) -> PyResult<Py<PyAny>> {
     Ok(d.into_any().unbind())
 }
 
-/// Fits `model` (preetham, preetham-cie or cie) to a target with one error measure.
+/// Fits `model` (preetham, preetham-cie or cie) to a target with one error measure; with
+/// `allow_invalid` also over parameters whose sky is invalid (as `skylum fit --allow-invalid`).
 #[pyfunction]
-fn _fit(py: Python<'_>, model: &str, target: &NativeTarget, measure: &str) -> PyResult<Py<PyAny>> {
+#[pyo3(signature = (model, target, measure, allow_invalid=false))]
+fn _fit(
+    py: Python<'_>,
+    model: &str,
+    target: &NativeTarget,
+    measure: &str,
+    allow_invalid: bool,
+) -> PyResult<Py<PyAny>> {
     let measure = match measure {
         "relative" => Measure::Relative,
         "absolute" => Measure::Absolute,
+        "zenith" => Measure::Zenith,
         other => {
             return Err(value_error(format!(
-                "error {other}: expected relative or absolute"
+                "error {other}: expected relative, absolute or zenith"
             )))
         }
+    };
+    let search = Search {
+        allow_invalid,
+        on_evaluation: None,
     };
     let t = &target.target;
     if measure == Measure::Absolute && !t.absolute {
@@ -692,9 +705,9 @@ fn _fit(py: Python<'_>, model: &str, target: &NativeTarget, measure: &str) -> Py
     }
     let f = py
         .detach(|| match model {
-            "preetham" => Ok(fit_preetham(t, PerezForm::Original, measure)),
-            "preetham-cie" => Ok(fit_preetham(t, PerezForm::Cie2003, measure)),
-            "cie" => Ok(fit_cie(t, measure)),
+            "preetham" => Ok(fit_preetham(t, PerezForm::Original, measure, &search)),
+            "preetham-cie" => Ok(fit_preetham(t, PerezForm::Cie2003, measure, &search)),
+            "cie" => Ok(fit_cie(t, measure, &search)),
             other => Err(format!(
                 "model {other}: expected preetham, preetham-cie or cie"
             )),

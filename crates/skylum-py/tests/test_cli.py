@@ -39,7 +39,8 @@ def cli_eval(cli, spec, sz, sa, z, a):
     rows = "".join(f"{zi!r},{ai!r}\n" for zi, ai in zip(z.tolist(), a.tolist()))
     p = run_cli(
         cli,
-        ["eval", "--model", spec, "--sun-zenith", repr(sz), "--sun-azimuth", repr(sa), "--format", "json"],
+        ["eval", "--model", spec, "--sun-zenith", repr(sz), "--sun-azimuth", repr(sa), "--format", "json",
+         "--precision", "full"],
         stdin="zenith_deg,azimuth_deg\n" + rows,
     )
     assert p.returncode == 0, p.stderr
@@ -47,7 +48,8 @@ def cli_eval(cli, spec, sz, sa, z, a):
 
 
 def col(doc, key):
-    return np.array([np.nan if s[key] is None else s[key] for s in doc["samples"]], dtype=np.float64)
+    # null: not available; the strings "NaN", "inf", "-inf": not finite.
+    return np.array([np.nan if s[key] is None else float(s[key]) for s in doc["samples"]], dtype=np.float64)
 
 
 @pytest.mark.filterwarnings("ignore::skylum.SkylumWarning")
@@ -69,10 +71,16 @@ def test_eval_is_bit_identical_to_skylum_eval(cli, spec, sz, sa):
 
 
 def test_eval_csv_output_parses_to_the_same_bits(cli):
-    # The CSV path too, as long as the command line prints full precision there.
+    # The CSV at --precision full too; the default (8 significant digits) to its digits.
     z, a = directions(50, seed=3)
     rows = "".join(f"{zi!r},{ai!r}\n" for zi, ai in zip(z.tolist(), a.tolist()))
-    p = run_cli(cli, ["eval", "--model", "preetham:T=2.4", "--sun-zenith", "60"],
+    rounded = run_cli(cli, ["eval", "--model", "preetham:T=2.4", "--sun-zenith", "60"],
+                      stdin="zenith_deg,azimuth_deg\n" + rows)
+    assert rounded.returncode == 0, rounded.stderr
+    lines = rounded.stdout.strip().splitlines()
+    r8 = np.array([float(line.split(",")[lines[0].split(",").index("luminance")]) for line in lines[1:]])
+    assert np.allclose(r8, skylum.Sky("preetham:T=2.4", sun_zenith=60).eval(z, a).luminance, rtol=1e-7, atol=0)
+    p = run_cli(cli, ["eval", "--model", "preetham:T=2.4", "--sun-zenith", "60", "--precision", "full"],
                 stdin="zenith_deg,azimuth_deg\n" + rows)
     assert p.returncode == 0, p.stderr
     lines = p.stdout.strip().splitlines()
@@ -81,10 +89,7 @@ def test_eval_csv_output_parses_to_the_same_bits(cli):
     r = skylum.Sky("preetham:T=2.4", sun_zenith=60).eval(z, a)
     got = r.luminance
     want = data[:, header.index("luminance")]
-    if not np.array_equal(bits(got), bits(want)):
-        # A rounded CSV (a coarser default precision) must still agree to its digits.
-        assert np.allclose(got, want, rtol=1e-6, atol=0)
-        pytest.skip("the CLI's CSV is rounded; the JSON comparison above holds the bits")
+    assert np.array_equal(bits(got), bits(want))
 
 
 def test_models_match_skylum_models_json(cli):
@@ -114,12 +119,15 @@ def test_fit_matches_skylum_fit(cli):
     f = skylum.fit("preetham", "cie:type=12", sun_zenith=40)
     assert f.best.spec == want["best"]["spec"]
     assert f.best.error == want["best"]["error"]
-    assert f.runner_up.spec == want["runner_up"]["spec"]
+    runner = want["runner_up"]
+    assert (f.runner_up is None) == (runner is None)
+    if runner is not None:
+        assert f.runner_up.spec == runner["spec"]
 
 
 def test_sun_matches_skylum_sun(cli):
     p = run_cli(cli, ["sun", "--lat", "48.2", "--lon", "16.37", "--time", "2024-06-21T14:00:00+02:00",
-                      "--format", "json"])
+                      "--format", "json", "--precision", "full"])
     assert p.returncode == 0, p.stderr
     want = json.loads(p.stdout)
     got = skylum.sun(48.2, 16.37, "2024-06-21T14:00:00+02:00")

@@ -580,6 +580,7 @@ def fit(
     sun_algorithm: str = "spa",
     error: str = "relative",
     grid: int = 90,
+    allow_invalid: bool = False,
     **measured_options,
 ) -> FitResult:
     """The parameters of ``model`` that fit a sky best, as ``skylum fit``.
@@ -595,7 +596,10 @@ def fit(
     nearest-sample solid angles like a scan.
 
     The error is ``E = sqrt(sum w ln^2(L / (k M)) / sum w)`` with ``w`` the solid angle of each
-    sample (or grid cell); ``error="absolute"``: ``k = 1``; ``"relative"`` (default): ``k`` free.
+    sample (or grid cell); ``error="absolute"``: ``k = 1``; ``"relative"`` (default): ``k`` free;
+    ``"zenith"``: luminances relative to each sky's own zenith, ``k = 1``. ``allow_invalid``
+    also searches parameters whose sky is invalid (a negative factor, a diverging gradation), as
+    ``skylum fit --allow-invalid``.
     """
     sun_given = any(v is not None for v in (sun_zenith, sun_azimuth, lat, lon, time))
     sun = _sun_degrees(sun_zenith, sun_azimuth, lat, lon, time, sun_algorithm) if sun_given else None
@@ -643,7 +647,7 @@ def fit(
         raise ValueError(
             f"fit: {', '.join(sorted(measured_options))} apply to a measured scan read from a path"
         )
-    d = _skylum._fit(model, target, error)
+    d = _skylum._fit(model, target, error, bool(allow_invalid))
     diags = _diagnostics(d["diagnostics"])
     _warn(diags)
     cand = lambda c: None if c is None else Candidate(c["spec"], c["error"], c["scale"])  # noqa: E731

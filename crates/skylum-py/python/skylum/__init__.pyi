@@ -187,8 +187,9 @@ def fit(
     lon: Optional[float] = None,
     time: Optional[_Time] = None,
     sun_algorithm: Literal["spa", "preetham"] = "spa",
-    error: Literal["relative", "absolute"] = "relative",
+    error: Literal["relative", "absolute", "zenith"] = "relative",
     grid: int = 90,
+    allow_invalid: bool = False,
     **measured_options: object,
 ) -> FitResult: ...
 
