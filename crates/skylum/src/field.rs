@@ -195,6 +195,7 @@ pub fn evaluate_rows(sky: &Sky, rows: &ZenithRows, out: &mut [BulkSample]) {
         Sky::PerezAllWeather(s) => run_rows_each(rows, out, |d| s.sample(d)),
         #[cfg(feature = "hosek")]
         Sky::Hosek(s) => run_rows_each(rows, out, |d| s.sample(d)),
+        Sky::Physical(s) => run_rows_each(rows, out, |d| s.sample(d)),
     }
 }
 
@@ -223,6 +224,7 @@ pub fn evaluate_directions(sky: &Sky, dirs: &[SkyDirection], out: &mut [BulkSamp
         Sky::PerezAllWeather(s) => run_directions_each(dirs, out, |d| s.sample(d)),
         #[cfg(feature = "hosek")]
         Sky::Hosek(s) => run_directions_each(dirs, out, |d| s.sample(d)),
+        Sky::Physical(s) => run_directions_each(dirs, out, |d| s.sample(d)),
     }
 }
 

@@ -12,6 +12,7 @@ pub mod cie;
 #[cfg(feature = "hosek")]
 pub mod hosek;
 pub mod perez_allweather;
+pub mod physical;
 pub mod preetham;
 
 use crate::angles::{SkyDirection, Sun};
@@ -338,6 +339,18 @@ pub fn catalogue() -> &'static [ModelInfo] {
             params: HOSEK_PARAMS,
             notes: HOSEK_NOTES,
         },
+        ModelInfo {
+            name: "physical",
+            summary: "skylum's physically based spectral clear sky: Rayleigh, aerosol, ozone, \
+                      ground, multiple scattering in a spherical shell, 360-830 nm",
+            source: "Bodhaine et al. 1999 (Rayleigh); Serdyuchenko et al. 2014 / Gorshelev et \
+                     al. 2014 via Bruneton 2017 (ozone); ASTM G-173 (sun); successive orders, \
+                     pseudo-spherical (Dahlback & Stamnes 1991); see models::physical",
+            colour: true,
+            example: "physical:aod=0.1,alpha=1.3,ssa=0.95,g=0.7,ozone=300,albedo=0.1,altitude=0",
+            params: physical::PARAMS,
+            notes: physical::NOTES,
+        },
     ]
 }
 
@@ -358,6 +371,8 @@ pub enum Model {
     /// Hosek & Wilkie 2012.
     #[cfg(feature = "hosek")]
     Hosek(hosek::Hosek),
+    /// skylum's physically based sky.
+    Physical(physical::Physical),
 }
 
 impl Model {
@@ -406,6 +421,7 @@ impl Model {
             }
             #[cfg(feature = "hosek")]
             "hosek" => Model::Hosek(hosek::Hosek::from_params(&mut p)?),
+            "physical" => Model::Physical(physical::Physical::from_params(&mut p)?),
             other => unreachable!("catalogue lists '{other}' without a constructor"),
         };
         p.finish()?;
@@ -420,6 +436,7 @@ impl Model {
             Model::PerezAllWeather(_) => "perez",
             #[cfg(feature = "hosek")]
             Model::Hosek(_) => "hosek",
+            Model::Physical(_) => "physical",
         }
     }
 
@@ -431,6 +448,7 @@ impl Model {
             Model::PerezAllWeather(m) => m.spec(),
             #[cfg(feature = "hosek")]
             Model::Hosek(m) => m.spec(),
+            Model::Physical(m) => m.spec(),
         }
     }
 
@@ -451,6 +469,7 @@ impl Model {
             Model::PerezAllWeather(m) => Sky::PerezAllWeather(m.at(sun)),
             #[cfg(feature = "hosek")]
             Model::Hosek(m) => Sky::Hosek(m.at(sun)?),
+            Model::Physical(m) => Sky::Physical(m.at(sun)),
         })
     }
 }
@@ -471,6 +490,8 @@ pub enum Sky {
     /// A Hosek-Wilkie sky.
     #[cfg(feature = "hosek")]
     Hosek(hosek::HosekSky),
+    /// A physical sky.
+    Physical(physical::PhysicalSky),
 }
 
 impl Sky {
@@ -482,6 +503,7 @@ impl Sky {
             Sky::PerezAllWeather(_) => "perez",
             #[cfg(feature = "hosek")]
             Sky::Hosek(_) => "hosek",
+            Sky::Physical(_) => "physical",
         }
     }
 
@@ -493,6 +515,7 @@ impl Sky {
             Sky::PerezAllWeather(s) => s.sun(),
             #[cfg(feature = "hosek")]
             Sky::Hosek(s) => s.sun(),
+            Sky::Physical(s) => s.sun(),
         }
     }
 
@@ -505,6 +528,7 @@ impl Sky {
             Sky::PerezAllWeather(s) => s.sample(dir),
             #[cfg(feature = "hosek")]
             Sky::Hosek(s) => s.sample(dir),
+            Sky::Physical(s) => s.sample(dir),
         }
     }
 
@@ -521,6 +545,7 @@ impl Sky {
             Sky::PerezAllWeather(s) => s.diagnostics(),
             #[cfg(feature = "hosek")]
             Sky::Hosek(s) => s.diagnostics(),
+            Sky::Physical(s) => s.diagnostics(),
         }
     }
 

@@ -1,0 +1,674 @@
+//! `physical`: skylum's own physically based, spectral clear sky.
+//!
+//! The sky computed from the physics of a clear atmosphere: Rayleigh scattering by air
+//! (Bodhaine et al. 1999), aerosol with an Angstrom law and a Henyey-Greenstein phase function,
+//! ozone absorption (Serdyuchenko/Gorshelev 233 K cross-sections as tabulated by Bruneton 2017),
+//! a Lambertian ground, the ASTM G-173 sun, in a spherical shell, with multiple scattering solved
+//! to convergence; 48 bands of 10 nm from 360 to 830 nm, luminance and chromaticity through the
+//! CIE 1931 colour matching functions (683 lm/W). [`atmosphere`] holds the inputs, [`solver`] the
+//! radiative transfer (and why it is done the way it is), [`tables`] the precomputed data.
+//!
+//! A [`Physical`] model is an atmosphere; [`Physical::at`] gives the sky for one sun. Without
+//! precomputed [`tables::Tables`] the multiple scattering is solved for that sun (about a second
+//! on two cores); with them ([`Physical::with_tables`], computed once by
+//! [`Physical::precompute`] and cached by the command line) it is interpolated between the
+//! tables' sun angles. Either way the sky is then held as smooth tables of the single- and
+//! multiple-scattering XYZ over the view zenith angle and the azimuth from the sun, with the
+//! phase functions of the scattering angle applied exactly per direction, so that it evaluates
+//! at bulk speed.
+//!
+//! ```
+//! use skylum::angles::{SkyDirection, Sun};
+//! use skylum::models::Model;
+//! let sky = Model::parse("physical:aod=0.1,albedo=0.1")?.sky(Sun::from_degrees(45.0, 180.0)?)?;
+//! let s = sky.sample(&SkyDirection::from_degrees(45.0, 0.0)?);
+//! assert!(s.luminance.unwrap() > 1000.0 && s.luminance.unwrap() < 20000.0);
+//! # Ok::<(), skylum::Error>(())
+//! ```
+
+pub mod atmosphere;
+pub mod solver;
+pub mod tables;
+
+use crate::angles::{SkyDirection, Sun};
+use crate::colour::LUMINOUS_EFFICACY;
+use crate::diagnostics::{Diagnostic, DiagnosticKind};
+use crate::error::{Error, Range};
+use crate::sample::SkySample;
+use crate::spec::SpecParams;
+use atmosphere::{
+    band_cmf, hg_phase, rayleigh_phase, AtmosphereParams, Optics, BAND_WIDTH_NM, N_BANDS,
+};
+use solver::{GroundField, Resolution};
+use std::f64::consts::{FRAC_PI_2, PI};
+use std::sync::Arc;
+use tables::Tables;
+
+const NAME: &str = "physical";
+
+/// Valid aerosol optical depth at 550 nm.
+pub const AOD_RANGE: Range = Range::closed(0.0, 5.0, "");
+/// Valid Angstrom exponent.
+pub const ALPHA_RANGE: Range = Range::closed(-1.0, 4.0, "");
+/// Valid single-scattering albedo.
+pub const SSA_RANGE: Range = Range::closed(0.0, 1.0, "");
+/// Valid Henyey-Greenstein asymmetry.
+pub const G_RANGE: Range = Range::closed(0.0, 0.9, "");
+/// Valid ozone column, DU.
+pub const OZONE_RANGE: Range = Range::closed(0.0, 1000.0, "DU");
+/// Valid ground albedo.
+pub const ALBEDO_RANGE: Range = Range::closed(0.0, 1.0, "");
+/// Valid site altitude, m.
+pub const ALTITUDE_RANGE: Range = Range::closed(0.0, 5000.0, "m");
+/// Valid aerosol scale height, m.
+pub const AEROSOL_HEIGHT_RANGE: Range = Range::closed(100.0, 10000.0, "m");
+/// Valid Preetham turbidity for `T=`.
+pub const TURBIDITY_RANGE: Range = Range::closed(1.0, 20.0, "");
+
+/// The parameters of `skylum models`.
+pub const PARAMS: &[crate::models::ParamInfo] = &[
+    crate::models::ParamInfo {
+        key: "aod",
+        unit: "",
+        default: Some("0.1"),
+        valid: "0..=5 (diagnostic above 1); or T= instead",
+        description: "aerosol optical depth at 550 nm above the site, tau(l) = aod (l / 550 \
+                      nm)^-alpha (Angstrom 1929)",
+    },
+    crate::models::ParamInfo {
+        key: "T",
+        unit: "",
+        default: None,
+        valid: "1..=20; instead of aod",
+        description: "Preetham's turbidity: aod = (T - 1) tau_Rayleigh(550 nm) at the site, so \
+                      that Preetham, Hosek-Wilkie and physical compare at the same T",
+    },
+    crate::models::ParamInfo {
+        key: "alpha",
+        unit: "",
+        default: Some("1.3"),
+        valid: "-1..=4",
+        description: "Angstrom exponent of the aerosol optical depth",
+    },
+    crate::models::ParamInfo {
+        key: "ssa",
+        unit: "",
+        default: Some("0.95"),
+        valid: "0..=1",
+        description: "aerosol single-scattering albedo (all wavelengths)",
+    },
+    crate::models::ParamInfo {
+        key: "g",
+        unit: "",
+        default: Some("0.7"),
+        valid: "0..=0.9",
+        description: "asymmetry of the aerosol's Henyey-Greenstein phase function",
+    },
+    crate::models::ParamInfo {
+        key: "ozone",
+        unit: "DU",
+        default: Some("300"),
+        valid: "0..=1000",
+        description: "ozone column; cross-sections of Serdyuchenko et al. 2014 / Gorshelev et \
+                      al. 2014 at 233 K as tabulated in Bruneton 2017's demo; profile 0 below \
+                      10 km and above 40 km, peak at 25 km",
+    },
+    crate::models::ParamInfo {
+        key: "albedo",
+        unit: "",
+        default: Some("0.1"),
+        valid: "0..=1",
+        description: "Lambertian ground albedo (all wavelengths)",
+    },
+    crate::models::ParamInfo {
+        key: "altitude",
+        unit: "m",
+        default: Some("0"),
+        valid: "0..=5000",
+        description: "site altitude above sea level: the atmosphere below is removed (the \
+                      Rayleigh column falls with it, the aerosol column is aod above the site)",
+    },
+    crate::models::ParamInfo {
+        key: "aerosol_height",
+        unit: "m",
+        default: Some("1200"),
+        valid: "100..=10000",
+        description: "scale height of the exponential aerosol profile above the site",
+    },
+];
+
+/// Notes of `skylum models`.
+pub const NOTES: &[&str] = &[
+    "Rayleigh: Bodhaine et al. 1999 eq. 29 (360 ppm CO2), exponential air with an 8 km scale \
+     height holding Bodhaine's standard column (eq. 30: tau = 0.0971 at 550 nm at sea level), \
+     depolarisation 0.0279; sun: ASTM G-173 extraterrestrial, 10 nm band means, 1 AU",
+    "spherical shell (ground radius 6360 km + altitude, top 60 km); single scattering exact along \
+     spherical paths; multiple scattering by successive orders to convergence (next order < 0.01 \
+     % of the total) in the pseudo-spherical approximation, integrated along spherical lines of \
+     sight; ground reflection included",
+    "360-830 nm in 48 bands of 10 nm; luminance = 683 lm/W int ybar L; chromaticity from XYZ; \
+     spectral radiance W m^-2 sr^-1 nm^-1 through `eval --spectral`",
+    "without cached tables each sun is solved on its own (about a second); the command line \
+     precomputes and caches the tables of an atmosphere where many suns are needed",
+    "diagnostics: aod above 1 (a clear-sky model of a hazy sky), sun within 5 deg of the horizon \
+     (the pseudo-spherical diffuse field is least accurate there), a solve that did not converge",
+];
+
+/// The physical sky's parameters: one atmosphere.
+#[derive(Clone)]
+pub struct Physical {
+    params: AtmosphereParams,
+    turbidity: Option<f64>,
+    resolution: Resolution,
+    tables: Option<Arc<Tables>>,
+}
+
+impl std::fmt::Debug for Physical {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Physical")
+            .field("spec", &self.spec())
+            .field("tables", &self.tables.is_some())
+            .finish()
+    }
+}
+
+impl PartialEq for Physical {
+    /// The same atmosphere (tables, being derived, are not compared).
+    fn eq(&self, other: &Self) -> bool {
+        self.params == other.params
+            && self.turbidity == other.turbidity
+            && self.resolution == other.resolution
+    }
+}
+
+/// Formats a number as the shortest text that reads back to it.
+fn num(v: f64) -> String {
+    format!("{v}")
+}
+
+impl Physical {
+    /// An atmosphere from its parameters, validated (`aerosol_scale_height` and `altitude` in
+    /// m, `ozone` in DU).
+    ///
+    /// ```
+    /// use skylum::models::physical::Physical;
+    /// let p = Physical::new(0.1, 1.3, 0.95, 0.7, 300.0, 0.1, 0.0).unwrap();
+    /// assert_eq!(p.spec(), "physical:aod=0.1,alpha=1.3,ssa=0.95,g=0.7,ozone=300,albedo=0.1,altitude=0");
+    /// assert!(Physical::new(-0.1, 1.3, 0.95, 0.7, 300.0, 0.1, 0.0).is_err());
+    /// ```
+    pub fn new(
+        aod: f64,
+        alpha: f64,
+        ssa: f64,
+        g: f64,
+        ozone: f64,
+        albedo: f64,
+        altitude: f64,
+    ) -> Result<Self, Error> {
+        let checks = [
+            ("aod", aod, AOD_RANGE),
+            ("alpha", alpha, ALPHA_RANGE),
+            ("ssa", ssa, SSA_RANGE),
+            ("g", g, G_RANGE),
+            ("ozone", ozone, OZONE_RANGE),
+            ("albedo", albedo, ALBEDO_RANGE),
+            ("altitude", altitude, ALTITUDE_RANGE),
+        ];
+        for (k, v, r) in checks {
+            if !r.contains(v) {
+                return Err(Error::out_of_range(format!("{NAME}:{k}"), v, r));
+            }
+        }
+        Ok(Self {
+            params: AtmosphereParams {
+                aod,
+                alpha,
+                ssa,
+                g,
+                ozone,
+                albedo,
+                altitude,
+                aerosol_scale_height: 1200.0,
+                solar_factor: 1.0,
+            },
+            turbidity: None,
+            resolution: Resolution::default(),
+            tables: None,
+        })
+    }
+
+    /// Reads a spec's parameters.
+    pub(crate) fn from_params(p: &mut SpecParams) -> Result<Self, Error> {
+        let t = p.number("T", &TURBIDITY_RANGE)?;
+        let aod = p.number("aod", &AOD_RANGE)?;
+        if t.is_some() && aod.is_some() {
+            return Err(Error::Conflict {
+                model: NAME,
+                message: "give aod= or T=, not both".into(),
+            });
+        }
+        let alpha = p.number("alpha", &ALPHA_RANGE)?.unwrap_or(1.3);
+        let ssa = p.number("ssa", &SSA_RANGE)?.unwrap_or(0.95);
+        let g = p.number("g", &G_RANGE)?.unwrap_or(0.7);
+        let ozone = p.number("ozone", &OZONE_RANGE)?.unwrap_or(300.0);
+        let albedo = p.number("albedo", &ALBEDO_RANGE)?.unwrap_or(0.1);
+        let altitude = p.number("altitude", &ALTITUDE_RANGE)?.unwrap_or(0.0);
+        let ha = p
+            .number("aerosol_height", &AEROSOL_HEIGHT_RANGE)?
+            .unwrap_or(1200.0);
+        let mut m = Self::new(aod.unwrap_or(0.1), alpha, ssa, g, ozone, albedo, altitude)?;
+        m.params.aerosol_scale_height = ha;
+        if let Some(t) = t {
+            m = m.with_turbidity(t)?;
+        }
+        Ok(m)
+    }
+
+    /// The same atmosphere with the aerosol optical depth of Preetham's turbidity `T`:
+    /// `aod = (T - 1) tau_Rayleigh(550 nm)` (Preetham et al. 1999, section 3: `T = (tau_m +
+    /// tau_h) / tau_m`), `tau_Rayleigh` the vertical optical depth of air above the site.
+    pub fn with_turbidity(mut self, t: f64) -> Result<Self, Error> {
+        if !TURBIDITY_RANGE.contains(t) {
+            return Err(Error::out_of_range(format!("{NAME}:T"), t, TURBIDITY_RANGE));
+        }
+        let o = Optics::new(&AtmosphereParams {
+            aod: 0.0,
+            ..self.params
+        });
+        let column = o.vertical_columns(self.params.altitude, atmosphere::TOP_ALTITUDE);
+        self.params.aod = (t - 1.0) * o.k[19][0] * column[0];
+        self.turbidity = Some(t);
+        self.tables = None;
+        Ok(self)
+    }
+
+    /// The same atmosphere with another aerosol optical depth (for fitting).
+    pub fn with_aod(mut self, aod: f64) -> Result<Self, Error> {
+        if !AOD_RANGE.contains(aod) {
+            return Err(Error::out_of_range(format!("{NAME}:aod"), aod, AOD_RANGE));
+        }
+        self.params.aod = aod;
+        self.turbidity = None;
+        self.tables = None;
+        Ok(self)
+    }
+
+    /// The same atmosphere solved at another resolution (for convergence studies).
+    pub fn with_resolution(mut self, res: Resolution) -> Self {
+        self.resolution = res;
+        self.tables = None;
+        self
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &AtmosphereParams {
+        &self.params
+    }
+
+    /// The solver's resolution.
+    pub fn resolution(&self) -> &Resolution {
+        &self.resolution
+    }
+
+    /// The optical properties per band.
+    pub fn optics(&self) -> Optics {
+        Optics::new(&self.params)
+    }
+
+    /// The canonical spec.
+    pub fn spec(&self) -> String {
+        let p = &self.params;
+        let mut s = match self.turbidity {
+            Some(t) => format!("{NAME}:T={}", num(t)),
+            None => format!("{NAME}:aod={}", num(p.aod)),
+        };
+        s += &format!(
+            ",alpha={},ssa={},g={},ozone={},albedo={},altitude={}",
+            num(p.alpha),
+            num(p.ssa),
+            num(p.g),
+            num(p.ozone),
+            num(p.albedo),
+            num(p.altitude)
+        );
+        if p.aerosol_scale_height != 1200.0 {
+            s += &format!(",aerosol_height={}", num(p.aerosol_scale_height));
+        }
+        s
+    }
+
+    /// The key of this atmosphere's tables: every parameter (as the full-precision spec), the
+    /// aerosol optical depth actually used, the resolution and [`tables::TABLE_VERSION`].
+    pub fn table_key(&self) -> String {
+        format!(
+            "physical-tables v{}; {}; aod={:e}; {:?}",
+            tables::TABLE_VERSION,
+            self.spec(),
+            self.params.aod,
+            self.resolution
+        )
+    }
+
+    /// Precomputes the tables of this atmosphere (every sun angle); `progress(done, total)`.
+    pub fn precompute(&self, progress: &mut dyn FnMut(usize, usize)) -> Tables {
+        Tables::compute(self.table_key(), &self.optics(), &self.resolution, progress)
+    }
+
+    /// This atmosphere with its precomputed tables. Refuses tables of another atmosphere.
+    pub fn with_tables(mut self, tables: Arc<Tables>) -> Result<Self, Error> {
+        if tables.key() != self.table_key() {
+            return Err(Error::Invalid {
+                parameter: "physical tables".into(),
+                value: tables.key().to_string(),
+                expected: format!("the tables of {}", self.table_key()),
+            });
+        }
+        self.tables = Some(tables);
+        Ok(self)
+    }
+
+    /// Whether tables are attached.
+    pub fn has_tables(&self) -> bool {
+        self.tables.is_some()
+    }
+
+    /// The sky for one sun.
+    pub fn at(&self, sun: Sun) -> PhysicalSky {
+        let optics = self.optics();
+        let ms = match &self.tables {
+            Some(t) => t.field_at(sun.zenith()),
+            None => solver::multiple_scattering(&optics, &self.resolution, sun.zenith().cos()),
+        };
+        PhysicalSky::build(self.clone(), optics, sun, ms)
+    }
+}
+
+impl PhysicalSky {
+    /// A sky of arbitrary optics (for tests and studies, e.g. scaled optical depths): the
+    /// multiple scattering solved for this sun at `resolution`. Its `model()` is the default
+    /// atmosphere and says nothing about these optics.
+    pub fn from_optics(optics: Optics, resolution: Resolution, sun: Sun) -> Self {
+        let ms = solver::multiple_scattering(&optics, &resolution, sun.zenith().cos());
+        Self::from_field(optics, resolution, sun, ms)
+    }
+
+    /// A sky of arbitrary optics with a given multiple-scattering field.
+    pub fn from_field(optics: Optics, resolution: Resolution, sun: Sun, ms: GroundField) -> Self {
+        let model = Physical::new(0.1, 1.3, 0.95, 0.7, 300.0, 0.1, 0.0)
+            .expect("defaults are valid")
+            .with_resolution(resolution);
+        Self::build(model, optics, sun, ms)
+    }
+}
+
+/// The physical sky for one sun.
+#[derive(Clone)]
+pub struct PhysicalSky {
+    model: Physical,
+    optics: Optics,
+    sun: Sun,
+    sun_vec: [f64; 3],
+    ms: GroundField,
+    nv: usize,
+    na: usize,
+    /// `[v][a]`: XYZ (cd/m^2 per unit phase function) of single scattering by air and by
+    /// aerosol, and XYZ of multiple scattering.
+    air: Vec<[f64; 3]>,
+    aer: Vec<[f64; 3]>,
+    multi: Vec<[f64; 3]>,
+    zenith_luminance: f64,
+    cmf: [[f64; 3]; N_BANDS],
+}
+
+impl std::fmt::Debug for PhysicalSky {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("PhysicalSky")
+            .field("model", &self.model)
+            .field("sun", &self.sun)
+            .finish()
+    }
+}
+
+impl PartialEq for PhysicalSky {
+    fn eq(&self, other: &Self) -> bool {
+        self.model == other.model && self.sun == other.sun
+    }
+}
+
+/// The sun's unit vector with the view frame's x axis toward the sun's azimuth.
+fn sun_vector(theta_s: f64) -> [f64; 3] {
+    [theta_s.sin(), 0.0, theta_s.cos()]
+}
+
+/// Unit vector of a view zenith angle and azimuth from the sun.
+fn view_vector(theta: f64, phi: f64) -> [f64; 3] {
+    let (st, ct) = theta.sin_cos();
+    let (sp, cp) = phi.sin_cos();
+    [st * cp, st * sp, ct]
+}
+
+impl PhysicalSky {
+    fn build(model: Physical, optics: Optics, sun: Sun, ms: GroundField) -> Self {
+        let res = model.resolution;
+        let (nv, na) = (res.view_zeniths, res.view_azimuths);
+        let sun_vec = sun_vector(sun.zenith());
+        let cmf = band_cmf();
+        let scale = LUMINOUS_EFFICACY * BAND_WIDTH_NM;
+        let cells: Vec<(usize, usize)> =
+            (0..nv).flat_map(|v| (0..na).map(move |a| (v, a))).collect();
+        let compute = |&(v, a): &(usize, usize)| {
+            let th = FRAC_PI_2 * v as f64 / (nv - 1) as f64;
+            let ph = PI * a as f64 / (na - 1) as f64;
+            let ss =
+                solver::single_scattering(&optics, view_vector(th, ph), sun_vec, res.path_steps);
+            let (mut air, mut aer, mut multi) = ([0.0; 3], [0.0; 3], [0.0; 3]);
+            for b in 0..N_BANDS {
+                let e0 = optics.solar[b];
+                let mut l_ms = 0.0;
+                for m in 0..ms.modes {
+                    l_ms += ms.at(b, v, m) * (m as f64 * ph).cos();
+                }
+                for j in 0..3 {
+                    let c = cmf[b][j] * scale;
+                    air[j] += c * e0 * ss[b][0];
+                    aer[j] += c * e0 * ss[b][1];
+                    multi[j] += c * l_ms;
+                }
+            }
+            (air, aer, multi)
+        };
+        #[cfg(feature = "parallel")]
+        let vals: Vec<_> = {
+            use rayon::prelude::*;
+            cells.par_iter().map(compute).collect()
+        };
+        #[cfg(not(feature = "parallel"))]
+        let vals: Vec<_> = cells.iter().map(compute).collect();
+        let mut sky = Self {
+            model,
+            optics,
+            sun,
+            sun_vec,
+            ms,
+            nv,
+            na,
+            air: vals.iter().map(|v| v.0).collect(),
+            aer: vals.iter().map(|v| v.1).collect(),
+            multi: vals.iter().map(|v| v.2).collect(),
+            zenith_luminance: 1.0,
+            cmf,
+        };
+        sky.zenith_luminance = sky.xyz(&SkyDirection::ZENITH)[1];
+        sky
+    }
+
+    /// The model.
+    pub fn model(&self) -> &Physical {
+        &self.model
+    }
+
+    /// The sun.
+    pub fn sun(&self) -> Sun {
+        self.sun
+    }
+
+    /// Zenith luminance, cd/m^2.
+    pub fn zenith_luminance(&self) -> f64 {
+        self.zenith_luminance
+    }
+
+    /// The multiple-scattering field at the ground (per band, view node, Fourier mode).
+    pub fn multiple_scattering(&self) -> &GroundField {
+        &self.ms
+    }
+
+    /// View zenith angle and azimuth from the sun folded into `0..=pi` (the sky is symmetric
+    /// about the solar meridian), and the cosine of the angle to the sun.
+    #[inline]
+    fn angles(&self, dir: &SkyDirection) -> (f64, f64, f64) {
+        let th = dir.zenith();
+        let mut ph = (dir.azimuth() - self.sun.azimuth()).rem_euclid(2.0 * PI);
+        if ph > PI {
+            ph = 2.0 * PI - ph;
+        }
+        let (st, ct) = th.sin_cos();
+        let cg = ct * self.sun_vec[2] + st * self.sun_vec[0] * ph.cos();
+        (th, ph, cg.clamp(-1.0, 1.0))
+    }
+
+    /// CIE 1931 XYZ in one direction, `Y` in cd/m^2: bilinear in the tables of the smooth
+    /// factors, the phase functions of the scattering angle exact.
+    #[inline]
+    pub fn xyz(&self, dir: &SkyDirection) -> [f64; 3] {
+        let (th, ph, cg) = self.angles(dir);
+        let fv = (th / FRAC_PI_2 * (self.nv - 1) as f64).clamp(0.0, (self.nv - 1) as f64 - 1e-9);
+        let fa = (ph / PI * (self.na - 1) as f64).clamp(0.0, (self.na - 1) as f64 - 1e-9);
+        let (v0, a0) = (fv as usize, fa as usize);
+        let (tv, ta) = (fv - v0 as f64, fa - a0 as f64);
+        let i00 = v0 * self.na + a0;
+        let i10 = i00 + self.na;
+        let w = [
+            (1.0 - tv) * (1.0 - ta),
+            (1.0 - tv) * ta,
+            tv * (1.0 - ta),
+            tv * ta,
+        ];
+        let idx = [i00, i00 + 1, i10, i10 + 1];
+        let pr = rayleigh_phase(cg);
+        let pa = hg_phase(self.optics.g, cg);
+        let mut out = [0.0; 3];
+        for k in 0..4 {
+            let (a, m, u) = (&self.air[idx[k]], &self.aer[idx[k]], &self.multi[idx[k]]);
+            for j in 0..3 {
+                out[j] += w[k] * (pr * a[j] + pa * m[j] + u[j]);
+            }
+        }
+        out
+    }
+
+    /// The sky in one direction.
+    #[inline]
+    pub fn sample(&self, dir: &SkyDirection) -> SkySample {
+        let xyz = self.xyz(dir);
+        let sum = xyz[0] + xyz[1] + xyz[2];
+        SkySample {
+            luminance: Some(xyz[1]),
+            relative: xyz[1] / self.zenith_luminance,
+            chromaticity: Some([xyz[0] / sum, xyz[1] / sum]),
+        }
+    }
+
+    /// Spectral radiance (W m^-2 sr^-1 nm^-1) in each band of [`atmosphere::BANDS`] in one
+    /// direction, computed for that direction (single scattering marched along its own ray;
+    /// multiple scattering linear between the view zenith nodes).
+    pub fn spectral_radiance(&self, dir: &SkyDirection) -> [f64; N_BANDS] {
+        let (th, ph, cg) = self.angles(dir);
+        let res = &self.model.resolution;
+        let ss = solver::single_scattering(
+            &self.optics,
+            view_vector(th, ph),
+            self.sun_vec,
+            res.path_steps,
+        );
+        let pr = rayleigh_phase(cg);
+        let pa = hg_phase(self.optics.g, cg);
+        let nv = self.ms.views;
+        let fv = (th / FRAC_PI_2 * (nv - 1) as f64).clamp(0.0, (nv - 1) as f64 - 1e-9);
+        let v0 = fv as usize;
+        let tv = fv - v0 as f64;
+        std::array::from_fn(|b| {
+            let mut l_ms = 0.0;
+            for m in 0..self.ms.modes {
+                let lm = (1.0 - tv) * self.ms.at(b, v0, m) + tv * self.ms.at(b, v0 + 1, m);
+                l_ms += lm * (m as f64 * ph).cos();
+            }
+            self.optics.solar[b] * (pr * ss[b][0] + pa * ss[b][1]) + l_ms
+        })
+    }
+
+    /// XYZ of a spectrum of [`PhysicalSky::spectral_radiance`].
+    pub fn spectrum_xyz(&self, l: &[f64; N_BANDS]) -> [f64; 3] {
+        let mut out = [0.0; 3];
+        for b in 0..N_BANDS {
+            for j in 0..3 {
+                out[j] += LUMINOUS_EFFICACY * BAND_WIDTH_NM * self.cmf[b][j] * l[b];
+            }
+        }
+        out
+    }
+
+    /// Direct normal spectral irradiance of the sun at the ground, W m^-2 nm^-1 per band
+    /// (`E0 T` along the sun's spherical path; zero below the horizon).
+    pub fn direct_normal(&self) -> [f64; N_BANDS] {
+        let c = self
+            .optics
+            .columns_to_top(self.optics.ground_altitude, self.sun_vec[2]);
+        std::array::from_fn(|b| {
+            c.map_or(0.0, |c| {
+                self.optics.solar[b] * (-self.optics.tau(b, &c)).exp()
+            })
+        })
+    }
+
+    /// Findings independent of the direction.
+    pub fn diagnostics(&self) -> Vec<Diagnostic> {
+        let mut out = Vec::new();
+        let p = &self.model.params;
+        if p.aod > 1.0 {
+            out.push(Diagnostic {
+                kind: DiagnosticKind::Haze,
+                model: NAME,
+                message: format!(
+                    "aod = {} above 1: a hazy sky, beyond what a clear-sky aerosol profile \
+                     describes",
+                    p.aod
+                ),
+                direction: None,
+            });
+        }
+        if self.sun.zenith().to_degrees() > 85.0 {
+            out.push(Diagnostic {
+                kind: DiagnosticKind::SunNearHorizon,
+                model: NAME,
+                message: format!(
+                    "sun zenith {:.2} deg: within 5 deg of the horizon the pseudo-spherical \
+                     multiple-scattering field is least accurate",
+                    self.sun.zenith().to_degrees()
+                ),
+                direction: None,
+            });
+        }
+        if !self.ms.converged {
+            out.push(Diagnostic {
+                kind: DiagnosticKind::NonFinite,
+                model: NAME,
+                message: format!(
+                    "successive orders did not converge within {} orders",
+                    self.model.resolution.max_orders
+                ),
+                direction: None,
+            });
+        }
+        out
+    }
+}
