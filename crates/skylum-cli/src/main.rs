@@ -5,10 +5,12 @@
 //! the parameter (or file and line) and what is valid; diagnostics are warnings on standard error
 //! and the data still comes out.
 
+mod cache;
 mod cli_error;
 mod commands;
 mod directions;
 mod measured_io;
+mod spectral_args;
 mod sun_args;
 
 use clap::{Parser, Subcommand};
@@ -50,6 +52,10 @@ enum Command {
     Compare(commands::compare::Args),
     /// Fit a model (Preetham T, or the CIE type and Lz) to a measured scan or to another model.
     Fit(commands::fit::Args),
+    /// The physical sky: precompute and cache its tables, clear the cache, sweep atmospheres.
+    Physical(commands::physical::Args),
+    /// Direct normal, diffuse and global horizontal irradiance and illuminance (physical).
+    Sunlight(commands::sunlight::Args),
 }
 
 fn run(cli: Cli) -> Result<(), CliError> {
@@ -64,6 +70,8 @@ fn run(cli: Cli) -> Result<(), CliError> {
         Command::Fit(a) => commands::fit::run(a),
         Command::Map(a) => commands::map::run(a),
         Command::Figures(a) => commands::figures::run(a),
+        Command::Physical(a) => commands::physical::run(a),
+        Command::Sunlight(a) => commands::sunlight::run(a),
     }
 }
 

@@ -47,8 +47,8 @@ fn model(flag: &str, spec: &str) -> Result<Model, CliError> {
 }
 
 pub fn run(args: Args) -> Result<(), CliError> {
-    let a = model("a", &args.a)?;
-    let b = model("b", &args.b)?;
+    let a = crate::cache::attach_if_cached(model("a", &args.a)?);
+    let b = crate::cache::attach_if_cached(model("b", &args.b)?);
     if !(1..=2000).contains(&args.grid) {
         return Err(CliError::input(format!(
             "--grid {}: expected 1..=2000 bands",
@@ -56,6 +56,15 @@ pub fn run(args: Args) -> Result<(), CliError> {
         )));
     }
     let suns = args.sun.suns()?;
+    // The physical sky at many sun angles: its tables once (cached) beat a solve per sun.
+    let (a, b) = if suns.len() > 20 {
+        (
+            crate::cache::prepare(a, None)?,
+            crate::cache::prepare(b, None)?,
+        )
+    } else {
+        (a, b)
+    };
     if let Some(m) = &args.map {
         check_png("--map", m)?;
         crate::commands::map::check_size(args.map_size)?;

@@ -22,6 +22,10 @@ pub struct Args {
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Csv)]
     format: Format,
+    /// Add spectral radiance columns L_<nm> (W m^-2 sr^-1 nm^-1) at these wavelengths:
+    /// 450,550,650 or 380..780:10 (models with spectra: physical, preetham).
+    #[arg(long, value_name = "NM")]
+    spectral: Option<String>,
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
@@ -34,9 +38,16 @@ enum Format {
 pub const HEADER: &str = "zenith_deg,azimuth_deg,gamma_deg,luminance,relative,x,y";
 
 pub fn run(args: Args) -> Result<(), CliError> {
-    let model = parse_model(&args.model)?;
+    let model = crate::cache::attach_if_cached(parse_model(&args.model)?);
     let sun = args.sun.sun()?;
+    let nms = match &args.spectral {
+        Some(t) => crate::spectral_args::parse(t)?,
+        None => Vec::new(),
+    };
     let sky = model.sky(sun)?;
+    if !nms.is_empty() {
+        crate::spectral_args::check(&sky, &nms)?;
+    }
     let input = match &args.directions {
         Some(path) => {
             let f = std::fs::File::open(path).map_err(|e| {
@@ -51,14 +62,26 @@ pub fn run(args: Args) -> Result<(), CliError> {
         .iter()
         .map(|d| sun.gamma_to(&d.direction).0.to_degrees())
         .collect();
+    let spectra: Vec<Vec<f64>> = if nms.is_empty() {
+        Vec::new()
+    } else {
+        input
+            .iter()
+            .map(|d| crate::spectral_args::values(&sky, &d.direction, &nms))
+            .collect()
+    };
     let opt = |v: Option<f64>| v.map(|v| v.to_string()).unwrap_or_default();
     let out = match args.format {
         Format::Csv => {
             let mut s = String::with_capacity(64 * (input.len() + 1));
             s.push_str(HEADER);
+            for &nm in &nms {
+                s.push(',');
+                s.push_str(&crate::spectral_args::column(nm));
+            }
             s.push('\n');
-            for ((d, smp), g) in input.iter().zip(&field.samples).zip(&gammas) {
-                let _ = writeln!(
+            for (k, ((d, smp), g)) in input.iter().zip(&field.samples).zip(&gammas).enumerate() {
+                let _ = write!(
                     s,
                     "{},{},{},{},{},{},{}",
                     d.zenith_deg,
@@ -69,6 +92,12 @@ pub fn run(args: Args) -> Result<(), CliError> {
                     opt(smp.chromaticity.map(|c| c[0])),
                     opt(smp.chromaticity.map(|c| c[1])),
                 );
+                if let Some(l) = spectra.get(k) {
+                    for v in l {
+                        let _ = write!(s, ",{v}");
+                    }
+                }
+                s.push('\n');
             }
             s
         }
@@ -77,8 +106,9 @@ pub fn run(args: Args) -> Result<(), CliError> {
                 .iter()
                 .zip(&field.samples)
                 .zip(&gammas)
-                .map(|((d, smp), g)| {
-                    serde_json::json!({
+                .enumerate()
+                .map(|(k, ((d, smp), g))| {
+                    let mut row = serde_json::json!({
                         "zenith_deg": d.zenith_deg,
                         "azimuth_deg": d.azimuth_deg,
                         "gamma_deg": g,
@@ -86,7 +116,13 @@ pub fn run(args: Args) -> Result<(), CliError> {
                         "relative": smp.relative,
                         "x": smp.chromaticity.map(|c| c[0]),
                         "y": smp.chromaticity.map(|c| c[1]),
-                    })
+                    });
+                    if let Some(l) = spectra.get(k) {
+                        for (nm, v) in nms.iter().zip(l) {
+                            row[crate::spectral_args::column(*nm)] = (*v).into();
+                        }
+                    }
+                    row
                 })
                 .collect();
             let z = sky.zenith();

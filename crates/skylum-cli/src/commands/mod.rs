@@ -8,7 +8,9 @@ pub mod figures;
 pub mod fit;
 pub mod map;
 pub mod models;
+pub mod physical;
 pub mod sun;
+pub mod sunlight;
 pub mod zenith;
 
 use skylum::diagnostics::{Diagnostic, DiagnosticLog};

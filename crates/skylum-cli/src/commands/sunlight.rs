@@ -1,0 +1,93 @@
+//! `skylum sunlight`: direct normal, diffuse horizontal and global horizontal irradiance and
+//! illuminance of a model with a sun (the physical sky).
+
+use crate::cli_error::CliError;
+use crate::commands::{parse_model, print, TextFormat};
+use crate::sun_args::SunArgs;
+use skylum::models::physical::atmosphere::{band_cmf, BANDS, BAND_WIDTH_NM, N_BANDS};
+use skylum::models::Sky;
+use std::fmt::Write as _;
+
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// The model, e.g. physical:aod=0.1 (models with a spectral sun: physical).
+    #[arg(long, value_name = "SPEC")]
+    model: String,
+    #[command(flatten)]
+    sun: SunArgs,
+    /// Also the spectral irradiances (W m^-2 nm^-1) at these wavelengths: 450,550,650 or
+    /// 380..780:10.
+    #[arg(long, value_name = "NM")]
+    spectral: Option<String>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = TextFormat::Text)]
+    format: TextFormat,
+}
+
+pub fn run(args: Args) -> Result<(), CliError> {
+    let model = crate::cache::attach_if_cached(parse_model(&args.model)?);
+    let nms = match &args.spectral {
+        Some(t) => crate::spectral_args::parse(t)?,
+        None => Vec::new(),
+    };
+    let sun = args.sun.sun()?;
+    let sky = model.sky(sun)?;
+    let Sky::Physical(ps) = &sky else {
+        return Err(CliError::input(format!(
+            "--model {}: sunlight needs a model with a spectral sun and sky (physical)",
+            args.model
+        )));
+    };
+    crate::spectral_args::check(&sky, &nms)?;
+    let s = skylum::models::physical::sunlight(ps);
+    let cmf = band_cmf();
+    let lum = |e: &[f64; N_BANDS]| -> f64 {
+        (0..N_BANDS)
+            .map(|b| 683.0 * BAND_WIDTH_NM * cmf[b][1] * e[b])
+            .sum()
+    };
+    let total = |e: &[f64; N_BANDS]| -> f64 { e.iter().sum::<f64>() * BAND_WIDTH_NM };
+    let interp = |e: &[f64; N_BANDS], nm: f64| {
+        let f = ((nm - BANDS[0].0) / 10.0).clamp(0.0, (N_BANDS - 1) as f64);
+        let i = (f.floor() as usize).min(N_BANDS - 2);
+        e[i] + (f - i as f64) * (e[i + 1] - e[i])
+    };
+    let rows = [
+        ("direct_normal", &s.direct_normal),
+        ("diffuse_horizontal", &s.diffuse_horizontal),
+        ("global_horizontal", &s.global_horizontal),
+    ];
+    let out = match args.format {
+        TextFormat::Text => {
+            let mut o = format!(
+                "model {}\nsun zenith {} deg\nirradiance 360-830 nm (W/m^2), illuminance (lx):\n",
+                model.spec(),
+                crate::sun_args::degrees(sun.zenith())
+            );
+            for (name, e) in rows {
+                let _ = write!(o, "  {name:<20} {:10.3} W/m^2 {:12.1} lx", total(e), lum(e));
+                for &nm in &nms {
+                    let _ = write!(o, "  E_{nm} {:.5}", interp(e, nm));
+                }
+                o.push('\n');
+            }
+            o
+        }
+        TextFormat::Json => {
+            let mut v = serde_json::json!({
+                "model": model.spec(),
+                "sun_zenith_deg": crate::sun_args::degrees(sun.zenith()),
+                "band_nm": [BANDS[0].0 - 5.0, BANDS[N_BANDS - 1].0 + 5.0],
+            });
+            for (name, e) in rows {
+                let mut r = serde_json::json!({"irradiance": total(e), "illuminance": lum(e)});
+                for &nm in &nms {
+                    r[format!("E_{nm}")] = interp(e, nm).into();
+                }
+                v[name] = r;
+            }
+            serde_json::to_string_pretty(&v).expect("json") + "\n"
+        }
+    };
+    print(&out)
+}
