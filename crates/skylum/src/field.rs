@@ -195,7 +195,7 @@ pub fn evaluate_rows(sky: &Sky, rows: &ZenithRows, out: &mut [BulkSample]) {
         Sky::PerezAllWeather(s) => run_rows_each(rows, out, |d| s.sample(d)),
         #[cfg(feature = "hosek")]
         Sky::Hosek(s) => run_rows_each(rows, out, |d| s.sample(d)),
-        Sky::Physical(s) => run_rows_each(rows, out, |d| s.sample(d)),
+        Sky::Physical(s) => s.evaluate_rows(rows, out),
     }
 }
 

@@ -412,10 +412,9 @@ pub struct PhysicalSky {
     nv: usize,
     na: usize,
     /// `[v][a]`: XYZ (cd/m^2 per unit phase function) of single scattering by air and by
-    /// aerosol, and XYZ of multiple scattering.
-    air: Vec<[f64; 3]>,
-    aer: Vec<[f64; 3]>,
-    multi: Vec<[f64; 3]>,
+    /// aerosol, and XYZ of multiple scattering; `v` uniform in the view zenith angle 0..=90
+    /// deg, `a` uniform in the azimuth from the sun, 0..=180 deg.
+    tab: Vec<[f64; 9]>,
     zenith_luminance: f64,
     cmf: [[f64; 3]; N_BANDS],
 }
@@ -492,9 +491,10 @@ impl PhysicalSky {
             ms,
             nv,
             na,
-            air: vals.iter().map(|v| v.0).collect(),
-            aer: vals.iter().map(|v| v.1).collect(),
-            multi: vals.iter().map(|v| v.2).collect(),
+            tab: vals
+                .iter()
+                .map(|(a, m, u)| [a[0], a[1], a[2], m[0], m[1], m[2], u[0], u[1], u[2]])
+                .collect(),
             zenith_luminance: 1.0,
             cmf,
         };
@@ -522,8 +522,8 @@ impl PhysicalSky {
         &self.ms
     }
 
-    /// View zenith angle and azimuth from the sun folded into `0..=pi` (the sky is symmetric
-    /// about the solar meridian), and the cosine of the angle to the sun.
+    /// View zenith angle, azimuth from the sun in `0..=pi` (the sky is symmetric about the
+    /// solar meridian), and the cosine of the angle to the sun.
     #[inline]
     fn angles(&self, dir: &SkyDirection) -> (f64, f64, f64) {
         let th = dir.zenith();
@@ -536,34 +536,124 @@ impl PhysicalSky {
         (th, ph, cg.clamp(-1.0, 1.0))
     }
 
-    /// CIE 1931 XYZ in one direction, `Y` in cd/m^2: bilinear in the tables of the smooth
-    /// factors, the phase functions of the scattering angle exact.
+    /// The view zenith node and fraction of `theta`.
     #[inline]
-    pub fn xyz(&self, dir: &SkyDirection) -> [f64; 3] {
-        let (th, ph, cg) = self.angles(dir);
-        let fv = (th / FRAC_PI_2 * (self.nv - 1) as f64).clamp(0.0, (self.nv - 1) as f64 - 1e-9);
-        let fa = (ph / PI * (self.na - 1) as f64).clamp(0.0, (self.na - 1) as f64 - 1e-9);
-        let (v0, a0) = (fv as usize, fa as usize);
-        let (tv, ta) = (fv - v0 as f64, fa - a0 as f64);
-        let i00 = v0 * self.na + a0;
-        let i10 = i00 + self.na;
-        let w = [
-            (1.0 - tv) * (1.0 - ta),
-            (1.0 - tv) * ta,
-            tv * (1.0 - ta),
-            tv * ta,
-        ];
-        let idx = [i00, i00 + 1, i10, i10 + 1];
-        let pr = rayleigh_phase(cg);
-        let pa = hg_phase(self.optics.g, cg);
-        let mut out = [0.0; 3];
-        for k in 0..4 {
-            let (a, m, u) = (&self.air[idx[k]], &self.aer[idx[k]], &self.multi[idx[k]]);
-            for j in 0..3 {
-                out[j] += w[k] * (pr * a[j] + pa * m[j] + u[j]);
+    fn zenith_node(&self, theta: f64) -> (usize, f64) {
+        let fv = (theta / FRAC_PI_2 * (self.nv - 1) as f64).clamp(0.0, (self.nv - 1) as f64 - 1e-9);
+        let v0 = fv as usize;
+        (v0, fv - v0 as f64)
+    }
+
+    /// The table's row at a view zenith angle, linear between the nodes.
+    #[inline]
+    fn row(&self, theta: f64, out: &mut [[f64; 9]]) {
+        let (v0, tv) = self.zenith_node(theta);
+        let (r0, r1) = (
+            &self.tab[v0 * self.na..(v0 + 1) * self.na],
+            &self.tab[(v0 + 1) * self.na..(v0 + 2) * self.na],
+        );
+        for (o, (a, b)) in out.iter_mut().zip(r0.iter().zip(r1)) {
+            for j in 0..9 {
+                o[j] = a[j] + tv * (b[j] - a[j]);
             }
         }
+    }
+
+    /// The azimuth node and fraction of an azimuth from the sun (any angle; folded to
+    /// `0..=pi`).
+    #[inline]
+    fn azimuth_node(&self, dphi: f64) -> (usize, f64) {
+        let mut ph = dphi.rem_euclid(2.0 * PI);
+        if ph > PI {
+            ph = 2.0 * PI - ph;
+        }
+        let fa = (ph / PI * (self.na - 1) as f64).clamp(0.0, (self.na - 1) as f64 - 1e-9);
+        let a0 = fa as usize;
+        (a0, fa - a0 as f64)
+    }
+
+    /// CIE 1931 XYZ in one direction, `Y` in cd/m^2: linear in the tables of the smooth
+    /// factors (view zenith angle, azimuth from the sun), the phase functions of
+    /// the scattering angle exact.
+    #[inline]
+    pub fn xyz(&self, dir: &SkyDirection) -> [f64; 3] {
+        let th = dir.zenith();
+        let cphi = (dir.azimuth() - self.sun.azimuth()).cos();
+        let (st, ct) = th.sin_cos();
+        let cg = (ct * self.sun_vec[2] + st * self.sun_vec[0] * cphi).clamp(-1.0, 1.0);
+        // The two table entries of the row that the azimuth needs, then as in the bulk path.
+        let (v0, tv) = self.zenith_node(th);
+        let (a0, ta) = self.azimuth_node(dir.azimuth() - self.sun.azimuth());
+        let mut row = [[0.0; 9]; 2];
+        for (k, o) in row.iter_mut().enumerate() {
+            let (a, b) = (
+                &self.tab[v0 * self.na + a0 + k],
+                &self.tab[(v0 + 1) * self.na + a0 + k],
+            );
+            for j in 0..9 {
+                o[j] = a[j] + tv * (b[j] - a[j]);
+            }
+        }
+        self.xyz_in_pair(&row, ta, cg)
+    }
+
+    /// XYZ from two neighbouring table entries at fraction `ta` between them.
+    #[inline(always)]
+    fn xyz_in_pair(&self, pq: &[[f64; 9]; 2], ta: f64, cos_gamma: f64) -> [f64; 3] {
+        let (p, q) = (&pq[0], &pq[1]);
+        let pr = rayleigh_phase(cos_gamma);
+        let pa = hg_phase(self.optics.g, cos_gamma);
+        let mut out = [0.0; 3];
+        for j in 0..3 {
+            let air = p[j] + ta * (q[j] - p[j]);
+            let aer = p[3 + j] + ta * (q[3 + j] - p[3 + j]);
+            let ms = p[6 + j] + ta * (q[6 + j] - p[6 + j]);
+            out[j] = pr * air + pa * aer + ms;
+        }
         out
+    }
+
+    /// Evaluates every direction of `rows` into `out` (the bulk path of
+    /// [`crate::field::evaluate_rows`]): the table row once per view zenith angle, the
+    /// azimuths' cosines once per call, rows in parallel with the feature `parallel`.
+    pub fn evaluate_rows(
+        &self,
+        rows: &crate::field::ZenithRows,
+        out: &mut [crate::field::BulkSample],
+    ) {
+        let w = rows.width();
+        let cols: Vec<(f64, usize, f64)> = rows
+            .azimuths()
+            .iter()
+            .map(|a| {
+                let (a0, ta) = self.azimuth_node(a - self.sun.azimuth());
+                ((a - self.sun.azimuth()).cos(), a0, ta)
+            })
+            .collect();
+        let run = |(r, chunk): (usize, &mut [crate::field::BulkSample])| {
+            let th = rows.zeniths()[r];
+            let (st, ct) = th.sin_cos();
+            let mut row = vec![[0.0; 9]; self.na];
+            self.row(th, &mut row);
+            for (o, &(cphi, a0, ta)) in chunk.iter_mut().zip(&cols) {
+                let cg = (ct * self.sun_vec[2] + st * self.sun_vec[0] * cphi).clamp(-1.0, 1.0);
+                let xyz = self.xyz_in_pair(&[row[a0], row[a0 + 1]], ta, cg);
+                let sum = xyz[0] + xyz[1] + xyz[2];
+                *o = crate::field::BulkSample {
+                    relative: xyz[1] / self.zenith_luminance,
+                    luminance: xyz[1],
+                    x: xyz[0] / sum,
+                    y: xyz[1] / sum,
+                };
+            }
+        };
+        #[cfg(feature = "parallel")]
+        {
+            use rayon::prelude::*;
+            out.par_chunks_mut(w).enumerate().for_each(run);
+        }
+        #[cfg(not(feature = "parallel"))]
+        out.chunks_mut(w).enumerate().for_each(run);
     }
 
     /// The sky in one direction.
@@ -592,10 +682,7 @@ impl PhysicalSky {
         );
         let pr = rayleigh_phase(cg);
         let pa = hg_phase(self.optics.g, cg);
-        let nv = self.ms.views;
-        let fv = (th / FRAC_PI_2 * (nv - 1) as f64).clamp(0.0, (nv - 1) as f64 - 1e-9);
-        let v0 = fv as usize;
-        let tv = fv - v0 as f64;
+        let (v0, tv) = self.zenith_node(th);
         std::array::from_fn(|b| {
             let mut l_ms = 0.0;
             for m in 0..self.ms.modes {
