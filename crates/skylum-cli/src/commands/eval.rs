@@ -5,7 +5,9 @@ use crate::commands::{diagnostics_json, parse_model, print, warn};
 use crate::directions::read_directions;
 use crate::sun_args::SunArgs;
 use clap::ValueEnum;
-use skylum::field::SkyField;
+use skylum::angles::SkyDirection;
+use skylum::field::{directions_diagnostics, evaluate_directions, BulkSample};
+use skylum::sample::SkySample;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
@@ -57,7 +59,13 @@ pub fn run(args: Args) -> Result<(), CliError> {
         }
         None => read_directions(std::io::stdin().lock(), "<stdin>")?,
     };
-    let field = SkyField::evaluate(&sky, input.iter().map(|d| d.direction).collect());
+    // The bulk path (the model matched once, directions in parallel), as the Python package's
+    // `Sky.eval` uses: both give the same bits for the same directions.
+    let dirs: Vec<SkyDirection> = input.iter().map(|d| d.direction).collect();
+    let mut bulk = vec![BulkSample::default(); dirs.len()];
+    evaluate_directions(&sky, &dirs, &mut bulk);
+    let diagnostics = directions_diagnostics(&sky, &dirs, &bulk);
+    let samples: Vec<SkySample> = bulk.iter().map(BulkSample::to_sample).collect();
     let gammas: Vec<f64> = input
         .iter()
         .map(|d| sun.gamma_to(&d.direction).0.to_degrees())
@@ -65,9 +73,8 @@ pub fn run(args: Args) -> Result<(), CliError> {
     let spectra: Vec<Vec<f64>> = if nms.is_empty() {
         Vec::new()
     } else {
-        input
-            .iter()
-            .map(|d| crate::spectral_args::values(&sky, &d.direction, &nms))
+        dirs.iter()
+            .map(|d| crate::spectral_args::values(&sky, d, &nms))
             .collect()
     };
     let opt = |v: Option<f64>| v.map(|v| v.to_string()).unwrap_or_default();
@@ -80,7 +87,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
                 s.push_str(&crate::spectral_args::column(nm));
             }
             s.push('\n');
-            for (k, ((d, smp), g)) in input.iter().zip(&field.samples).zip(&gammas).enumerate() {
+            for (k, ((d, smp), g)) in input.iter().zip(&samples).zip(&gammas).enumerate() {
                 let _ = write!(
                     s,
                     "{},{},{},{},{},{},{}",
@@ -104,7 +111,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
         Format::Json => {
             let rows: Vec<_> = input
                 .iter()
-                .zip(&field.samples)
+                .zip(&samples)
                 .zip(&gammas)
                 .enumerate()
                 .map(|(k, ((d, smp), g))| {
@@ -132,11 +139,11 @@ pub fn run(args: Args) -> Result<(), CliError> {
                 "sun_azimuth_deg": crate::sun_args::degrees(sun.azimuth()),
                 "zenith_luminance": z.luminance,
                 "samples": rows,
-                "diagnostics": diagnostics_json(&field.diagnostics),
+                "diagnostics": diagnostics_json(&diagnostics),
             });
             serde_json::to_string_pretty(&v).expect("json") + "\n"
         }
     };
-    warn(&field.diagnostics);
+    warn(&diagnostics);
     print(&out)
 }
