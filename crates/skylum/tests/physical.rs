@@ -11,6 +11,7 @@ use skylum::models::physical::solver::{
 use skylum::models::physical::tables::Tables;
 use skylum::models::physical::{Physical, PhysicalSky};
 use skylum::models::{Model, Sky};
+use std::io::Write as _;
 use std::sync::Arc;
 
 fn params(aod: f64, ssa: f64, ozone: f64, albedo: f64) -> AtmosphereParams {
@@ -201,7 +202,7 @@ fn halving_every_step_changes_radiance_by_less_than_half_a_percent() {
     for (name, fine) in refinements {
         let v = probe(&PhysicalSky::from_optics(o.clone(), fine, sun));
         let d = max_rel(&v, &reference);
-        eprintln!("{name}: {:.4} %", 100.0 * d);
+        let _ = writeln!(std::io::stderr(), "{name}: {:.4} %", 100.0 * d);
         assert!(d < 0.005, "{name}: {:.3} %", 100.0 * d);
     }
 }

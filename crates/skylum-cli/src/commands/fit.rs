@@ -13,9 +13,13 @@ use std::fmt::Write as _;
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// The model to fit: preetham (T), preetham-cie (T, CIE 2003 Perez form), or cie (type and Lz).
+    /// The model to fit: preetham (T), preetham-cie (T, CIE 2003 Perez form), cie (type and
+    /// Lz), or physical (aod).
     #[arg(long, value_enum)]
     model: FitModel,
+    /// With --model physical: the atmosphere whose aod is fitted (its other parameters stay).
+    #[arg(long, value_name = "SPEC", default_value = "physical")]
+    physical_base: String,
     /// What to fit to: a measured scan (a CSV file or a Kider et al. 2014 capture directory) or
     /// a model spec (e.g. cie:type=12,Lz=5000), evaluated on the equal-area grid.
     #[arg(long, value_name = "SPEC|PATH")]
@@ -62,6 +66,8 @@ enum FitModel {
     Preetham,
     PreethamCie,
     Cie,
+    /// The physical sky's aerosol optical depth (the rest from --physical-base).
+    Physical,
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
@@ -184,6 +190,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
             FitModel::Preetham => "preetham (T searched over 1..20)",
             FitModel::PreethamCie => "preetham-cie (T searched over 1..20)",
             FitModel::Cie => "cie (16 types, Lz by least squares in ln L)",
+            FitModel::Physical => "physical (aod at 550 nm searched over 0..2)",
         }
     );
     if let Some(m) = &args.residual_map {
@@ -236,6 +243,18 @@ pub fn run(args: Args) -> Result<(), CliError> {
                 FitModel::Preetham => fit_preetham(target, PerezForm::Original, m)?,
                 FitModel::PreethamCie => fit_preetham(target, PerezForm::Cie2003, m)?,
                 FitModel::Cie => fit_cie(target, m)?,
+                FitModel::Physical => {
+                    let base = match crate::commands::parse_model(&args.physical_base)? {
+                        Model::Physical(p) => p,
+                        _ => {
+                            return Err(CliError::input(format!(
+                                "--physical-base {}: a physical model spec",
+                                args.physical_base
+                            )))
+                        }
+                    };
+                    skylum::models::physical::fit::fit_aod(target, &base, m)?
+                }
             };
             let label = match (args.model, m) {
                 (FitModel::Cie, _) => "fit (Lz free)",
@@ -294,6 +313,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
                 FitModel::Preetham => "preetham",
                 FitModel::PreethamCie => "preetham-cie",
                 FitModel::Cie => "cie",
+                FitModel::Physical => "physical",
             },
             "error": "sqrt(sum w ln^2(L/(k M)) / sum w), w = solid angle; absolute k = 1, relative k free",
             "targets": json,

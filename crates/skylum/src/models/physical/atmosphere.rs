@@ -484,3 +484,118 @@ mod tests {
         assert!(o.columns_to_top(1000.0, -0.01).is_some());
     }
 }
+
+/// The columns of [`Optics::columns_to_top`] tabulated for fast lookup (the sun's path from
+/// every point of a view ray): altitude nodes `h = h0 + (top - h0) t^2` and direction nodes
+/// `mu = mu_g + (1 - mu_g) u^2`, `t, u` uniform in `0..=1`, with `mu_g(h) = -sqrt(1 - (r_g /
+/// r)^2)` the direction grazing the ground; bilinear in `(t, u)`, in the logarithm of the air
+/// and aerosol columns (exponential profiles: nearly linear in altitude) and linearly in the
+/// ozone column.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ColumnTable {
+    nt: usize,
+    nu: usize,
+    h0: f64,
+    data: Vec<[f64; 3]>,
+}
+
+/// Added to the columns before their logarithm (m; no column is this thin but the top's).
+const TINY: f64 = 1e-6;
+
+impl ColumnTable {
+    /// Nodes in `t` and `u`.
+    pub const SIZE: (usize, usize) = (96, 160);
+
+    /// The table of `optics`.
+    pub fn new(optics: &Optics) -> Self {
+        let (nt, nu) = Self::SIZE;
+        let h0 = optics.ground_altitude;
+        let mut data = Vec::with_capacity(nt * nu);
+        for i in 0..nt {
+            let t = i as f64 / (nt - 1) as f64;
+            let h = h0 + (TOP_ALTITUDE - h0) * t * t;
+            let mg = Self::grazing(optics, h);
+            for j in 0..nu {
+                let u = j as f64 / (nu - 1) as f64;
+                let mu = (mg + (1.0 - mg) * u * u).min(1.0);
+                // Just above grazing, so that the ray clears the ground.
+                let mu = if j == 0 { mg + 1e-9 } else { mu };
+                let c = optics.columns_to_top(h, mu).unwrap_or([0.0; 3]);
+                data.push([(c[0] + TINY).ln(), (c[1] + TINY).ln(), c[2]]);
+            }
+        }
+        Self { nt, nu, h0, data }
+    }
+
+    fn grazing(optics: &Optics, h: f64) -> f64 {
+        let r = EARTH_RADIUS + h.max(optics.ground_altitude);
+        let q = optics.ground_radius() / r;
+        -(1.0 - q * q).max(0.0).sqrt()
+    }
+
+    /// The columns from altitude `h` in direction `mu` to the top; `None` when the ray hits
+    /// the ground.
+    #[inline]
+    pub fn get(&self, optics: &Optics, h: f64, mu: f64) -> Option<[f64; 3]> {
+        let rg = optics.ground_radius();
+        let r = EARTH_RADIUS + h.max(self.h0);
+        if mu < 0.0 && r * r * (1.0 - mu * mu) < rg * rg {
+            return None;
+        }
+        let tf = (((h - self.h0) / (TOP_ALTITUDE - self.h0)).max(0.0).sqrt()
+            * (self.nt - 1) as f64)
+            .min((self.nt - 1) as f64 - 1e-9);
+        let i = tf as usize;
+        let ft = tf - i as f64;
+        let mut out = [0.0; 3];
+        for (k, w) in [(i, 1.0 - ft), (i + 1, ft)] {
+            let t = k as f64 / (self.nt - 1) as f64;
+            let hk = self.h0 + (TOP_ALTITUDE - self.h0) * t * t;
+            let mg = Self::grazing(optics, hk);
+            let u = ((mu - mg) / (1.0 - mg)).clamp(0.0, 1.0).sqrt() * (self.nu - 1) as f64;
+            let u = u.min((self.nu - 1) as f64 - 1e-9);
+            let j = u as usize;
+            let fu = u - j as f64;
+            let (a, b) = (&self.data[k * self.nu + j], &self.data[k * self.nu + j + 1]);
+            for s in 0..3 {
+                out[s] += w * (a[s] + fu * (b[s] - a[s]));
+            }
+        }
+        Some([out[0].exp() - TINY, out[1].exp() - TINY, out[2]].map(|v| v.max(0.0)))
+    }
+}
+
+#[cfg(test)]
+mod table_tests {
+    use super::*;
+
+    #[test]
+    fn column_table_matches_the_direct_quadrature() {
+        let o = Optics::new(&AtmosphereParams {
+            aod: 0.2,
+            alpha: 1.3,
+            ssa: 0.9,
+            g: 0.7,
+            ozone: 300.0,
+            albedo: 0.1,
+            altitude: 0.0,
+            aerosol_scale_height: 1200.0,
+            solar_factor: 1.0,
+        });
+        let t = ColumnTable::new(&o);
+        let mut worst: f64 = 0.0;
+        for &h in &[0.0, 137.0, 950.0, 3300.0, 12_345.0, 27_000.0, 51_000.0] {
+            for &mu in &[1.0, 0.83, 0.5, 0.26, 0.1, 0.03, 0.0] {
+                let (a, b) = (t.get(&o, h, mu).unwrap(), o.columns_to_top(h, mu).unwrap());
+                // Relative to the optical depth that matters: the total slant column in band 550.
+                let (ta, tb) = (o.tau(19, &a), o.tau(19, &b));
+                let e = (ta - tb).abs() / tb.max(1e-3);
+                if e > 1e-3 {
+                    let _ = std::io::Write::write_fmt(&mut std::io::stderr(), format_args!("h {h} mu {mu}: {ta} vs {tb}\n"));
+                }
+                worst = worst.max(e);
+            }
+        }
+        assert!(worst < 2e-3, "{worst}");
+    }
+}

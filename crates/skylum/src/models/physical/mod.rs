@@ -27,6 +27,7 @@
 //! ```
 
 pub mod atmosphere;
+pub mod fit;
 pub mod solver;
 pub mod tables;
 
@@ -452,14 +453,20 @@ impl PhysicalSky {
         let (nv, na) = (res.view_zeniths, res.view_azimuths);
         let sun_vec = sun_vector(sun.zenith());
         let cmf = band_cmf();
+        let columns = atmosphere::ColumnTable::new(&optics);
         let scale = LUMINOUS_EFFICACY * BAND_WIDTH_NM;
         let cells: Vec<(usize, usize)> =
             (0..nv).flat_map(|v| (0..na).map(move |a| (v, a))).collect();
         let compute = |&(v, a): &(usize, usize)| {
             let th = FRAC_PI_2 * v as f64 / (nv - 1) as f64;
             let ph = PI * a as f64 / (na - 1) as f64;
-            let ss =
-                solver::single_scattering(&optics, view_vector(th, ph), sun_vec, res.path_steps);
+            let ss = solver::single_scattering(
+                &optics,
+                Some(&columns),
+                view_vector(th, ph),
+                sun_vec,
+                res.path_steps,
+            );
             let (mut air, mut aer, mut multi) = ([0.0; 3], [0.0; 3], [0.0; 3]);
             for b in 0..N_BANDS {
                 let e0 = optics.solar[b];
@@ -676,6 +683,7 @@ impl PhysicalSky {
         let res = &self.model.resolution;
         let ss = solver::single_scattering(
             &self.optics,
+            None,
             view_vector(th, ph),
             self.sun_vec,
             res.path_steps,
@@ -828,7 +836,7 @@ fn single_scattering_irradiance(
             let cg = v[0] * sky.sun_vec[0] + v[2] * sky.sun_vec[2];
             let pr = rayleigh_phase(cg);
             let pa = hg_phase(sky.optics.g, cg);
-            let s = solver::single_scattering(&sky.optics, v, sky.sun_vec, res.path_steps);
+            let s = solver::single_scattering(&sky.optics, None, v, sky.sun_vec, res.path_steps);
             std::array::from_fn(|b| sky.optics.solar[b] * (pr * s[b][0] + pa * s[b][1]))
         })
         .collect();

@@ -45,7 +45,9 @@
 //! previous order (mode 0 only). Radiance is in the "viewing" convention: `mu > 0` is a direction
 //! one looks up along (light travelling down).
 
-use super::atmosphere::{hg_phase, rayleigh_phase, Optics, EARTH_RADIUS, N_BANDS, TOP_ALTITUDE};
+use super::atmosphere::{
+    hg_phase, rayleigh_phase, ColumnTable, Optics, EARTH_RADIUS, N_BANDS, TOP_ALTITUDE,
+};
 use std::f64::consts::PI;
 
 /// Resolution of the solver. Every step is checked in the tests by halving it.
@@ -580,9 +582,11 @@ pub(crate) fn line_of_sight(optics: &Optics, v: [f64; 3], steps: usize) -> Vec<P
 /// The two single-scattering integrals per band along the ray `v` for the sun `sun` (unit
 /// vectors, z up at the observer): `A_air = int beta_air T_view T_sun ds`,
 /// `A_aer = int beta_aer,sca T_view T_sun ds`; the radiance is
-/// `E0 (p_air(gamma) A_air + p_aer(gamma) A_aer)`.
+/// `E0 (p_air(gamma) A_air + p_aer(gamma) A_aer)`. The sun's columns from `columns` (a table
+/// of `optics`), or by direct quadrature when `None`.
 pub fn single_scattering(
     optics: &Optics,
+    columns: Option<&ColumnTable>,
     v: [f64; 3],
     sun: [f64; 3],
     steps: usize,
@@ -592,7 +596,11 @@ pub fn single_scattering(
     for node in &path {
         let r = node.h + EARTH_RADIUS;
         let mu_s = (node.p[0] * sun[0] + node.p[1] * sun[1] + node.p[2] * sun[2]) / r;
-        let Some(sc) = optics.columns_to_top(node.h, mu_s) else {
+        let sc = match columns {
+            Some(t) => t.get(optics, node.h, mu_s),
+            None => optics.columns_to_top(node.h, mu_s),
+        };
+        let Some(sc) = sc else {
             continue;
         };
         let c = [
