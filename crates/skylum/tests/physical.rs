@@ -230,6 +230,7 @@ fn sun_angle_interpolation_converges() {
 fn symmetric_about_the_solar_meridian() {
     // The single-scattering march of mirrored rays (the only part not built symmetric).
     let o = Optics::new(&params(0.2, 0.9, 300.0, 0.1));
+    let table = skylum::models::physical::atmosphere::ColumnTable::new(&o);
     let ts = 55f64.to_radians();
     let sun = [ts.sin(), 0.0, ts.cos()];
     for (z, a) in [(40f64, 30f64), (80.0, 100.0), (89.0, 170.0)] {
@@ -237,8 +238,8 @@ fn symmetric_about_the_solar_meridian() {
         let v = [z.sin() * a.cos(), z.sin() * a.sin(), z.cos()];
         let m = [v[0], -v[1], v[2]];
         let (p, q) = (
-            single_scattering(&o, v, sun, 64),
-            single_scattering(&o, m, sun, 64),
+            single_scattering(&o, Some(&table), v, sun, 64),
+            single_scattering(&o, Some(&table), m, sun, 64),
         );
         for b in 0..N_BANDS {
             for j in 0..2 {

@@ -591,7 +591,10 @@ mod table_tests {
                 let (ta, tb) = (o.tau(19, &a), o.tau(19, &b));
                 let e = (ta - tb).abs() / tb.max(1e-3);
                 if e > 1e-3 {
-                    let _ = std::io::Write::write_fmt(&mut std::io::stderr(), format_args!("h {h} mu {mu}: {ta} vs {tb}\n"));
+                    let _ = std::io::Write::write_fmt(
+                        &mut std::io::stderr(),
+                        format_args!("h {h} mu {mu}: {ta} vs {tb}\n"),
+                    );
                 }
                 worst = worst.max(e);
             }

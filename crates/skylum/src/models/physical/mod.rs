@@ -26,6 +26,9 @@
 //! # Ok::<(), skylum::Error>(())
 //! ```
 
+// Numerical kernels index several arrays with one loop variable (bands, species, nodes).
+#![allow(clippy::needless_range_loop)]
+
 pub mod atmosphere;
 pub mod fit;
 pub mod solver;
