@@ -48,23 +48,22 @@ pub fn column(nm: f64) -> String {
     format!("L_{nm}")
 }
 
-/// The wavelengths a sky has spectra for, or an error naming the model.
-pub fn check(sky: &Sky, nms: &[f64]) -> Result<(), CliError> {
-    let (lo, hi) = match sky {
-        Sky::Physical(_) => (BANDS[0].0, BANDS[N_BANDS - 1].0),
-        Sky::Preetham(_) => Band::Full.range_nm(),
+/// Checks that a model (by its name, before any work) has spectra at these wavelengths; an
+/// error naming the model otherwise.
+pub fn check(name: &str, nms: &[f64]) -> Result<(), CliError> {
+    let (lo, hi) = match name {
+        "physical" => (BANDS[0].0, BANDS[N_BANDS - 1].0),
+        "preetham" | "preetham-cie" => Band::Full.range_nm(),
         other => {
             return Err(CliError::input(format!(
-                "--spectral: model '{}' has no spectra (physical has them, preetham through \
-                 the CIE daylight basis)",
-                other.name()
+                "--spectral: model '{other}' has no spectra (physical has them, preetham through \
+                 the CIE daylight basis)"
             )))
         }
     };
     if let Some(nm) = nms.iter().find(|&&v| v < lo || v > hi) {
         return Err(CliError::input(format!(
-            "--spectral: {nm} nm is outside the {lo}..{hi} nm of model '{}'",
-            sky.name()
+            "--spectral: {nm} nm is outside the {lo}..{hi} nm of model '{name}'"
         )));
     }
     Ok(())

@@ -46,10 +46,10 @@ pub fn run(args: Args) -> Result<(), CliError> {
         Some(t) => crate::spectral_args::parse(t)?,
         None => Vec::new(),
     };
-    let sky = model.sky(sun)?;
     if !nms.is_empty() {
-        crate::spectral_args::check(&sky, &nms)?;
+        crate::spectral_args::check(model.name(), &nms)?;
     }
+    let sky = model.sky(sun)?;
     let input = match &args.directions {
         Some(path) => {
             let f = std::fs::File::open(path).map_err(|e| {

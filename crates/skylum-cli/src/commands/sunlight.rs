@@ -31,6 +31,13 @@ pub fn run(args: Args) -> Result<(), CliError> {
         None => Vec::new(),
     };
     let sun = args.sun.sun()?;
+    if model.name() != "physical" {
+        return Err(CliError::input(format!(
+            "--model {}: sunlight needs a model with a spectral sun and sky (physical)",
+            args.model
+        )));
+    }
+    crate::spectral_args::check(model.name(), &nms)?;
     let sky = model.sky(sun)?;
     let Sky::Physical(ps) = &sky else {
         return Err(CliError::input(format!(
@@ -38,7 +45,6 @@ pub fn run(args: Args) -> Result<(), CliError> {
             args.model
         )));
     };
-    crate::spectral_args::check(&sky, &nms)?;
     let s = skylum::models::physical::sunlight(ps);
     let cmf = band_cmf();
     let lum = |e: &[f64; N_BANDS]| -> f64 {
