@@ -109,14 +109,15 @@ fn conservative_atmosphere_balances_energy() {
 /// Luminance and three spectral radiances in a set of directions.
 fn probe(sky: &PhysicalSky) -> Vec<f64> {
     let mut out = Vec::new();
+    // Off every grid of the default and the refined resolutions (so that interpolation shows).
     for (z, a) in [
         (0.0, 0.0),
-        (30.0, 30.0),
-        (50.0, 0.0),
-        (60.0, 90.0),
-        (75.0, 180.0),
-        (75.0, 20.0),
-        (85.0, 120.0),
+        (31.3, 27.7),
+        (50.6, 3.1),
+        (61.7, 92.4),
+        (74.4, 178.9),
+        (75.2, 21.3),
+        (85.5, 121.1),
     ] {
         let d = SkyDirection::from_degrees(z, a).unwrap();
         out.push(sky.sample(&d).luminance.unwrap());
