@@ -96,10 +96,16 @@ pub fn fit_aod(target: &Target, base: &Physical, measure: Measure) -> Result<Fit
         scan[best].clone()
     };
     curve.sort_by(|p, q| p.0.total_cmp(&q.0));
+    let aod = match &best.model {
+        Model::Physical(p) => p.params().aod,
+        _ => f64::NAN,
+    };
     Ok(Fit {
         measure,
         best,
         runner_up: None,
         curve,
+        invalid_better: None,
+        at_edge: aod <= AOD_SEARCH.0 || aod >= AOD_SEARCH.1,
     })
 }
