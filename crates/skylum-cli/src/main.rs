@@ -60,6 +60,10 @@ enum Command {
     Physical(commands::physical::Args),
     /// Direct normal, diffuse and global horizontal irradiance and illuminance (physical).
     Sunlight(commands::sunlight::Args),
+    /// A year of skies from a weather file (EPW, TMY3, .wea) as a Radiance sky matrix.
+    Daymtx(commands::daymtx::Args),
+    /// A sky as a Radiance scene description (brightdata glow sky and the sun as a source).
+    Radiance(commands::radiance::Args),
 }
 
 fn run(cli: Cli) -> Result<(), CliError> {
@@ -77,6 +81,8 @@ fn run(cli: Cli) -> Result<(), CliError> {
         Command::Figures(a) => commands::figures::run(a),
         Command::Physical(a) => commands::physical::run(a),
         Command::Sunlight(a) => commands::sunlight::run(a),
+        Command::Daymtx(a) => commands::daymtx::run(a),
+        Command::Radiance(a) => commands::radiance::run(a),
     }
 }
 

@@ -2,6 +2,7 @@
 
 pub mod cie_types;
 pub mod compare;
+pub mod daymtx;
 pub mod envmap;
 pub mod eval;
 pub mod figures;
@@ -9,6 +10,7 @@ pub mod fit;
 pub mod map;
 pub mod models;
 pub mod physical;
+pub mod radiance;
 pub mod sun;
 pub mod sunlight;
 pub mod zenith;
