@@ -48,6 +48,10 @@ pub struct Args {
     max_rows: u64,
     #[command(flatten)]
     precision: PrecisionArg,
+    /// Add spectral radiance columns L_<nm> (W m^-2 sr^-1 nm^-1) at these wavelengths:
+    /// 450,550,650 or 380..780:10 (models with spectra: physical, preetham).
+    #[arg(long, value_name = "NM")]
+    spectral: Option<String>,
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
@@ -72,8 +76,17 @@ fn out_err(e: std::io::Error) -> CliError {
 }
 
 pub fn run(args: Args) -> Result<(), CliError> {
-    let model = parse_model(&args.model)?;
+    let model = crate::cache::attach_if_cached(parse_model(&args.model)?);
     let sun = args.sun.sun()?;
+    let nms = match &args.spectral {
+        Some(t) => crate::spectral_args::parse(t)?,
+        None => Vec::new(),
+    };
+    if !nms.is_empty() {
+        crate::spectral_args::check(model.name(), &nms)?;
+    }
+    let mut columns: Vec<String> = COLUMNS.iter().map(|c| c.to_string()).collect();
+    columns.extend(nms.iter().map(|&nm| crate::spectral_args::column(nm)));
     let sky = model.sky(sun)?;
     if args.max_rows == 0 {
         return Err(CliError::input("--max-rows 0: expected at least 1"));
@@ -113,9 +126,9 @@ pub fn run(args: Args) -> Result<(), CliError> {
     let chunks = input.chunks(CHUNK);
     match args.format {
         Format::Csv => {
-            let mut w = CsvWriter::new(&mut out, &COLUMNS).map_err(out_err)?;
+            let mut w = CsvWriter::new(&mut out, &columns).map_err(out_err)?;
             for chunk in chunks {
-                for row in rows_of(&sky, chunk, p, threads, &mut log) {
+                for row in rows_of(&sky, chunk, p, threads, &mut log, &nms) {
                     w.row(row).map_err(out_err)?;
                 }
             }
@@ -143,14 +156,14 @@ pub fn run(args: Args) -> Result<(), CliError> {
             let mut first = true;
             let mut line = String::new();
             for chunk in chunks {
-                for row in rows_of(&sky, chunk, p, threads, &mut log) {
+                for row in rows_of(&sky, chunk, p, threads, &mut log, &nms) {
                     line.clear();
                     line.push_str(if first { "\n    {" } else { ",\n    {" });
                     first = false;
                     // The keys in the order of the CSV columns; the numbers exactly as in the
                     // CSV (format_number's spellings are JSON numbers), non-finite ones as
                     // strings, an empty (not available) field as null.
-                    for (i, (k, v)) in COLUMNS.iter().zip(&row).enumerate() {
+                    for (i, (k, v)) in columns.iter().zip(&row).enumerate() {
                         if i > 0 {
                             line.push_str(", ");
                         }
@@ -215,7 +228,8 @@ fn rows_of(
     p: Precision,
     threads: usize,
     log: &mut DiagnosticLog,
-) -> Vec<[String; 7]> {
+    nms: &[f64],
+) -> Vec<Vec<String>> {
     let dirs: Vec<SkyDirection> = chunk.iter().map(|d| d.direction).collect();
     let mut bulk = vec![BulkSample::default(); dirs.len()];
     evaluate_directions(sky, &dirs, &mut bulk);
@@ -224,26 +238,33 @@ fn rows_of(
     log.merge(found);
     let samples: Vec<SkySample> = bulk.iter().map(BulkSample::to_sample).collect();
     let sun = sky.sun();
-    if threads == 1 || chunk.len() < 1024 {
+    // The row, and the spectral radiance columns (each direction's own ray march) if asked.
+    let full_row = move |d: &InputDirection, s: &SkySample| -> Vec<String> {
+        let mut r = row_of(sun, d, s, p).to_vec();
+        if !nms.is_empty() {
+            r.extend(
+                crate::spectral_args::values(sky, &d.direction, nms)
+                    .into_iter()
+                    .map(|v| format_number(v, p)),
+            );
+        }
+        r
+    };
+    if threads == 1 || (chunk.len() < 1024 && nms.is_empty()) {
         return chunk
             .iter()
             .zip(&samples)
-            .map(|(d, s)| row_of(sun, d, s, p))
+            .map(|(d, s)| full_row(d, s))
             .collect();
     }
     let part = chunk.len().div_ceil(threads).max(1);
-    let parts: Vec<Vec<[String; 7]>> = std::thread::scope(|scope| {
+    let full_row = &full_row;
+    let parts: Vec<Vec<Vec<String>>> = std::thread::scope(|scope| {
         let handles: Vec<_> = chunk
             .chunks(part)
             .zip(samples.chunks(part))
             .map(|(piece, smp)| {
-                scope.spawn(move || {
-                    piece
-                        .iter()
-                        .zip(smp)
-                        .map(|(d, s)| row_of(sun, d, s, p))
-                        .collect()
-                })
+                scope.spawn(move || piece.iter().zip(smp).map(|(d, s)| full_row(d, s)).collect())
             })
             .collect();
         handles

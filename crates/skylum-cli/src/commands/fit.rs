@@ -20,9 +20,13 @@ use std::fmt::Write as _;
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// The model to fit: preetham (T), preetham-cie (T, CIE 2003 Perez form), or cie (type and Lz).
+    /// The model to fit: preetham (T), preetham-cie (T, CIE 2003 Perez form), cie (type and
+    /// Lz), or physical (aod).
     #[arg(long, value_enum)]
     model: FitModel,
+    /// With --model physical: the atmosphere whose aod is fitted (its other parameters stay).
+    #[arg(long, value_name = "SPEC", default_value = "physical")]
+    physical_base: String,
     /// What to fit to: a measured scan (a CSV file or a Kider et al. 2014 capture directory), a
     /// folder of Kider captures (each fitted; see --kider-azimuth-offset day), or a model spec
     /// (e.g. cie:type=12,Lz=5000), evaluated on the equal-area grid.
@@ -93,6 +97,8 @@ enum FitModel {
     Preetham,
     PreethamCie,
     Cie,
+    /// The physical sky's aerosol optical depth (the rest from --physical-base).
+    Physical,
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
@@ -313,6 +319,18 @@ fn fit_one(args: &Args, target: &Target, m: Measure, search: &Search<'_>) -> Res
         FitModel::Preetham => fit_preetham(target, PerezForm::Original, m, search)?,
         FitModel::PreethamCie => fit_preetham(target, PerezForm::Cie2003, m, search)?,
         FitModel::Cie => fit_cie(target, m, search)?,
+        FitModel::Physical => {
+            let base = match crate::commands::parse_model(&args.physical_base)? {
+                skylum::models::Model::Physical(p) => p,
+                _ => {
+                    return Err(CliError::input(format!(
+                        "--physical-base {}: a physical model spec",
+                        args.physical_base
+                    )))
+                }
+            };
+            skylum::models::physical::fit::fit_aod(target, &base, m)?
+        }
     })
 }
 
@@ -387,6 +405,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
             FitModel::Preetham => "preetham (T searched over 1..20)",
             FitModel::PreethamCie => "preetham-cie (T searched over 1..20)",
             FitModel::Cie => "cie (16 types, Lz by least squares in ln L)",
+            FitModel::Physical => "physical (aod at 550 nm searched over 0..2)",
         },
         if args.allow_invalid {
             "every parameter (--allow-invalid)"
@@ -503,6 +522,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
                 FitModel::Preetham => "preetham",
                 FitModel::PreethamCie => "preetham-cie",
                 FitModel::Cie => "cie",
+                FitModel::Physical => "physical",
             },
             "error": "sqrt(sum w ln^2(L/(k M)) / sum w), w = solid angle; absolute k = 1, relative k free, zenith: L/Lz against M/Mz with k = 1",
             "allow_invalid": args.allow_invalid,
