@@ -189,7 +189,7 @@ impl fmt::Display for Error {
                 suggestion,
             } => write!(
                 f,
-                "model '{model}' has no parameter '{key}'{}: its parameters are {}",
+                "unknown parameter '{key}'{} for model '{model}': its parameters are {}",
                 suggestion
                     .map(|k| format!(" (did you mean '{k}'?)"))
                     .unwrap_or_default(),

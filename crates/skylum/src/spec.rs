@@ -301,7 +301,7 @@ mod tests {
             .to_string();
         assert_eq!(
             e,
-            "model 'm' has no parameter 't' (did you mean 'T'?): its parameters are T"
+            "unknown parameter 't' (did you mean 'T'?) for model 'm': its parameters are T"
         );
     }
 }

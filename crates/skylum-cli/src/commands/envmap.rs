@@ -93,6 +93,7 @@ pub fn parse_size(text: &str) -> Result<(usize, usize), CliError> {
 pub fn run(args: Args) -> Result<(), CliError> {
     // Everything the user typed is checked before any work.
     let format = format_of(&args.output)?;
+    skylum_render::output::check_output("-o", &args.output).map_err(CliError::input)?;
     let layout = Layout::from_name(&args.layout).ok_or_else(|| {
         CliError::input(format!(
             "--layout {}: unknown layout; valid: equirect, fisheye",

@@ -222,7 +222,18 @@ fn rows_of(
     let mut found = directions_diagnostics(sky, &dirs, &bulk);
     found.retain(|d| d.direction.is_some());
     log.merge(found);
-    let samples: Vec<SkySample> = bulk.iter().map(BulkSample::to_sample).collect();
+    // What is available comes from the sky, not from the values: the bulk path stores "not
+    // available" as NaN, and a NaN luminance of an absolute sky must print as NaN, not as empty.
+    let z = sky.zenith();
+    let (has_luminance, has_colour) = (z.luminance.is_some(), z.chromaticity.is_some());
+    let samples: Vec<SkySample> = bulk
+        .iter()
+        .map(|b| SkySample {
+            luminance: has_luminance.then_some(b.luminance),
+            relative: b.relative,
+            chromaticity: has_colour.then_some([b.x, b.y]),
+        })
+        .collect();
     let sun = sky.sun();
     if threads == 1 || chunk.len() < 1024 {
         return chunk

@@ -35,14 +35,15 @@ pub struct Args {
     /// Draw luminance relative to the zenith (% of zenith) rather than cd/m^2.
     #[arg(long)]
     relative: bool,
-    /// Projection: stereographic (the review's), equidistant, equisolid, equirect.
+    /// Projection: stereographic (the review's), equidistant, equisolid or equirect.
     #[arg(long, value_name = "P", default_value = "stereographic")]
     projection: String,
     /// Orientation: sun-right (the review's: sun on the right horizon) or north-up (looking up,
     /// east on the left).
     #[arg(long, value_name = "O", default_value = "sun-right")]
     orientation: String,
-    /// Size of the map in pixels (the disc's diameter).
+    /// Size of the map in pixels (the disc's diameter), 1..=8192, and within --memory-limit
+    /// (about 88 bytes per pixel, 136 with --lower: 4 GiB holds about 6900 px, 5600 px split).
     #[arg(long, value_name = "PX", default_value_t = 512)]
     size: usize,
     /// A second model for the lower half of a split circle (the upper half shows --model).
@@ -144,12 +145,25 @@ pub fn run(args: Args) -> Result<(), CliError> {
         let sky = m
             .sky(sun)
             .map_err(|e| CliError::input(format!("{flag} {}: {e}", m.spec())))?;
-        if quantity == Quantity::Luminance && sky.zenith().luminance.is_none() {
-            return Err(CliError::input(format!(
-                "{flag} {}: this sky is relative only (no zenith luminance); draw it with \
-                 --relative, or give the model an absolute scale (e.g. Lz= or Dv= for cie)",
-                m.spec()
-            )));
+        if quantity == Quantity::Luminance {
+            match sky.absolute_scale() {
+                skylum::models::AbsoluteScale::Absolute(_) => {}
+                skylum::models::AbsoluteScale::RelativeOnly => {
+                    return Err(CliError::input(format!(
+                        "{flag} {}: this sky is relative only (no zenith luminance); draw it \
+                         with --relative, or give the model an absolute scale (e.g. Lz= or Dv= \
+                         for cie)",
+                        m.spec()
+                    )))
+                }
+                skylum::models::AbsoluteScale::Invalid { reason, .. } => {
+                    return Err(CliError::input(format!(
+                        "{flag} {}: its absolute luminance is not valid for this sun ({reason}); \
+                         draw it with --relative",
+                        m.spec()
+                    )))
+                }
+            }
         }
         skies.push(sky);
     }
