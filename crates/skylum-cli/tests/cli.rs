@@ -175,7 +175,7 @@ fn bad_models_and_parameters() {
     );
     assert_bad(
         &z("preetham:T=2,Q=1", "30"),
-        &["no parameter 'Q'", "T, coefficients"],
+        &["unknown parameter 'Q'", "T, coefficients"],
     );
     assert_bad(&z("preetham", "30"), &["needs parameter 'T'"]);
     assert_bad(&z("preetham:T=0.9", "30"), &["preetham:T", ">= 1"]);

@@ -382,7 +382,7 @@ fn a_late_write_failure_of_map_is_status_1() {
         let d = scratch().join(format!("late-{wait_ms}"));
         std::fs::create_dir_all(&d).unwrap();
         let png = d.join("m.png");
-        let mut child = Command::new(env!("CARGO_BIN_EXE_skylum"))
+        let child = Command::new(env!("CARGO_BIN_EXE_skylum"))
             .args([
                 "map",
                 "--model",

@@ -106,7 +106,16 @@ fn numbers_at_a_stated_precision() {
         ("12.3456789", "0.1")
     );
     for bad in ["0", "18", "many"] {
-        let out = eval("preetham:T=2.4", &["--precision", bad], one);
+        // No input: the option is refused before anything is read.
+        let out = skylum(&[
+            "eval",
+            "--model",
+            "preetham:T=2.4",
+            "--sun-zenith",
+            "30",
+            "--precision",
+            bad,
+        ]);
         assert_bad(&out, &["--precision", "1..=17", "full"]);
     }
     // zenith and sun take it too.
