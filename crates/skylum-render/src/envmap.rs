@@ -541,10 +541,19 @@ fn suspicious(b: &BulkSample) -> bool {
 /// `Err` carries the value when the model gives a zenith luminance that is NaN or infinite (for
 /// example a CIE sky from `Dv` through Kittler & Darula's eq. 12 with the sun on the horizon).
 pub fn absolute_scale(sky: &Sky) -> Result<Option<f64>, f64> {
-    match sky.zenith().luminance {
-        None => Ok(None),
-        Some(v) if v.is_finite() => Ok(Some(v)),
-        Some(v) => Err(v),
+    // The model says whether its scale is valid (skylum::models::Sky::absolute_scale): a zenith
+    // formula outside its stated range (Kittler & Darula with the sun on the horizon, where
+    // eq. 12 from Dv has no value at all) is not an absolute scale either.
+    match sky.absolute_scale() {
+        skylum::models::AbsoluteScale::RelativeOnly => Ok(None),
+        skylum::models::AbsoluteScale::Absolute(v) => Ok(Some(v)),
+        skylum::models::AbsoluteScale::Invalid {
+            zenith_luminance, ..
+        } => match zenith_luminance {
+            Some(v) if v.is_finite() && v <= 0.0 => Ok(Some(v)),
+            Some(v) => Err(v),
+            None => Err(f64::NAN),
+        },
     }
 }
 
@@ -607,10 +616,11 @@ impl<'a> EnvMapRenderer<'a> {
             Err(_) => None,
         };
         if sun.is_some() && scale.is_none() {
-            return Err(EnvMapError::Invalid(format!(
+            return Err(EnvMapError::Invalid(
                 "the sun disc needs a sky with absolute luminance; this sky is relative only \
                  (give its zenith luminance, e.g. Lz= or Dv=)"
-            )));
+                    .to_string(),
+            ));
         }
         if scale.is_none() && opts.units != Units::Relative {
             return Err(EnvMapError::Invalid(format!(

@@ -181,7 +181,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
     let model = parse_model(&args.model)?;
     let sun = args.sun_position.sun()?;
     let sky = model.sky(sun)?;
-    if units.is_none() && sky.zenith().luminance.is_none() {
+    if units.is_none() && sky.absolute_scale() == skylum::models::AbsoluteScale::RelativeOnly {
         // A relative-only sky: relative units unless asked otherwise (then refused below).
         opts.units = Units::Relative;
     }
