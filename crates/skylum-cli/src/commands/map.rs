@@ -43,7 +43,7 @@ pub struct Args {
     #[arg(long, value_name = "O", default_value = "sun-right")]
     orientation: String,
     /// Size of the map in pixels (the disc's diameter), 1..=8192, and within --memory-limit
-    /// (about 88 bytes per pixel, 136 with --lower: 4 GiB holds about 6900 px, 5600 px split).
+    /// (about 120 bytes per pixel, 168 with --lower: 4 GiB holds about 5900 px, 5000 px split).
     #[arg(long, value_name = "PX", default_value_t = 512)]
     size: usize,
     /// A second model for the lower half of a split circle (the upper half shows --model).
@@ -82,14 +82,15 @@ pub fn check_size(size: usize) -> Result<(), CliError> {
 }
 
 /// Estimated peak memory of a `size` x `size` false-colour map of `fields` skies (1, or 2 for a
-/// split circle): each field keeps one [`skylum::sample::SkySample`] per pixel, the field being
-/// assembled holds about half as much again in rows, and the picture 3 bytes per pixel plus its
-/// PNG encoding. Measured peaks (`/usr/bin/time -v`, 2048 px: 72 and 118 bytes per pixel for one
-/// and two fields; 4096 px: 53 and 121) stay below this estimate (88 and 136).
+/// split circle): each field keeps one [`skylum::sample::SkySample`] per pixel (48 bytes), the
+/// field being assembled holds as much again in rows, and the picture 3 bytes per pixel plus
+/// its PNG encoding. Measured peaks (`/usr/bin/time -v`, 2048 px, after the merge of the
+/// figures branch's sky maps: 97 and 144 bytes per pixel for one and two fields; 1024 px: 126
+/// for two) stay below this estimate (120 and 168).
 pub fn map_bytes(size: usize, fields: usize) -> u64 {
     let s = std::mem::size_of::<Option<skylum::sample::SkySample>>() as u64;
     let px = (size as u64).saturating_mul(size as u64);
-    crate::limits::bytes_for(px, fields as u64 * s + s / 2 + 16)
+    crate::limits::bytes_for(px, fields as u64 * s + s + 24)
 }
 
 /// Refuses, before any work, a map that would not fit in the memory limit; `flag` names the
