@@ -46,6 +46,14 @@ fn cat(a: &[&str], b: &[&str]) -> Vec<String> {
 
 fn cases(d: &Path) -> Vec<Case> {
     let dirs = dirs_file(d);
+    let wea = d.join("t.wea");
+    std::fs::write(
+        &wea,
+        "place Ithaca\nlatitude 42.44\nlongitude 76.48\ntime_zone 75\nsite_elevation 100\n\
+         weather_data_file_units 1\n6 21 12.5 600 150\n6 21 13.5 500 160\n",
+    )
+    .unwrap();
+    let wea = wea.to_str().unwrap().to_string();
     let missing = d.join("no/such/folder");
     let m = |name: &str| missing.join(name).to_str().unwrap().to_string();
     let ok = |name: &str| d.join(name).to_str().unwrap().to_string();
@@ -231,6 +239,49 @@ fn cases(d: &Path) -> Vec<Case> {
                     "64x32",
                     "-o",
                     &ok("e.exr"),
+                ],
+                SUN,
+            )),
+        },
+        Case {
+            name: "daymtx",
+            good_stdout: Some(v(&["daymtx", "--weather", &wea, "-o", "-"])),
+            bad: v(&["daymtx", "--weather", &wea, "--patches", "bogus", "-o", "-"]),
+            missing_folder: Some(v(&["daymtx", "--weather", &wea, "-o", &m("x.mtx")])),
+            good_file: Some(v(&["daymtx", "--weather", &wea, "-o", &ok("x.mtx")])),
+        },
+        Case {
+            name: "radiance",
+            good_stdout: None,
+            bad: cat(
+                &[
+                    "radiance",
+                    "--model",
+                    "cie:type=12,Dv=20000",
+                    "--resolution",
+                    "0",
+                    "-o",
+                    &ok("r.rad"),
+                ],
+                SUN,
+            ),
+            missing_folder: Some(cat(
+                &[
+                    "radiance",
+                    "--model",
+                    "cie:type=12,Dv=20000",
+                    "-o",
+                    &m("r.rad"),
+                ],
+                SUN,
+            )),
+            good_file: Some(cat(
+                &[
+                    "radiance",
+                    "--model",
+                    "cie:type=12,Dv=20000",
+                    "-o",
+                    &ok("r.rad"),
                 ],
                 SUN,
             )),
