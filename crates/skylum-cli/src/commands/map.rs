@@ -35,14 +35,15 @@ pub struct Args {
     /// Draw luminance relative to the zenith (% of zenith) rather than cd/m^2.
     #[arg(long)]
     relative: bool,
-    /// Projection: stereographic (the review's), equidistant, equisolid, equirect.
+    /// Projection: stereographic (the review's), equidistant, equisolid or equirect.
     #[arg(long, value_name = "P", default_value = "stereographic")]
     projection: String,
     /// Orientation: sun-right (the review's: sun on the right horizon) or north-up (looking up,
     /// east on the left).
     #[arg(long, value_name = "O", default_value = "sun-right")]
     orientation: String,
-    /// Size of the map in pixels (the disc's diameter).
+    /// Size of the map in pixels (the disc's diameter), 1..=8192, and within --memory-limit
+    /// (about 120 bytes per pixel, 168 with --lower: 4 GiB holds about 5900 px, 5000 px split).
     #[arg(long, value_name = "PX", default_value_t = 512)]
     size: usize,
     /// A second model for the lower half of a split circle (the upper half shows --model).
@@ -81,14 +82,15 @@ pub fn check_size(size: usize) -> Result<(), CliError> {
 }
 
 /// Estimated peak memory of a `size` x `size` false-colour map of `fields` skies (1, or 2 for a
-/// split circle): each field keeps one [`skylum::sample::SkySample`] per pixel, the field being
-/// assembled holds about half as much again in rows, and the picture 3 bytes per pixel plus its
-/// PNG encoding. Measured peaks (`/usr/bin/time -v`, 2048 px: 72 and 118 bytes per pixel for one
-/// and two fields; 4096 px: 53 and 121) stay below this estimate (88 and 136).
+/// split circle): each field keeps one [`skylum::sample::SkySample`] per pixel (48 bytes), the
+/// field being assembled holds as much again in rows, and the picture 3 bytes per pixel plus
+/// its PNG encoding. Measured peaks (`/usr/bin/time -v`, 2048 px, after the merge of the
+/// figures branch's sky maps: 97 and 144 bytes per pixel for one and two fields; 1024 px: 126
+/// for two) stay below this estimate (120 and 168).
 pub fn map_bytes(size: usize, fields: usize) -> u64 {
     let s = std::mem::size_of::<Option<skylum::sample::SkySample>>() as u64;
     let px = (size as u64).saturating_mul(size as u64);
-    crate::limits::bytes_for(px, fields as u64 * s + s / 2 + 16)
+    crate::limits::bytes_for(px, fields as u64 * s + s + 24)
 }
 
 /// Refuses, before any work, a map that would not fit in the memory limit; `flag` names the
@@ -144,12 +146,25 @@ pub fn run(args: Args) -> Result<(), CliError> {
         let sky = m
             .sky(sun)
             .map_err(|e| CliError::input(format!("{flag} {}: {e}", m.spec())))?;
-        if quantity == Quantity::Luminance && sky.zenith().luminance.is_none() {
-            return Err(CliError::input(format!(
-                "{flag} {}: this sky is relative only (no zenith luminance); draw it with \
-                 --relative, or give the model an absolute scale (e.g. Lz= or Dv= for cie)",
-                m.spec()
-            )));
+        if quantity == Quantity::Luminance {
+            match sky.absolute_scale() {
+                skylum::models::AbsoluteScale::Absolute(_) => {}
+                skylum::models::AbsoluteScale::RelativeOnly => {
+                    return Err(CliError::input(format!(
+                        "{flag} {}: this sky is relative only (no zenith luminance); draw it \
+                         with --relative, or give the model an absolute scale (e.g. Lz= or Dv= \
+                         for cie)",
+                        m.spec()
+                    )))
+                }
+                skylum::models::AbsoluteScale::Invalid { reason, .. } => {
+                    return Err(CliError::input(format!(
+                        "{flag} {}: its absolute luminance is not valid for this sun ({reason}); \
+                         draw it with --relative",
+                        m.spec()
+                    )))
+                }
+            }
         }
         skies.push(sky);
     }
