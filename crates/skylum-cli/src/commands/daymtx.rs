@@ -263,7 +263,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
     }
     let count = |st: HourStatus| m.columns().iter().filter(|c| c.status == st).count();
     crate::say!(
-        "skylum: {} {}x{} ({} skies, {} night, {} missing, {} not reproducible) in {:.2} s",
+        "{} {}x{} ({} skies, {} night, {} missing, {} not reproducible) in {:.2} s",
         if args.output == Path::new("-") {
             "wrote the matrix".to_string()
         } else {

@@ -106,7 +106,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
     }
     set.commit().map_err(|e| CliError::write(e.to_string()))?;
     crate::say!(
-        "skylum: wrote {} with {stem}.dat and {stem}.cal (sky {:.0} lx horizontal{})",
+        "wrote {} with {stem}.dat and {stem}.cal (sky {:.0} lx horizontal{})",
         args.output.display(),
         files.sky_illuminance,
         match sun_dnv {
