@@ -14,9 +14,13 @@
 //! Directions where either value is not finite and positive have no ratio; they are left out
 //! and counted.
 //!
-//! **Relative or absolute.** Absolute luminance (cd/m^2) is compared when both skies have it;
-//! when either is relative only (e.g. a CIE sky without a zenith luminance), the relative
-//! luminances `L / Lz` are compared, and [`Comparison::quantity`] says so.
+//! **What is compared** ([`Quantity`], the same choice as the fit error of [`crate::fit`]):
+//! absolute luminance (cd/m^2); each sky relative to its own zenith, `(a / a_z) / (b / b_z)`
+//! (how the review compares relative maps); or the shape only, `a / (k b)` with the free scale
+//! `ln k = sum w ln(a / b) / sum w` (the ratio's weighted geometric mean is then 1).
+//! [`compare_skies`] compares absolute luminance when both skies have it, else relative to the
+//! zenith; [`compare_skies_as`] takes the choice, and [`Comparison::quantity`] says what was
+//! compared.
 
 use crate::angles::Sun;
 use crate::measured::equal_area_grid;
@@ -31,14 +35,17 @@ pub enum Quantity {
     /// Luminance, cd/m^2.
     Absolute,
     /// Luminance relative to each sky's zenith, `L / Lz`.
+    Zenith,
+    /// The shape only: `a / (k b)` with the least-squares scale `k` in `ln`.
     Relative,
 }
 
 impl Quantity {
-    /// `absolute` or `relative`.
+    /// `absolute`, `zenith` or `relative`.
     pub fn name(&self) -> &'static str {
         match self {
             Quantity::Absolute => "absolute",
+            Quantity::Zenith => "zenith",
             Quantity::Relative => "relative",
         }
     }
@@ -128,6 +135,8 @@ pub struct Comparison {
     pub quantity: Quantity,
     /// The statistics of `a / b`; `None` if no direction has a ratio.
     pub stats: Option<RatioStats>,
+    /// The scale `k` of [`Quantity::Relative`] (1 otherwise).
+    pub scale: f64,
 }
 
 /// Compares two skies (for the same sun) on the equal-area grid of `bands` bands.
@@ -142,33 +151,78 @@ pub struct Comparison {
 /// assert!((c.stats.unwrap().mean - 2.0).abs() < 1e-12);
 /// ```
 pub fn compare_skies(a: &Sky, b: &Sky, bands: usize) -> Comparison {
-    let sun = a.sun();
-    let (dirs, w) = equal_area_grid(bands, sun.azimuth());
     let absolute = a.zenith().luminance.is_some() && b.zenith().luminance.is_some();
-    let values: Vec<(f64, f64, f64)> = dirs
-        .iter()
-        .map(|d| {
-            let (sa, sb) = (a.sample(d), b.sample(d));
-            if absolute {
-                (
-                    sa.luminance.unwrap_or(f64::NAN),
-                    sb.luminance.unwrap_or(f64::NAN),
-                    w,
-                )
-            } else {
-                (sa.relative, sb.relative, w)
-            }
-        })
-        .collect();
-    Comparison {
-        sun,
-        quantity: if absolute {
-            Quantity::Absolute
-        } else {
-            Quantity::Relative
-        },
-        stats: ratio_statistics(&values),
+    let q = if absolute {
+        Quantity::Absolute
+    } else {
+        Quantity::Zenith
+    };
+    compare_skies_as(a, b, bands, q).expect("both skies are absolute when absolute is chosen")
+}
+
+/// Compares two skies as `quantity` (module documentation); `None` when [`Quantity::Absolute`]
+/// is asked of a sky that is relative only. Both skies are evaluated through the bulk path
+/// ([`crate::field::evaluate_directions`]).
+///
+/// ```
+/// use skylum::{angles::Sun, compare::{compare_skies_as, Quantity}, models::Model};
+/// let sun = Sun::from_degrees(30.0, 0.0).unwrap();
+/// let a = Model::parse("cie:type=12,Lz=5000").unwrap().sky(sun).unwrap();
+/// let b = Model::parse("cie:type=12,Lz=2500").unwrap().sky(sun).unwrap();
+/// let c = compare_skies_as(&a, &b, 20, Quantity::Relative).unwrap();
+/// assert!((c.scale - 2.0).abs() < 1e-12 && (c.stats.unwrap().mean - 1.0).abs() < 1e-12);
+/// ```
+pub fn compare_skies_as(a: &Sky, b: &Sky, bands: usize, quantity: Quantity) -> Option<Comparison> {
+    let sun = a.sun();
+    let absolute = a.zenith().luminance.is_some() && b.zenith().luminance.is_some();
+    if quantity == Quantity::Absolute && !absolute {
+        return None;
     }
+    let (dirs, w) = equal_area_grid(bands, sun.azimuth());
+    let eval = |s: &Sky| {
+        let mut out = vec![crate::field::BulkSample::default(); dirs.len()];
+        crate::field::evaluate_directions(s, &dirs, &mut out);
+        out
+    };
+    let (ea, eb) = (eval(a), eval(b));
+    let pick = |s: &crate::field::BulkSample| {
+        let s = s.to_sample();
+        match quantity {
+            Quantity::Absolute => s.luminance.unwrap_or(f64::NAN),
+            Quantity::Zenith => s.relative,
+            // The shape: absolute when both have it (k is then a factor on b's luminance).
+            Quantity::Relative if absolute => s.luminance.unwrap_or(f64::NAN),
+            Quantity::Relative => s.relative,
+        }
+    };
+    let mut values: Vec<(f64, f64, f64)> = ea
+        .iter()
+        .zip(&eb)
+        .map(|(sa, sb)| (pick(sa), pick(sb), w))
+        .collect();
+    let mut scale = 1.0;
+    if quantity == Quantity::Relative {
+        let ok = |v: f64| v.is_finite() && v > 0.0;
+        let (mut sl, mut sw) = (0.0, 0.0);
+        for &(x, y, w) in &values {
+            if ok(x) && ok(y) {
+                sl += w * (x / y).ln();
+                sw += w;
+            }
+        }
+        if sw > 0.0 {
+            scale = (sl / sw).exp();
+            for v in &mut values {
+                v.1 *= scale;
+            }
+        }
+    }
+    Some(Comparison {
+        sun,
+        quantity,
+        stats: ratio_statistics(&values),
+        scale,
+    })
 }
 
 #[cfg(test)]
@@ -234,9 +288,16 @@ mod tests {
         let a = Model::parse("preetham:T=3").unwrap().sky(sun).unwrap();
         let b = Model::parse("cie:type=12").unwrap().sky(sun).unwrap();
         let c = compare_skies(&a, &b, 20);
-        assert_eq!(c.quantity, Quantity::Relative);
+        assert_eq!(c.quantity, Quantity::Zenith);
         let s = c.stats.unwrap();
         assert!(s.min < 1.0 && s.max > 1.0 && s.rms_log > 0.0);
+        assert!(compare_skies_as(&a, &b, 20, Quantity::Absolute).is_none());
+        // The free scale: the weighted mean log ratio is 0, and the RMS log ratio is at most the
+        // zenith-normalised one (k minimises it).
+        let r = compare_skies_as(&a, &b, 20, Quantity::Relative).unwrap();
+        let rs = r.stats.unwrap();
+        assert!(rs.rms_log <= s.rms_log + 1e-12, "{rs:?} {s:?}");
+        assert!((r.scale - 1.0).abs() > 1e-3);
     }
 
     #[test]

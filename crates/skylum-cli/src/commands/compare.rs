@@ -5,7 +5,9 @@ use crate::commands::warn;
 use crate::commands::{check_png, numbered};
 use crate::sun_args::{degrees, SunRangeArgs};
 use clap::ValueEnum;
-use skylum::compare::{compare_skies, Comparison, DEFAULT_BANDS};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use skylum::compare::{compare_skies_as, Comparison, Quantity, DEFAULT_BANDS};
+use skylum_render::output::OutputSet;
 use skylum::diagnostics::DiagnosticLog;
 use skylum::models::Model;
 use std::fmt::Write as _;
@@ -23,6 +25,15 @@ pub struct Args {
     /// Bands in cos Z of the equal-area grid (times 4x as many azimuth steps).
     #[arg(long, value_name = "N", default_value_t = DEFAULT_BANDS)]
     grid: usize,
+    /// What to compare: auto (absolute when both skies are absolute, else zenith), absolute
+    /// (cd/m^2), zenith (each sky divided by its own zenith luminance: how the review compares
+    /// relative maps), or relative (the shape only: b scaled by the free factor k that makes the
+    /// weighted mean log ratio 0, as the relative fit error of `fit`).
+    #[arg(long, value_enum, default_value_t = ErrorChoice::Auto)]
+    error: ErrorChoice,
+    /// Most sun angles of a --sun-zenith range.
+    #[arg(long = "max-sun-angles", value_name = "N", default_value_t = MAX_SUN_ANGLES)]
+    max_sun_angles: usize,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Text)]
     format: Format,
@@ -33,6 +44,20 @@ pub struct Args {
     /// Diameter of the map, pixels.
     #[arg(long = "map-size", value_name = "PX", default_value_t = 400)]
     map_size: usize,
+}
+
+/// Default of `--max-sun-angles` (0..90:0.1 is 901).
+pub const MAX_SUN_ANGLES: usize = 1000;
+
+/// Grid cells times sun angles above which a progress bar is shown (about 2 s).
+const PROGRESS_CELLS: u64 = 20_000_000;
+
+#[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
+enum ErrorChoice {
+    Auto,
+    Absolute,
+    Zenith,
+    Relative,
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
@@ -56,18 +81,63 @@ pub fn run(args: Args) -> Result<(), CliError> {
         )));
     }
     let suns = args.sun.suns()?;
+    if suns.len() > args.max_sun_angles {
+        return Err(CliError::input(format!(
+            "--sun-zenith {}: {} sun angles, more than --max-sun-angles {}; use a coarser step, or raise --max-sun-angles",
+            args.sun.sun_zenith.as_deref().unwrap_or(""),
+            suns.len(),
+            args.max_sun_angles
+        )));
+    }
     if let Some(m) = &args.map {
         check_png("--map", m)?;
         crate::commands::map::check_size(args.map_size)?;
+        crate::commands::map::check_map_memory("--map-size", args.map_size, 2)?;
     }
+    // Every sun's skies, and the quantity, before any work.
+    let mut pairs = Vec::with_capacity(suns.len());
+    for sun in &suns {
+        let at = |flag: &str, spec: String, e: skylum::Error| {
+            CliError::input(format!(
+                "--{flag} {spec} at sun zenith {} deg: {e}",
+                degrees(sun.zenith())
+            ))
+        };
+        let sa = a.sky(*sun).map_err(|e| at("a", a.spec(), e))?;
+        let sb = b.sky(*sun).map_err(|e| at("b", b.spec(), e))?;
+        let absolute = sa.zenith().luminance.is_some() && sb.zenith().luminance.is_some();
+        if args.error == ErrorChoice::Absolute && !absolute {
+            return Err(CliError::input(format!(
+                "--error absolute: {} is relative only (no zenith luminance); use --error zenith or relative",
+                if sa.zenith().luminance.is_none() { a.spec() } else { b.spec() }
+            )));
+        }
+        pairs.push((sa, sb, absolute));
+    }
+    let cells = 4 * (args.grid as u64) * (args.grid as u64);
+    let bar = (cells * suns.len() as u64 > PROGRESS_CELLS).then(|| {
+        let b = ProgressBar::with_draw_target(Some(suns.len() as u64), ProgressDrawTarget::stderr());
+        b.set_style(
+            ProgressStyle::with_template("comparing [{bar:40}] {pos}/{len} sun angles, {elapsed} ({eta} left)")
+                .expect("valid template")
+                .progress_chars("=> "),
+        );
+        b
+    });
     let mut log = DiagnosticLog::new();
     let mut rows: Vec<Comparison> = Vec::new();
-    for sun in &suns {
-        let sa = a.sky(*sun)?;
-        let sb = b.sky(*sun)?;
+    let mut set = OutputSet::new();
+    let mut written = Vec::new();
+    for (sun, (sa, sb, absolute)) in suns.iter().zip(&pairs) {
         log.extend(sa.diagnostics());
         log.extend(sb.diagnostics());
-        let c = compare_skies(&sa, &sb, args.grid);
+        let q = match args.error {
+            ErrorChoice::Auto if *absolute => Quantity::Absolute,
+            ErrorChoice::Auto | ErrorChoice::Zenith => Quantity::Zenith,
+            ErrorChoice::Absolute => Quantity::Absolute,
+            ErrorChoice::Relative => Quantity::Relative,
+        };
+        let c = compare_skies_as(sa, sb, args.grid, q).expect("checked above");
         if let Some(m) = &args.map {
             let file = numbered(m, suns.len() > 1, degrees(sun.zenith()));
             let grid = skylum::grid::PixelGrid::sky_map(
@@ -75,22 +145,25 @@ pub fn run(args: Args) -> Result<(), CliError> {
                 skylum::projection::Orientation::sun_right(sun.azimuth()),
                 args.map_size,
             );
-            let fa = skylum_render::skymap::evaluate(&sa, grid);
-            let fb = skylum_render::skymap::evaluate(&sb, grid);
-            let relative = c.quantity == skylum::compare::Quantity::Relative;
+            let fa = skylum_render::skymap::evaluate(sa, grid);
+            let fb = skylum_render::skymap::evaluate(sb, grid);
+            let relative = c.quantity == Quantity::Zenith || (c.quantity == Quantity::Relative && !absolute);
             let title = format!(
                 "{} / {}{}  sun zenith {} deg",
                 a.spec(),
-                b.spec(),
-                if relative { " (relative)" } else { "" },
+                if c.quantity == Quantity::Relative {
+                    format!("({:.4} x {})", c.scale, b.spec())
+                } else {
+                    b.spec()
+                },
+                if c.quantity == Quantity::Zenith { " (each / its zenith)" } else { "" },
                 degrees(sun.zenith())
             );
             let (canvas, dscale, invalid) =
-                skylum_render::measured_maps::ratio_map(&fa, &fb, relative, 1.0, &title);
-            canvas
-                .save_png(&file)
-                .map_err(|e| CliError::input(e.to_string()))?;
-            crate::say!(
+                skylum_render::measured_maps::ratio_map(&fa, &fb, relative, c.scale, &title);
+            set.write(&file, |tmp| canvas.save_png(tmp).map_err(|e| e.to_string()))
+                .map_err(|e| CliError::io("writing the ratio maps", std::io::Error::other(e.to_string())))?;
+            written.push(format!(
                 "wrote {} (ratio map, diverging scale 10^-{span}..10^{span}{})",
                 file.display(),
                 if invalid > 0 {
@@ -99,17 +172,28 @@ pub fn run(args: Args) -> Result<(), CliError> {
                     String::new()
                 },
                 span = dscale.span
-            );
+            ));
         }
         rows.push(c);
+        if let Some(b) = &bar {
+            b.inc(1);
+        }
     }
-    let quantity = if rows
-        .iter()
-        .all(|r| r.quantity == skylum::compare::Quantity::Absolute)
-    {
-        "absolute luminance (cd/m^2)"
-    } else {
-        "relative luminance L/Lz (at least one model is relative only)"
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    set.commit()
+        .map_err(|e| CliError::io("writing the ratio maps", std::io::Error::other(e.to_string())))?;
+    for w in written {
+        crate::say!("{w}");
+    }
+    let quantity = match rows.first().map(|r| r.quantity) {
+        Some(Quantity::Absolute) => "absolute luminance (cd/m^2)".to_string(),
+        Some(Quantity::Relative) => "the shape only: a / (k b), k free (the weighted mean of ln(a / (k b)) is 0; k per sun angle in the rows)".to_string(),
+        _ => format!(
+            "luminance relative to each sky's zenith, (a / a_z) / (b / b_z){}",
+            if args.error == ErrorChoice::Auto { " (at least one model is relative only)" } else { "" }
+        ),
     };
     let cells = 4 * args.grid * args.grid;
     let f = |v: f64| format!("{v:.6}");
@@ -151,30 +235,53 @@ pub fn run(args: Args) -> Result<(), CliError> {
             s
         }
         Format::Csv => {
-            let mut s = String::from(
-                "sun_zenith_deg,sun_azimuth_deg,quantity,mean,median,p05,p95,min,max,rms_log,count,excluded\n",
-            );
-            for r in &rows {
-                let st = r.stats;
-                let g = |v: Option<f64>| v.map(|v| v.to_string()).unwrap_or_default();
-                let _ = writeln!(
-                    s,
-                    "{},{},{},{},{},{},{},{},{},{},{},{}",
-                    degrees(r.sun.zenith()),
-                    degrees(r.sun.azimuth()),
-                    r.quantity.name(),
-                    g(st.map(|v| v.mean)),
-                    g(st.map(|v| v.median)),
-                    g(st.map(|v| v.p05)),
-                    g(st.map(|v| v.p95)),
-                    g(st.map(|v| v.min)),
-                    g(st.map(|v| v.max)),
-                    g(st.map(|v| v.rms_log)),
-                    st.map(|v| v.count).unwrap_or(0),
-                    st.map(|v| v.excluded).unwrap_or(cells),
-                );
-            }
-            s
+            // Through the one CSV writer; numbers at full precision (a file is read back by
+            // programs).
+            use skylum_render::output::{format_number, Precision};
+            let g = |v: Option<f64>| {
+                v.map(|v| format_number(v, Precision::Full))
+                    .unwrap_or_default()
+            };
+            let table: Vec<Vec<String>> = rows
+                .iter()
+                .map(|r| {
+                    let st = r.stats;
+                    vec![
+                        format_number(degrees(r.sun.zenith()), Precision::Full),
+                        format_number(degrees(r.sun.azimuth()), Precision::Full),
+                        r.quantity.name().to_string(),
+                        format_number(r.scale, Precision::Full),
+                        g(st.map(|v| v.mean)),
+                        g(st.map(|v| v.median)),
+                        g(st.map(|v| v.p05)),
+                        g(st.map(|v| v.p95)),
+                        g(st.map(|v| v.min)),
+                        g(st.map(|v| v.max)),
+                        g(st.map(|v| v.rms_log)),
+                        st.map(|v| v.count).unwrap_or(0).to_string(),
+                        st.map(|v| v.excluded).unwrap_or(cells).to_string(),
+                    ]
+                })
+                .collect();
+            skylum_render::output::csv_table(
+                &[
+                    "sun_zenith_deg",
+                    "sun_azimuth_deg",
+                    "quantity",
+                    "scale_k",
+                    "mean",
+                    "median",
+                    "p05",
+                    "p95",
+                    "min",
+                    "max",
+                    "rms_log",
+                    "count",
+                    "excluded",
+                ],
+                table,
+            )
+            .map_err(|e| CliError::io("writing the CSV", e))?
         }
         Format::Json => {
             let v = serde_json::json!({
@@ -187,6 +294,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
                     "sun_zenith_deg": degrees(r.sun.zenith()),
                     "sun_azimuth_deg": degrees(r.sun.azimuth()),
                     "quantity": r.quantity.name(),
+                    "scale_k": r.scale,
                     "stats": r.stats.map(|st| serde_json::json!({
                         "mean": st.mean, "median": st.median, "p05": st.p05, "p95": st.p95,
                         "min": st.min, "max": st.max, "rms_log": st.rms_log,
