@@ -22,13 +22,22 @@
 //!   default 0); the file's place and time. A file giving both a sun position and a time is
 //!   refused as ambiguous, and so is a time without a place.
 //!
-//! Every bad line is reported (a bad number, a NaN or negative luminance, a direction below the
-//! horizon, a duplicate direction), each with the file and line.
+//! - A UTF-8 byte-order mark at the start is skipped; blank and whitespace-only lines, and comment
+//!   lines (also a last one without a newline), are not data.
+//!
+//! Every bad line is reported (a bad number, a NaN, negative or implausible luminance, a direction
+//! below the horizon, a duplicate direction), each with the file and line. Implausible is above
+//! [`MAX_PLAUSIBLE_LUMINANCE`]: brighter than the solar disc.
 
 use super::{MeasuredSample, MeasuredSky, Problem, ReadError, Site};
 use crate::angles::{SkyDirection, Sun};
 use crate::sun::{solar_position, SpaConditions, SunAlgorithm};
 use chrono::{DateTime, FixedOffset};
+
+/// The largest luminance a sample may have, cd/m^2: ten times the solar disc's, about 1.6e9
+/// cd/m^2 at the zenith (Wyszecki & Stiles, *Color Science*, 2nd ed., table 1(1.2.3)); above it
+/// the number is a unit or typing error.
+pub const MAX_PLAUSIBLE_LUMINANCE: f64 = 1.6e10;
 
 /// What the caller knows beyond the file (each overrides the file's comments).
 #[derive(Debug, Clone, Default)]
@@ -74,6 +83,7 @@ pub fn parse(source: &str, contents: &str, opts: &CsvOptions) -> Result<Measured
     let mut comments = Comments::default();
     let mut header: Option<(usize, Vec<String>)> = None;
     let mut rows: Vec<(usize, Vec<&str>)> = Vec::new();
+    let contents = contents.strip_prefix('\u{feff}').unwrap_or(contents);
     for (i, raw) in contents.lines().enumerate() {
         let line = i + 1;
         let text = raw.trim();
@@ -192,6 +202,10 @@ pub fn parse(source: &str, contents: &str, opts: &CsvOptions) -> Result<Measured
             if l < 0.0 {
                 row_problems.push(format!(
                     "luminance = {l} is not valid: expected a value >= 0 cd/m^2"
+                ));
+            } else if l > MAX_PLAUSIBLE_LUMINANCE {
+                row_problems.push(format!(
+                    "luminance = {l} cd/m^2 is not plausible: expected at most {MAX_PLAUSIBLE_LUMINANCE:e} cd/m^2 (ten times the solar disc)"
                 ));
             }
         }
@@ -465,5 +479,26 @@ mod tests {
         )
         .unwrap_err();
         assert!(e.to_string().contains("below the horizon"), "{e}");
+    }
+}
+
+#[cfg(test)]
+mod edge_tests {
+    use super::*;
+
+    #[test]
+    fn bom_blank_lines_and_a_last_comment_are_not_data() {
+        let text = "\u{feff}# sun_zenith: 30\nzenith_deg,azimuth_deg,luminance\n0,0,5000\n \t \n\u{a0}\n60,180,9000\n# end, no newline";
+        let sky = parse("scan.csv", text, &CsvOptions::default()).unwrap();
+        assert_eq!(sky.samples.len(), 2);
+        assert!((sky.sun.unwrap().zenith().to_degrees() - 30.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn implausible_luminance_is_refused_with_its_line() {
+        let text = "# sun_zenith: 30\nzenith_deg,azimuth_deg,luminance\n0,0,5000\n60,180,1e300\n70,0,inf\n";
+        let e = parse("scan.csv", text, &CsvOptions::default()).unwrap_err().to_string();
+        assert!(e.contains("scan.csv:4") && e.contains("not plausible"), "{e}");
+        assert!(e.contains("scan.csv:5"), "{e}");
     }
 }

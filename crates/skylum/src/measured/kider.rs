@@ -291,10 +291,19 @@ pub fn capture_time(capture: &str, utc_offset_s: i32) -> Option<DateTime<FixedOf
         .single()
 }
 
-/// Reads one spectrum file: a header line, then `wavelength <TAB or spaces> radiance` rows.
+/// The largest spectral radiance accepted in 380..=780 nm, W m^-2 sr^-1 nm^-1: 30 times the solar
+/// disc's (about 3e4 near 500 nm: 1.9 W m^-2 nm^-1 of direct irradiance over the disc's 6.8e-5
+/// sr, ASTM G173). Above it the number is a unit or file error, not sky.
+pub const MAX_PLAUSIBLE_RADIANCE: f64 = 1e6;
+
+/// Reads one spectrum file: a header line (a UTF-8 byte-order mark before it is skipped), then
+/// `wavelength <TAB or spaces> radiance` rows; blank lines are not data. Within 380..=780 nm (the
+/// luminance integral) a radiance must be `>= 0` and at most [`MAX_PLAUSIBLE_RADIANCE`]; outside
+/// it small negative values (detector noise in the infrared) are kept.
 pub fn parse_spectrum(source: &str, contents: &str) -> Result<Spectrum, ReadError> {
     let mut problems = Vec::new();
     let mut rows: Vec<(usize, f64, f64)> = Vec::new();
+    let contents = contents.strip_prefix('\u{feff}').unwrap_or(contents);
     for (i, raw) in contents.lines().enumerate().skip(1) {
         let line = i + 1;
         let text = raw.trim();
@@ -311,7 +320,24 @@ pub fn parse_spectrum(source: &str, contents: &str) -> Result<Spectrum, ReadErro
             continue;
         };
         match (a.parse::<f64>(), b.parse::<f64>()) {
-            (Ok(w), Ok(r)) if w.is_finite() && r.is_finite() => rows.push((line, w, r)),
+            (Ok(w), Ok(r)) if w.is_finite() && r.is_finite() => {
+                let visible = (f64::from(START_NM) - 0.5..=f64::from(END_NM) + 0.5).contains(&w);
+                if visible && r < 0.0 {
+                    problems.push(Problem::at(
+                        source,
+                        line,
+                        format!("radiance {r} at {w} nm is negative: expected >= 0 W m^-2 sr^-1 nm^-1 in 380..780 nm"),
+                    ));
+                } else if visible && r > MAX_PLAUSIBLE_RADIANCE {
+                    problems.push(Problem::at(
+                        source,
+                        line,
+                        format!("radiance {r} W m^-2 sr^-1 nm^-1 at {w} nm is not plausible: expected at most {MAX_PLAUSIBLE_RADIANCE:e} (30 times the solar disc)"),
+                    ));
+                } else {
+                    rows.push((line, w, r));
+                }
+            }
             _ => problems.push(Problem::at(
                 source,
                 line,
@@ -374,6 +400,12 @@ pub fn luminance_and_chromaticity(
         for k in 0..3 {
             xyz[k] += KM * v * bar[k];
         }
+    }
+    if !xyz.iter().all(|v| v.is_finite()) {
+        return Err(ReadError::one(Problem::file(
+            source,
+            format!("the luminance integral is not finite (X, Y, Z = {xyz:?}): the radiance is not plausible"),
+        )));
     }
     let sum = xyz[0] + xyz[1] + xyz[2];
     let chroma = (sum > 0.0 && xyz.iter().all(|v| *v > 0.0)).then(|| [xyz[0] / sum, xyz[1] / sum]);
@@ -678,7 +710,7 @@ mod tests {
         let sky = parse_capture("2013-05-27___12.00.00", &files, &opts).unwrap();
         assert_eq!(sky.samples.len(), 41);
         assert!(sky.samples[0].bad.is_some() && sky.bad_count() == 1);
-        assert!(sky.notes[0].contains("estimated"), "{:?}", sky.notes);
+        assert!(sky.notes[0].contains("fitted"), "{:?}", sky.notes);
         // The brightest sample now sits at the sun's azimuth (to a fraction of a ring step).
         let peak = peak_azimuth(&sky).unwrap().to_degrees();
         let d = (peak - sun.azimuth_deg + 540.0).rem_euclid(360.0) - 180.0;
@@ -727,5 +759,111 @@ mod tests {
         assert!(t.contains("altitude -5 deg"), "{t}");
         assert!(t.contains("garbage.asd.rad.txt: file name"), "{t}");
         assert_eq!(e.problems.len(), 4);
+    }
+
+    #[test]
+    fn bom_blank_lines_and_absurd_radiance() {
+        let mut f = String::from("\u{feff}Wavelength\tx.asd.rad\r\n\r\n   \r\n");
+        for nm in 350..=800 {
+            f.push_str(&format!("{nm}\t{}\r\n", if nm < 380 { -0.001 } else { 0.01 }));
+        }
+        let s = parse_spectrum("a.txt", &f).unwrap();
+        assert_eq!(s.values.len(), 451);
+        assert!(luminance_and_chromaticity("a.txt", &s).unwrap().0 > 0.0);
+        let absurd = f.replace("550\t0.01", "550\t1e300");
+        let e = parse_spectrum("a.txt", &absurd).unwrap_err().to_string();
+        assert!(e.contains("a.txt:") && e.contains("not plausible"), "{e}");
+        let neg = f.replace("600\t0.01", "600\t-0.5");
+        let e = parse_spectrum("a.txt", &neg).unwrap_err().to_string();
+        assert!(e.contains("negative") && e.contains("at 600 nm"), "{e}");
+    }
+
+    /// A capture in the Kider layout (rings of 32, 24, 16, 8 and the zenith) of CIE type 12 at the
+    /// capture's SPA sun, with seeded 3 % log-normal noise, file azimuth counter-clockwise with
+    /// `offset`: `file_az = offset - azimuth`.
+    fn cie_capture(cap: &str, offset: f64, seed: u64) -> Vec<(String, String)> {
+        use crate::models::Model;
+        let t = capture_time(cap, EDT_OFFSET_S).unwrap();
+        let p = solar_position(
+            CORNELL.latitude_deg,
+            CORNELL.longitude_deg,
+            &t,
+            SunAlgorithm::Spa,
+            &SpaConditions::default(),
+        )
+        .unwrap();
+        let sky = Model::parse("cie:type=12,Lz=4000")
+            .unwrap()
+            .sky(p.sun().unwrap())
+            .unwrap();
+        // A flat spectrum of 1 W m^-2 sr^-1 nm^-1 has this luminance.
+        let unit = luminance_and_chromaticity(
+            "u",
+            &parse_spectrum("u", &file(380, 780, |_| 1.0)).unwrap(),
+        )
+        .unwrap()
+        .0;
+        let mut state = seed;
+        let mut normal = move || {
+            // Irwin-Hall: the sum of 12 uniforms minus 6 (splitmix64 uniforms).
+            let mut acc = 0.0;
+            for _ in 0..12 {
+                state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+                let mut z = state;
+                z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+                z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+                acc += ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64;
+            }
+            acc - 6.0
+        };
+        let mut files = Vec::new();
+        let mut idx = 0;
+        for (alt, n) in [(12.1151, 32usize), (33.749, 24), (53.3665, 16), (71.9187, 8), (90.0, 1)] {
+            for k in 0..n {
+                let file_az = 360.0 * k as f64 / n as f64;
+                let az = offset - file_az;
+                let d = SkyDirection::from_degrees(90.0 - alt, az.rem_euclid(360.0)).unwrap();
+                let l = sky.sample(&d).luminance.unwrap() * (0.03 * normal()).exp();
+                files.push((
+                    format!("{cap}_-_{idx}____{file_az}___{alt}.asd.rad.txt"),
+                    file(350, 800, |_| l / unit),
+                ));
+                idx += 1;
+            }
+        }
+        files
+    }
+
+    #[test]
+    fn offset_fit_recovers_the_offset_and_agrees_with_an_exhaustive_scan() {
+        // A morning and a near-noon capture (sun zenith 49 and 23 deg), true offset 11.3 deg.
+        let mut read = Vec::new();
+        for (cap, seed) in [("2013-05-27___09.30.00", 3), ("2013-05-27___12.00.00", 4)] {
+            let files = cie_capture(cap, 11.3, seed);
+            let sky = parse_capture(cap, &files, &KiderOptions::default()).unwrap();
+            assert!(sky.notes[0].contains("fitted"), "{:?}", sky.notes);
+            let zero = KiderOptions {
+                azimuth: KiderAzimuth {
+                    counter_clockwise: true,
+                    offset: AzimuthOffset::Fixed(0.0),
+                },
+                ..KiderOptions::default()
+            };
+            let raw = parse_capture(cap, &files, &zero).unwrap();
+            let e = estimate_offset(&raw).unwrap();
+            // Within 3 of its own standard deviations of the truth (3 % noise on 81 samples).
+            assert!((e.offset_deg - 11.3).abs() < 3.0 * e.sigma_deg, "{cap}: {e:?}");
+            assert!(e.sigma_deg > 0.05 && e.sigma_deg < 1.0, "{e:?}");
+            // Exhaustive: E(delta) on a 0.05 deg grid over the whole circle.
+            let best = (0..7200)
+                .map(|k| -180.0 + 0.05 * k as f64)
+                .map(|d| (offset_error(&raw, f64::to_radians(d)), d))
+                .min_by(|a, b| a.0.total_cmp(&b.0))
+                .unwrap();
+            assert!((best.1 - e.offset_deg).abs() < 1.0, "{cap}: scan {best:?}, fit {e:?}");
+            read.push(raw);
+        }
+        let day = estimate_day_offset(&read).unwrap();
+        assert!((day.offset_deg - 11.3).abs() < 3.0 * day.sigma_deg, "{day:?}");
     }
 }
