@@ -10,6 +10,7 @@ use crate::scale::{DecadeScale, DivergingScale};
 use crate::skymap::{self, Quantity, BACKGROUND, OUTLINE};
 use skylum::angles::{angle_between, SkyDirection};
 use skylum::grid::{GridField, PixelGrid};
+use skylum::measured::index::DirectionIndex;
 use skylum::measured::MeasuredSky;
 use skylum::models::Sky;
 use skylum::projection::{Orientation, Projection};
@@ -220,8 +221,32 @@ fn draw_dots(
     }
 }
 
-/// The nearest usable dot of every sky pixel (for the filled map).
+/// The nearest usable dot of every sky pixel (for the filled map), through a k-d tree over the
+/// dots' unit vectors ([`skylum::measured::index::DirectionIndex`]): about `log n` per pixel
+/// instead of `n`.
 fn nearest_fill(grid: PixelGrid, dots: &[Dot]) -> Vec<Option<usize>> {
+    let usable: Vec<usize> = (0..dots.len()).filter(|&i| !dots[i].bad).collect();
+    let index = DirectionIndex::new(
+        usable
+            .iter()
+            .map(|&i| unit_vector(dots[i].zenith, dots[i].azimuth))
+            .collect(),
+    );
+    let mut out = vec![None; grid.width * grid.height];
+    for j in 0..grid.height {
+        for i in 0..grid.width {
+            let Some(d) = grid.direction(i, j) else {
+                continue;
+            };
+            out[j * grid.width + i] = index.nearest(&d.unit_vector()).map(|k| usable[k]);
+        }
+    }
+    out
+}
+
+/// The plain search of [`nearest_fill`] (every dot for every pixel), for the test that checks it.
+#[cfg(test)]
+fn nearest_fill_plain(grid: PixelGrid, dots: &[Dot]) -> Vec<Option<usize>> {
     let usable: Vec<usize> = (0..dots.len()).filter(|&i| !dots[i].bad).collect();
     let mut out = vec![None; grid.width * grid.height];
     for j in 0..grid.height {
@@ -229,14 +254,23 @@ fn nearest_fill(grid: PixelGrid, dots: &[Dot]) -> Vec<Option<usize>> {
             let Some(d) = grid.direction(i, j) else {
                 continue;
             };
+            let v = d.unit_vector();
             out[j * grid.width + i] = usable.iter().copied().min_by(|&p, &q| {
-                let dp = angle_between(d.zenith(), d.azimuth(), dots[p].zenith, dots[p].azimuth);
-                let dq = angle_between(d.zenith(), d.azimuth(), dots[q].zenith, dots[q].azimuth);
-                dp.total_cmp(&dq)
+                let dist = |k: usize| {
+                    let u = unit_vector(dots[k].zenith, dots[k].azimuth);
+                    (u[0] - v[0]).powi(2) + (u[1] - v[1]).powi(2) + (u[2] - v[2]).powi(2)
+                };
+                dist(p).total_cmp(&dist(q)).then(p.cmp(&q))
             });
         }
     }
     out
+}
+
+fn unit_vector(zenith: f64, azimuth: f64) -> [f64; 3] {
+    let (sz, cz) = zenith.sin_cos();
+    let (sa, ca) = azimuth.sin_cos();
+    [sz * sa, sz * ca, cz]
 }
 
 /// A measured scan as dots on the sky disc in the decade scale of luminance (cd/m^2), with its
@@ -634,5 +668,22 @@ mod tests {
             solar_vertical_angle(&SkyDirection::ZENITH, 1.0, 0.0),
             Some(0.0)
         );
+    }
+
+    #[test]
+    fn indexed_fill_matches_the_plain_search() {
+        // 3000 scattered dots (a Weyl sequence), some bad, on a 96 px disc.
+        let dots: Vec<Dot> = (0..3000)
+            .map(|k| Dot {
+                zenith: (k as f64 * 0.618_033_988_75).fract().acos(),
+                azimuth: std::f64::consts::TAU * (k as f64 * 0.414_213_562_37).fract(),
+                value: 1.0,
+                bad: k % 17 == 0,
+            })
+            .collect();
+        let grid = PixelGrid::sky_map(Projection::Stereographic, Orientation::sun_right(0.3), 96);
+        let fast = nearest_fill(grid, &dots);
+        assert_eq!(fast, nearest_fill_plain(grid, &dots));
+        assert!(fast.iter().flatten().all(|&k| !dots[k].bad));
     }
 }
