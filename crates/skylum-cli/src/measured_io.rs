@@ -179,7 +179,7 @@ pub fn load_all(
 }
 
 /// Groups captures by their date and turns each group by one fitted offset.
-fn apply_day_offsets(skies: &mut Vec<MeasuredSky>, m: &MeasuredArgs) -> Result<(), CliError> {
+fn apply_day_offsets(skies: &mut [MeasuredSky], m: &MeasuredArgs) -> Result<(), CliError> {
     let day_of = |s: &MeasuredSky| s.time.map(|t| t.date_naive());
     let mut days: Vec<chrono::NaiveDate> = skies.iter().filter_map(day_of).collect();
     days.sort();

@@ -8,7 +8,7 @@ use crate::figures::Figure;
 use crate::plot::{LinePlot, Series};
 use crate::scale::{DecadeScale, DivergingScale};
 use crate::skymap::{self, Quantity, BACKGROUND, OUTLINE};
-use skylum::angles::{angle_between, SkyDirection};
+use skylum::angles::SkyDirection;
 use skylum::grid::{GridField, PixelGrid};
 use skylum::measured::index::DirectionIndex;
 use skylum::measured::MeasuredSky;

@@ -291,7 +291,12 @@ pub fn score(target: &Target, sky: &Sky, measure: Measure) -> Score {
 
 /// What the target is held against in each of `dirs`: `k M` of the module documentation (with
 /// the scale of `measure`), for residual maps and cuts.
-pub fn fitted_values(target: &Target, sky: &Sky, measure: Measure, dirs: &[SkyDirection]) -> Vec<f64> {
+pub fn fitted_values(
+    target: &Target,
+    sky: &Sky,
+    measure: Measure,
+    dirs: &[SkyDirection],
+) -> Vec<f64> {
     let k = score(target, sky, measure).scale;
     bulk_samples(sky, dirs)
         .map(|s| k * model_value(target, &s, measure))
@@ -472,7 +477,13 @@ pub fn fit_family(
     pts.sort_by(|a, b| a.p.total_cmp(&b.p));
     let masked = |allow: bool| -> Vec<f64> {
         pts.iter()
-            .map(|q| if allow || q.valid { q.error } else { f64::INFINITY })
+            .map(|q| {
+                if allow || q.valid {
+                    q.error
+                } else {
+                    f64::INFINITY
+                }
+            })
             .collect()
     };
     let minima = |f: &[f64]| -> Vec<usize> {
@@ -507,7 +518,12 @@ pub fn fit_family(
         }
         // Printed to 4 decimals, and scored at the printed value (kept inside the domain).
         let mut best: Option<(f64, f64, bool)> = None;
-        for cand in [(p * 1e4).round() / 1e4, (p * 1e4).floor() / 1e4, (p * 1e4).ceil() / 1e4, pts[i].p] {
+        for cand in [
+            (p * 1e4).round() / 1e4,
+            (p * 1e4).floor() / 1e4,
+            (p * 1e4).ceil() / 1e4,
+            pts[i].p,
+        ] {
             let cand = cand.clamp(lo, hi);
             let (e, v) = err_at(target, cand)?;
             if !(allow || v) {
@@ -538,9 +554,8 @@ pub fn fit_family(
             expected: "a target the model is positive against in every direction (or allow invalid parameters)".into(),
         });
     }
-    let is_edge = |i: usize| {
-        i == 0 || i + 1 == f.len() || !f[i - 1].is_finite() || !f[i + 1].is_finite()
-    };
+    let is_edge =
+        |i: usize| i == 0 || i + 1 == f.len() || !f[i - 1].is_finite() || !f[i + 1].is_finite();
     let mut refined: Vec<(Candidate, f64, bool)> = Vec::new();
     for &i in &mins {
         let (c, p, _) = refine(i, search.allow_invalid)?;
@@ -560,7 +575,8 @@ pub fn fit_family(
                 continue;
             }
             let (c, _, v) = refine(i, true)?;
-            if !v && c.score.error < best.score.error
+            if !v
+                && c.score.error < best.score.error
                 && invalid_better
                     .as_ref()
                     .is_none_or(|(b, _): &(Candidate, String)| c.score.error < b.score.error)
@@ -615,7 +631,11 @@ pub fn fit_preetham(
     search: &Search<'_>,
 ) -> Result<Fit, Error> {
     let model = move |t: f64| -> Result<Model, Error> {
-        Ok(Model::Preetham(Preetham::new(t, CoefficientSet::Paper, form)?))
+        Ok(Model::Preetham(Preetham::new(
+            t,
+            CoefficientSet::Paper,
+            form,
+        )?))
     };
     fit_family(
         target,
@@ -644,13 +664,20 @@ pub fn fit_cie(target: &Target, measure: Measure, search: &Search<'_>) -> Result
             continue;
         }
         let (s, lz) = if measure == Measure::Zenith {
-            (score(target, &sky, Measure::Zenith), target.zenith.unwrap_or(f64::NAN))
+            (
+                score(target, &sky, Measure::Zenith),
+                target.zenith.unwrap_or(f64::NAN),
+            )
         } else {
             let s = score(target, &sky, Measure::Relative);
             (s, s.scale)
         };
         let model = if target.absolute && lz.is_finite() && lz > 0.0 {
-            Model::Cie(Cie::new(n, ZenithSource::Luminance(round_sig(lz, 6)), CIE85_KLX)?)
+            Model::Cie(Cie::new(
+                n,
+                ZenithSource::Luminance(round_sig(lz, 6)),
+                CIE85_KLX,
+            )?)
         } else {
             Model::Cie(rel)
         };
@@ -742,7 +769,8 @@ mod tests {
             let spec = format!("preetham:T={t_true}");
             let target = Target::from_sky("synthetic", &sky(&spec, z, 120.0), 60);
             for measure in [Measure::Absolute, Measure::Relative, Measure::Zenith] {
-                let f = fit_preetham(&target, PerezForm::Original, measure, &Search::default()).unwrap();
+                let f = fit_preetham(&target, PerezForm::Original, measure, &Search::default())
+                    .unwrap();
                 assert!((turbidity(&f) - t_true).abs() < 1e-3, "{measure:?} {f:?}");
                 assert!(f.best.score.error < 1e-6);
             }
@@ -768,7 +796,13 @@ mod tests {
     #[test]
     fn recovers_preetham_cie_form_too() {
         let target = Target::from_sky("s", &sky("preetham-cie:T=3.3", 40.0, 0.0), 30);
-        let f = fit_preetham(&target, PerezForm::Cie2003, Measure::Absolute, &Search::default()).unwrap();
+        let f = fit_preetham(
+            &target,
+            PerezForm::Cie2003,
+            Measure::Absolute,
+            &Search::default(),
+        )
+        .unwrap();
         assert!((turbidity(&f) - 3.3).abs() < 1e-3);
         assert_eq!(f.best.model.name(), "preetham-cie");
     }
@@ -802,7 +836,13 @@ mod tests {
     fn relative_targets_refuse_the_absolute_error() {
         let target = Target::from_sky("s", &sky("cie:type=12", 30.0, 0.0), 20);
         assert!(!target.absolute);
-        assert!(fit_preetham(&target, PerezForm::Original, Measure::Absolute, &Search::default()).is_err());
+        assert!(fit_preetham(
+            &target,
+            PerezForm::Original,
+            Measure::Absolute,
+            &Search::default()
+        )
+        .is_err());
         let f = fit_cie(&target, Measure::Relative, &Search::default()).unwrap();
         assert_eq!(f.best.model.spec(), "cie:type=12");
     }
@@ -828,13 +868,31 @@ mod tests {
         let mut free = Vec::new();
         for (k, z) in [20.0, 30.0, 40.0, 50.0, 60.0, 70.0].iter().enumerate() {
             let target = Target::from_sky("cie12", &sky("cie:type=12", *z, 0.0), 60);
-            let f = fit_preetham(&target, PerezForm::Original, Measure::Zenith, &Search::default()).unwrap();
-            let r = fit_preetham(&target, PerezForm::Original, Measure::Relative, &Search::default()).unwrap();
-            eprintln!("z {z}: zenith T {} free T {}", turbidity(&f), turbidity(&r));
-            assert!((turbidity(&f) - expect[k]).abs() < 0.06, "z {z}: {}", turbidity(&f));
+            let f = fit_preetham(
+                &target,
+                PerezForm::Original,
+                Measure::Zenith,
+                &Search::default(),
+            )
+            .unwrap();
+            let r = fit_preetham(
+                &target,
+                PerezForm::Original,
+                Measure::Relative,
+                &Search::default(),
+            )
+            .unwrap();
+            assert!(
+                (turbidity(&f) - expect[k]).abs() < 0.06,
+                "z {z}: {}",
+                turbidity(&f)
+            );
             free.push(turbidity(&r));
         }
-        assert!((free[0] - 2.57).abs() < 0.02 && (free[5] - 2.19).abs() < 0.02, "{free:?}");
+        assert!(
+            (free[0] - 2.57).abs() < 0.02 && (free[5] - 2.19).abs() < 0.02,
+            "{free:?}"
+        );
     }
 
     #[test]
@@ -845,16 +903,28 @@ mod tests {
         let s = sky("preetham:T=1.05", 30.0, 0.0);
         assert!(invalidity(&s).is_some());
         let target = Target::from_sky("low", &s, 40);
-        let f = fit_preetham(&target, PerezForm::Original, Measure::Absolute, &Search::default()).unwrap();
+        let f = fit_preetham(
+            &target,
+            PerezForm::Original,
+            Measure::Absolute,
+            &Search::default(),
+        )
+        .unwrap();
         let best = f.best.model.sky(target.sun).unwrap();
         assert!(invalidity(&best).is_none(), "{:?}", f.best.model.spec());
-        let (better, why) = f.invalid_better.clone().expect("the invalid region fits better");
+        let (better, why) = f
+            .invalid_better
+            .clone()
+            .expect("the invalid region fits better");
         assert!(better.score.error < f.best.score.error && !why.is_empty());
         let all = fit_preetham(
             &target,
             PerezForm::Original,
             Measure::Absolute,
-            &Search { allow_invalid: true, ..Search::default() },
+            &Search {
+                allow_invalid: true,
+                ..Search::default()
+            },
         )
         .unwrap();
         assert!((turbidity(&all) - 1.05).abs() < 1e-3, "{all:?}");
@@ -884,11 +954,25 @@ mod tests {
         let tick = || {
             count.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         };
-        let search = Search { allow_invalid: false, on_evaluation: Some(&tick) };
+        let search = Search {
+            allow_invalid: false,
+            on_evaluation: Some(&tick),
+        };
         let f = fit_preetham(&target, PerezForm::Original, Measure::Relative, &search).unwrap();
         let small = Target::from_sky("small", &sky("cie:type=11,Lz=6000", 45.0, 0.0), 248);
-        let g = fit_preetham(&small, PerezForm::Original, Measure::Relative, &Search::default()).unwrap();
-        assert!((turbidity(&f) - turbidity(&g)).abs() < 2e-3, "{} {}", turbidity(&f), turbidity(&g));
+        let g = fit_preetham(
+            &small,
+            PerezForm::Original,
+            Measure::Relative,
+            &Search::default(),
+        )
+        .unwrap();
+        assert!(
+            (turbidity(&f) - turbidity(&g)).abs() < 2e-3,
+            "{} {}",
+            turbidity(&f),
+            turbidity(&g)
+        );
         // Far fewer full evaluations than the 77-point scan plus the refinement.
         let n = count.load(std::sync::atomic::Ordering::Relaxed);
         assert!(n < 45, "{n} full evaluations");

@@ -7,9 +7,9 @@ use crate::sun_args::{degrees, SunRangeArgs};
 use clap::ValueEnum;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use skylum::compare::{compare_skies_as, Comparison, Quantity, DEFAULT_BANDS};
-use skylum_render::output::OutputSet;
 use skylum::diagnostics::DiagnosticLog;
 use skylum::models::Model;
+use skylum_render::output::OutputSet;
 use std::fmt::Write as _;
 
 #[derive(clap::Args, Debug)]
@@ -94,6 +94,12 @@ pub fn run(args: Args) -> Result<(), CliError> {
         crate::commands::map::check_size(args.map_size)?;
         crate::commands::map::check_map_memory("--map-size", args.map_size, 2)?;
     }
+    if let Some(m) = &args.map {
+        for sun in &suns {
+            let file = numbered(m, suns.len() > 1, degrees(sun.zenith()));
+            skylum_render::output::check_output("--map", &file).map_err(CliError::input)?;
+        }
+    }
     // Every sun's skies, and the quantity, before any work.
     let mut pairs = Vec::with_capacity(suns.len());
     for sun in &suns {
@@ -116,11 +122,14 @@ pub fn run(args: Args) -> Result<(), CliError> {
     }
     let cells = 4 * (args.grid as u64) * (args.grid as u64);
     let bar = (cells * suns.len() as u64 > PROGRESS_CELLS).then(|| {
-        let b = ProgressBar::with_draw_target(Some(suns.len() as u64), ProgressDrawTarget::stderr());
+        let b =
+            ProgressBar::with_draw_target(Some(suns.len() as u64), ProgressDrawTarget::stderr());
         b.set_style(
-            ProgressStyle::with_template("comparing [{bar:40}] {pos}/{len} sun angles, {elapsed} ({eta} left)")
-                .expect("valid template")
-                .progress_chars("=> "),
+            ProgressStyle::with_template(
+                "comparing [{bar:40}] {pos}/{len} sun angles, {elapsed} ({eta} left)",
+            )
+            .expect("valid template")
+            .progress_chars("=> "),
         );
         b
     });
@@ -147,7 +156,8 @@ pub fn run(args: Args) -> Result<(), CliError> {
             );
             let fa = skylum_render::skymap::evaluate(sa, grid);
             let fb = skylum_render::skymap::evaluate(sb, grid);
-            let relative = c.quantity == Quantity::Zenith || (c.quantity == Quantity::Relative && !absolute);
+            let relative =
+                c.quantity == Quantity::Zenith || (c.quantity == Quantity::Relative && !absolute);
             let title = format!(
                 "{} / {}{}  sun zenith {} deg",
                 a.spec(),
@@ -156,13 +166,22 @@ pub fn run(args: Args) -> Result<(), CliError> {
                 } else {
                     b.spec()
                 },
-                if c.quantity == Quantity::Zenith { " (each / its zenith)" } else { "" },
+                if c.quantity == Quantity::Zenith {
+                    " (each / its zenith)"
+                } else {
+                    ""
+                },
                 degrees(sun.zenith())
             );
             let (canvas, dscale, invalid) =
                 skylum_render::measured_maps::ratio_map(&fa, &fb, relative, c.scale, &title);
             set.write(&file, |tmp| canvas.save_png(tmp).map_err(|e| e.to_string()))
-                .map_err(|e| CliError::io("writing the ratio maps", std::io::Error::other(e.to_string())))?;
+                .map_err(|e| {
+                    CliError::io(
+                        "writing the ratio maps",
+                        std::io::Error::other(e.to_string()),
+                    )
+                })?;
             written.push(format!(
                 "wrote {} (ratio map, diverging scale 10^-{span}..10^{span}{})",
                 file.display(),
@@ -182,8 +201,12 @@ pub fn run(args: Args) -> Result<(), CliError> {
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
-    set.commit()
-        .map_err(|e| CliError::io("writing the ratio maps", std::io::Error::other(e.to_string())))?;
+    set.commit().map_err(|e| {
+        CliError::io(
+            "writing the ratio maps",
+            std::io::Error::other(e.to_string()),
+        )
+    })?;
     for w in written {
         crate::say!("{w}");
     }

@@ -140,7 +140,12 @@ fn targets(args: &Args) -> Result<Vec<TargetInfo>, CliError> {
         let skies = if folder {
             measured_io::load_all(&args.to, &args.measured, None, &args.sun.place)?
         } else {
-            vec![measured_io::load(&args.to, &args.measured, given, &args.sun.place)?]
+            vec![measured_io::load(
+                &args.to,
+                &args.measured,
+                given,
+                &args.sun.place,
+            )?]
         };
         let mut out = Vec::new();
         for sky in skies {
@@ -195,7 +200,11 @@ fn targets(args: &Args) -> Result<Vec<TargetInfo>, CliError> {
     let per = (4 * args.grid * args.grid) as u64
         * (std::mem::size_of::<skylum::angles::SkyDirection>() as u64 + 24);
     crate::limits::check_memory(
-        &format!("--grid {}: the fit targets of {} sun angles", args.grid, suns.len()),
+        &format!(
+            "--grid {}: the fit targets of {} sun angles",
+            args.grid,
+            suns.len()
+        ),
         per.saturating_mul(suns.len() as u64),
     )?;
     let mut out = Vec::new();
@@ -257,7 +266,10 @@ fn measures_for(args: &Args, target: &Target) -> Result<Vec<Measure>, CliError> 
         }
         ms.retain(|m| *m != Measure::Zenith);
     }
-    if args.model == FitModel::Cie && ms.contains(&Measure::Absolute) && ms.contains(&Measure::Relative) {
+    if args.model == FitModel::Cie
+        && ms.contains(&Measure::Absolute)
+        && ms.contains(&Measure::Relative)
+    {
         // Lz is fitted in both: the two errors coincide.
         ms.retain(|m| *m != Measure::Absolute);
     }
@@ -323,6 +335,17 @@ pub fn run(args: Args) -> Result<(), CliError> {
         crate::commands::check_output_file("--cut", c, &["png", "svg"])?;
     }
     let targets = targets(&args)?;
+    // Every numbered picture name too (e.g. FILE-z90.png must not be a folder).
+    let many = targets.len() > 1;
+    for info in &targets {
+        let z = degrees(info.target.sun.zenith());
+        for (flag, p) in [("--residual-map", &args.residual_map), ("--cut", &args.cut)] {
+            if let Some(p) = p {
+                skylum_render::output::check_output(flag, &numbered(p, many, z))
+                    .map_err(CliError::input)?;
+            }
+        }
+    }
     let mut plan = Vec::new();
     for info in &targets {
         plan.push(measures_for(&args, &info.target)?);
@@ -331,17 +354,24 @@ pub fn run(args: Args) -> Result<(), CliError> {
         .iter()
         .zip(&plan)
         .map(|(i, ms)| {
-            let n = i.target.directions.len().min(skylum::fit::SCAN_DIRECTIONS * 4) as f64;
+            let n = i
+                .target
+                .directions
+                .len()
+                .min(skylum::fit::SCAN_DIRECTIONS * 4) as f64;
             n * ms.len() as f64 * evaluations_per_fit(args.model) as f64
         })
         .sum();
-    let total_evals: u64 = plan.iter().map(|ms| ms.len() as u64).sum::<u64>() * evaluations_per_fit(args.model);
+    let total_evals: u64 =
+        plan.iter().map(|ms| ms.len() as u64).sum::<u64>() * evaluations_per_fit(args.model);
     let bar = if work > PROGRESS_WORK {
         let b = ProgressBar::with_draw_target(Some(total_evals), ProgressDrawTarget::stderr());
         b.set_style(
-            ProgressStyle::with_template("fitting [{bar:40}] {pos}/{len} models scored, {elapsed} ({eta} left)")
-                .expect("valid template")
-                .progress_chars("=> "),
+            ProgressStyle::with_template(
+                "fitting [{bar:40}] {pos}/{len} models scored, {elapsed} ({eta} left)",
+            )
+            .expect("valid template")
+            .progress_chars("=> "),
         );
         Some(b)
     } else {
@@ -375,7 +405,6 @@ pub fn run(args: Args) -> Result<(), CliError> {
             "valid skies only (no negative factor, diverging gradation or non-positive zenith luminance; --allow-invalid searches everywhere)"
         }
     );
-    let many = targets.len() > 1;
     let mut all_fits: Vec<Vec<Fit>> = Vec::new();
     let mut warnings = skylum::diagnostics::DiagnosticLog::new();
     for (info, measures) in targets.iter().zip(&plan) {
@@ -419,7 +448,11 @@ pub fn run(args: Args) -> Result<(), CliError> {
                     let _ = writeln!(
                         text,
                         "    runner-up: none (no other local minimum of the error{})",
-                        if args.model == FitModel::Cie { "" } else { " over T" }
+                        if args.model == FitModel::Cie {
+                            ""
+                        } else {
+                            " over T"
+                        }
                     );
                 }
             }
@@ -468,7 +501,8 @@ pub fn run(args: Args) -> Result<(), CliError> {
             pictures(&args, info, f, many, &mut set, &mut written)?;
         }
     }
-    set.commit().map_err(|e| CliError::io("writing the pictures", std::io::Error::other(e.to_string())))?;
+    set.commit()
+        .map_err(|e| CliError::io("writing the pictures", std::io::Error::other(e.to_string())))?;
     for w in written {
         crate::say!("{w}");
     }
@@ -525,7 +559,9 @@ fn pictures(
     };
     // CIE fits carry their Lz in the spec (k is that Lz): their own luminance is already scaled;
     // absolute and zenith errors have k = 1.
-    let k_model = if (matches!(f.best.model, Model::Cie(_)) && t.absolute) || f.measure != Measure::Relative {
+    let k_model = if (matches!(f.best.model, Model::Cie(_)) && t.absolute)
+        || f.measure != Measure::Relative
+    {
         1.0
     } else {
         k
@@ -533,7 +569,11 @@ fn pictures(
     let title = format!(
         "{}{} / ({}{})  sun zenith {z:.2} deg",
         t.name,
-        if zenith { " (relative to its zenith)" } else { "" },
+        if zenith {
+            " (relative to its zenith)"
+        } else {
+            ""
+        },
         if k_model != 1.0 && k_model.is_finite() {
             format!("{k_model:.4} x ")
         } else {
@@ -641,7 +681,11 @@ fn pictures(
             &format!(
                 "solar vertical, sun zenith {z:.2} deg ({} fit{})",
                 f.measure.name(),
-                if zenith { ", each sky / its zenith" } else { "" }
+                if zenith {
+                    ", each sky / its zenith"
+                } else {
+                    ""
+                }
             ),
         );
         let svg = file

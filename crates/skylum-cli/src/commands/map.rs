@@ -30,6 +30,10 @@ pub struct Args {
     fill: bool,
     #[command(flatten)]
     measured_args: crate::measured_io::MeasuredArgs,
+    /// With --measured: let --sun-zenith/--sun-azimuth or --lat/--lon/--time replace the sun a
+    /// scan carries (its time, or a sun in the file), with a warning, instead of refusing.
+    #[arg(long = "override-sun", requires = "measured")]
+    override_sun: bool,
     #[command(flatten)]
     sun: SunArgs,
     /// Draw luminance relative to the zenith (% of zenith) rather than cd/m^2.
@@ -204,6 +208,7 @@ fn run_measured(args: &Args, path: &str, projection: Projection) -> Result<(), C
         ));
     }
     let given = args.sun.sun_opt()?;
+    crate::measured_io::check_sun_conflict(path, given, &args.sun.place, args.override_sun)?;
     let sky = crate::measured_io::load(path, &args.measured_args, given, &args.sun.place)?;
     let sun = sky.sun;
     let orientation =

@@ -497,8 +497,13 @@ mod edge_tests {
     #[test]
     fn implausible_luminance_is_refused_with_its_line() {
         let text = "# sun_zenith: 30\nzenith_deg,azimuth_deg,luminance\n0,0,5000\n60,180,1e300\n70,0,inf\n";
-        let e = parse("scan.csv", text, &CsvOptions::default()).unwrap_err().to_string();
-        assert!(e.contains("scan.csv:4") && e.contains("not plausible"), "{e}");
+        let e = parse("scan.csv", text, &CsvOptions::default())
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("scan.csv:4") && e.contains("not plausible"),
+            "{e}"
+        );
         assert!(e.contains("scan.csv:5"), "{e}");
     }
 }

@@ -105,7 +105,8 @@ impl DirectionIndex {
             .unwrap_or(0);
         let mid = (lo + hi) / 2;
         let pts = &self.points;
-        self.order[lo..hi].select_nth_unstable_by(mid - lo, |&p, &q| pts[p][a].total_cmp(&pts[q][a]));
+        self.order[lo..hi]
+            .select_nth_unstable_by(mid - lo, |&p, &q| pts[p][a].total_cmp(&pts[q][a]));
         self.axis[mid] = a as u8;
         self.build(lo, mid);
         self.build(mid + 1, hi);
@@ -356,7 +357,10 @@ mod tests {
             p.sort();
             assert_eq!(w, p);
         }
-        assert_eq!(DirectionIndex::new(Vec::new()).nearest(&[0.0, 0.0, 1.0]), None);
+        assert_eq!(
+            DirectionIndex::new(Vec::new()).nearest(&[0.0, 0.0, 1.0]),
+            None
+        );
     }
 
     #[test]

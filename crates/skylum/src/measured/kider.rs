@@ -765,7 +765,10 @@ mod tests {
     fn bom_blank_lines_and_absurd_radiance() {
         let mut f = String::from("\u{feff}Wavelength\tx.asd.rad\r\n\r\n   \r\n");
         for nm in 350..=800 {
-            f.push_str(&format!("{nm}\t{}\r\n", if nm < 380 { -0.001 } else { 0.01 }));
+            f.push_str(&format!(
+                "{nm}\t{}\r\n",
+                if nm < 380 { -0.001 } else { 0.01 }
+            ));
         }
         let s = parse_spectrum("a.txt", &f).unwrap();
         assert_eq!(s.values.len(), 451);
@@ -818,7 +821,13 @@ mod tests {
         };
         let mut files = Vec::new();
         let mut idx = 0;
-        for (alt, n) in [(12.1151, 32usize), (33.749, 24), (53.3665, 16), (71.9187, 8), (90.0, 1)] {
+        for (alt, n) in [
+            (12.1151, 32usize),
+            (33.749, 24),
+            (53.3665, 16),
+            (71.9187, 8),
+            (90.0, 1),
+        ] {
             for k in 0..n {
                 let file_az = 360.0 * k as f64 / n as f64;
                 let az = offset - file_az;
@@ -852,7 +861,10 @@ mod tests {
             let raw = parse_capture(cap, &files, &zero).unwrap();
             let e = estimate_offset(&raw).unwrap();
             // Within 3 of its own standard deviations of the truth (3 % noise on 81 samples).
-            assert!((e.offset_deg - 11.3).abs() < 3.0 * e.sigma_deg, "{cap}: {e:?}");
+            assert!(
+                (e.offset_deg - 11.3).abs() < 3.0 * e.sigma_deg,
+                "{cap}: {e:?}"
+            );
             assert!(e.sigma_deg > 0.05 && e.sigma_deg < 1.0, "{e:?}");
             // Exhaustive: E(delta) on a 0.05 deg grid over the whole circle.
             let best = (0..7200)
@@ -860,10 +872,16 @@ mod tests {
                 .map(|d| (offset_error(&raw, f64::to_radians(d)), d))
                 .min_by(|a, b| a.0.total_cmp(&b.0))
                 .unwrap();
-            assert!((best.1 - e.offset_deg).abs() < 1.0, "{cap}: scan {best:?}, fit {e:?}");
+            assert!(
+                (best.1 - e.offset_deg).abs() < 1.0,
+                "{cap}: scan {best:?}, fit {e:?}"
+            );
             read.push(raw);
         }
         let day = estimate_day_offset(&read).unwrap();
-        assert!((day.offset_deg - 11.3).abs() < 3.0 * day.sigma_deg, "{day:?}");
+        assert!(
+            (day.offset_deg - 11.3).abs() < 3.0 * day.sigma_deg,
+            "{day:?}"
+        );
     }
 }
