@@ -174,7 +174,8 @@ fn compare_known_ratio_and_formats() {
     for r in rows {
         let f: Vec<&str> = r.split(',').collect();
         assert_eq!(f[2], "absolute");
-        for v in &f[3..9] {
+        assert_eq!(f[3], "1", "the scale k of a non-relative comparison");
+        for v in &f[4..10] {
             assert!((v.parse::<f64>().unwrap() - 2.0).abs() < 1e-12, "{r}");
         }
     }
@@ -188,7 +189,7 @@ fn compare_known_ratio_and_formats() {
         "40",
     ]);
     assert!(
-        text(&rel.stdout).contains("relative luminance L/Lz"),
+        text(&rel.stdout).contains("luminance relative to each sky's zenith"),
         "{}",
         text(&rel.stdout)
     );
@@ -367,7 +368,8 @@ fn fit_reads_a_kider_capture() {
     assert!(best.contains("error 0.000"), "{s}");
     let auto = skylum(&["fit", "--model", "cie", "--to", d]);
     let s = text(&auto.stdout);
-    assert!(s.contains("estimated from the circumsolar peak"), "{s}");
+    assert!(s.contains("fitted jointly with the CIE skies"), "{s}");
+    assert!(s.contains("deg statistical"), "{s}");
     assert!(s.contains("best:      cie:type=12"), "{s}");
 }
 
