@@ -208,8 +208,9 @@ fn apply_day_offsets(skies: &mut [MeasuredSky], m: &MeasuredArgs) -> Result<(), 
             let mut s = skies[i].clone().rotated(est.offset_deg.to_radians());
             s.notes.retain(|n| !n.starts_with("azimuth = "));
             s.notes.push(format!(
-                "azimuth offset of the day {day} ({} captures) fitted jointly with the CIE skies: azimuth = {:.2} deg {sign} file azimuth (+- {:.2} deg statistical; error {:.4})",
+                "azimuth offset of the day {day} ({} capture{}) fitted jointly with the CIE skies: azimuth = {:.2} deg {sign} file azimuth (+- {:.2} deg statistical; error {:.4})",
                 idx.len(),
+                if idx.len() == 1 { "" } else { "s" },
                 est.offset_deg,
                 est.sigma_deg,
                 est.error
