@@ -607,10 +607,11 @@ impl<'a> EnvMapRenderer<'a> {
             Err(_) => None,
         };
         if sun.is_some() && scale.is_none() {
-            return Err(EnvMapError::Invalid(format!(
+            return Err(EnvMapError::Invalid(
                 "the sun disc needs a sky with absolute luminance; this sky is relative only \
                  (give its zenith luminance, e.g. Lz= or Dv=)"
-            )));
+                    .into(),
+            ));
         }
         if scale.is_none() && opts.units != Units::Relative {
             return Err(EnvMapError::Invalid(format!(
