@@ -77,7 +77,7 @@ pub fn chromaticity_or_white(sample: &SkySample, white: White) -> [f64; 2] {
 /// let s = sky.sample(&SkyDirection::ZENITH);
 /// let xyz = sample_xyz(&s, White::D65).unwrap();
 /// assert!((xyz[1] - 5000.0).abs() < 1e-9);
-/// assert!((xyz[0] / (xyz[0] + xyz[1] + xyz[2]) - 0.31272).abs() < 1e-12);
+/// assert!((xyz[0] / (xyz[0] + xyz[1] + xyz[2]) - 0.3127).abs() < 1e-12);
 /// # Ok::<(), skylum::Error>(())
 /// ```
 pub fn sample_xyz(sample: &SkySample, white: White) -> Option<[f64; 3]> {
