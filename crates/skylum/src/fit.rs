@@ -882,10 +882,6 @@ mod tests {
                 &Search::default(),
             )
             .unwrap();
-<<<<<<< HEAD
-=======
-            eprintln!("z {z}: zenith T {} free T {}", turbidity(&f), turbidity(&r));
->>>>>>> main
             assert!(
                 (turbidity(&f) - expect[k]).abs() < 0.06,
                 "z {z}: {}",
