@@ -882,7 +882,6 @@ mod tests {
                 &Search::default(),
             )
             .unwrap();
-            eprintln!("z {z}: zenith T {} free T {}", turbidity(&f), turbidity(&r));
             assert!(
                 (turbidity(&f) - expect[k]).abs() < 0.06,
                 "z {z}: {}",

@@ -353,6 +353,17 @@ pub fn run(args: Args) -> Result<(), CliError> {
         crate::commands::check_output_file("--cut", c, &["png", "svg"])?;
     }
     let targets = targets(&args)?;
+    // Every numbered picture name too (e.g. FILE-z90.png must not be a folder).
+    let many = targets.len() > 1;
+    for info in &targets {
+        let z = degrees(info.target.sun.zenith());
+        for (flag, p) in [("--residual-map", &args.residual_map), ("--cut", &args.cut)] {
+            if let Some(p) = p {
+                skylum_render::output::check_output(flag, &numbered(p, many, z))
+                    .map_err(CliError::input)?;
+            }
+        }
+    }
     let mut plan = Vec::new();
     for info in &targets {
         plan.push(measures_for(&args, &info.target)?);
@@ -413,7 +424,6 @@ pub fn run(args: Args) -> Result<(), CliError> {
             "valid skies only (no negative factor, diverging gradation or non-positive zenith luminance; --allow-invalid searches everywhere)"
         }
     );
-    let many = targets.len() > 1;
     let mut all_fits: Vec<Vec<Fit>> = Vec::new();
     let mut warnings = skylum::diagnostics::DiagnosticLog::new();
     for (info, measures) in targets.iter().zip(&plan) {
