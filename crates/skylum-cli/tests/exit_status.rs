@@ -287,6 +287,23 @@ fn cases(d: &Path) -> Vec<Case> {
             )),
         },
         Case {
+            name: "physical",
+            good_stdout: Some(v(&["physical", "cache", "dir"])),
+            bad: v(&["physical", "sweep", "--shard", "0/4", "--out", &ok("sweep")]),
+            // a file, not a folder
+            missing_folder: Some(v(&[
+                "physical", "sweep", "--shard", "1/1000", "--out", &dirs,
+            ])),
+            good_file: None,
+        },
+        Case {
+            name: "sunlight",
+            good_stdout: Some(cat(&["sunlight", "--model", "physical"], SUN)),
+            bad: cat(&["sunlight", "--model", "physical:aod=-1"], SUN),
+            missing_folder: None,
+            good_file: None,
+        },
+        Case {
             name: "figures",
             good_stdout: None,
             bad: v(&["figures", "--out", &ok("figs"), "--projection", "sideways"]),

@@ -237,6 +237,14 @@ pub fn run(args: Args) -> Result<(), CliError> {
                 }
                 return print(&s);
             }
+            // A path that cannot be the output folder is the user's to fix (status 2, before any
+            // work); a failure to create a folder that could be one is the machine's (status 1).
+            if out.exists() && !out.is_dir() {
+                return Err(CliError::input(format!(
+                    "--out {}: is a file; give a folder (it is created when missing)",
+                    out.display()
+                )));
+            }
             std::fs::create_dir_all(&out)
                 .map_err(|e| CliError::io(&format!("creating --out {}", out.display()), e))?;
             let bar = indicatif::ProgressBar::new(mine.len() as u64);
