@@ -598,28 +598,44 @@ pub fn fit_family(
     })
 }
 
-/// Golden-section minimisation of `f` on `[a, b]` to an interval below `tol`.
-fn golden(mut a: f64, mut b: f64, tol: f64, mut f: impl FnMut(f64) -> f64) -> f64 {
+/// Golden-section minimisation of a unimodal `f` on `[a, b]` to an interval below `tol`
+/// (Kiefer 1953: each step keeps the fraction (sqrt 5 - 1) / 2 of the interval and reuses one
+/// evaluation). The one search of the crate: Preetham's T, the Kider azimuth offset, the physical
+/// sky's aod.
+pub(crate) fn golden(a: f64, b: f64, tol: f64, mut f: impl FnMut(f64) -> f64) -> f64 {
+    match golden_try::<std::convert::Infallible>(a, b, tol, |x| Ok(f(x))) {
+        Ok(x) => x,
+        Err(never) => match never {},
+    }
+}
+
+/// [`golden`] for an `f` that may fail: the first failure ends the search and is returned.
+pub(crate) fn golden_try<E>(
+    mut a: f64,
+    mut b: f64,
+    tol: f64,
+    mut f: impl FnMut(f64) -> Result<f64, E>,
+) -> Result<f64, E> {
     let r = (5f64.sqrt() - 1.0) / 2.0;
     let mut c = b - r * (b - a);
     let mut d = a + r * (b - a);
-    let (mut fc, mut fd) = (f(c), f(d));
+    let (mut fc, mut fd) = (f(c)?, f(d)?);
     while (b - a).abs() > tol {
         if fc <= fd {
             b = d;
             d = c;
             fd = fc;
             c = b - r * (b - a);
-            fc = f(c);
+            fc = f(c)?;
         } else {
             a = c;
             c = d;
             fc = fd;
             d = a + r * (b - a);
-            fd = f(d);
+            fd = f(d)?;
         }
     }
-    0.5 * (a + b)
+    Ok(0.5 * (a + b))
 }
 
 /// Best Preetham turbidity (paper coefficients, the given Perez form) for a target, over

@@ -167,26 +167,7 @@ fn estimate_for(targets: &[crate::fit::Target]) -> Option<OffsetEstimate> {
     if !best.0.is_finite() {
         return None;
     }
-    let (mut a, mut b) = (best.1 - 1.0, best.1 + 1.0);
-    let r = (5f64.sqrt() - 1.0) / 2.0;
-    let (mut c, mut d) = (b - r * (b - a), a + r * (b - a));
-    let (mut fc, mut fd) = (s2(c), s2(d));
-    while b - a > 1e-4 {
-        if fc <= fd {
-            b = d;
-            d = c;
-            fd = fc;
-            c = b - r * (b - a);
-            fc = s2(c);
-        } else {
-            a = c;
-            c = d;
-            fc = fd;
-            d = a + r * (b - a);
-            fd = s2(d);
-        }
-    }
-    let x = 0.5 * (a + b);
+    let x = crate::fit::golden(best.1 - 1.0, best.1 + 1.0, 1e-4, s2);
     let (s0, n_eff) = total(x.to_radians());
     // Curvature of the summed E^2 per radian^2, by a central difference of 0.25 deg.
     let h = 0.25f64;

@@ -61,34 +61,16 @@ pub fn fit_aod(target: &Target, base: &Physical, measure: Measure) -> Result<Fit
             expected: "a target with positive luminance".into(),
         });
     }
-    let (mut a, mut b) = (
+    let (a, b) = (
         AOD_SCAN[best.saturating_sub(1)],
         AOD_SCAN[(best + 1).min(AOD_SCAN.len() - 1)],
     );
-    let r = (5f64.sqrt() - 1.0) / 2.0;
-    let mut f = |x: f64| -> Result<f64, Error> {
+    let f = |x: f64| -> Result<f64, Error> {
         let c = candidate(target, base, x, measure)?;
         curve.push((x, c.score.error));
         Ok(c.score.error)
     };
-    let (mut c, mut d) = (b - r * (b - a), a + r * (b - a));
-    let (mut fc, mut fd) = (f(c)?, f(d)?);
-    while b - a > 1e-3 {
-        if fc <= fd {
-            b = d;
-            d = c;
-            fd = fc;
-            c = b - r * (b - a);
-            fc = f(c)?;
-        } else {
-            a = c;
-            c = d;
-            fc = fd;
-            d = a + r * (b - a);
-            fd = f(d)?;
-        }
-    }
-    let x = (0.5 * (a + b) * 1e4).round() / 1e4;
+    let x = (crate::fit::golden_try(a, b, 1e-3, f)? * 1e4).round() / 1e4;
     let refined = candidate(target, base, x, measure)?;
     let best = if refined.score.error <= scan[best].score.error {
         refined
