@@ -524,20 +524,6 @@ fn value_xyz(b: &BulkSample, absolute: bool, white: [f64; 2]) -> [f64; 3] {
     xyy_to_xyz(x, y, lum)
 }
 
-/// Whether a bulk value needs a closer look ([`check_sample`]): the test of
-/// [`skylum::field::bulk_diagnostics`].
-#[inline]
-fn suspicious(b: &BulkSample) -> bool {
-    !(b.relative >= 0.0 && b.relative.is_finite())
-        || b.luminance < 0.0
-        || b.luminance.is_infinite()
-        || b.x < 0.0
-        || b.y < 0.0
-        || b.x + b.y > 1.0
-        || b.x.is_infinite()
-        || b.y.is_infinite()
-}
-
 /// Renders an environment map on demand, any band of rows at a time ([`PixelRows`]): the
 /// streaming writers use it so that memory does not grow with the map.
 #[derive(Debug)]
@@ -835,8 +821,8 @@ impl PixelRows for EnvMapRenderer<'_> {
                     let mut bulk = vec![BulkSample::default(); zr.len()];
                     evaluate_rows(self.sky, &zr, &mut bulk);
                     enc.encode_bulk(&bulk, absolute, white, out);
-                    if bulk.iter().any(suspicious) {
-                        for (k, b) in bulk.iter().enumerate().filter(|(_, b)| suspicious(b)) {
+                    if bulk.iter().any(BulkSample::needs_check) {
+                        for (k, b) in bulk.iter().enumerate().filter(|(_, b)| b.needs_check()) {
                             let d = zr.direction(k / w, k % w);
                             log.extend(check_sample(name, &d, &b.to_sample()));
                         }
@@ -858,7 +844,7 @@ impl PixelRows for EnvMapRenderer<'_> {
                 evaluate_directions(self.sky, &dirs, &mut bulk);
                 for ((&k, b), d) in index.iter().zip(&bulk).zip(&dirs) {
                     out[k] = enc.encode_f32(value_xyz(b, absolute, white));
-                    if suspicious(b) {
+                    if b.needs_check() {
                         log.extend(check_sample(name, d, &b.to_sample()));
                     }
                 }

@@ -129,6 +129,22 @@ pub struct BulkSample {
 }
 
 impl BulkSample {
+    /// Whether the value may carry a per-direction diagnostic and needs the full check
+    /// ([`crate::diagnostics::check_sample`]): a negative or non-finite relative value, a negative
+    /// or infinite luminance, or a chromaticity outside the triangle x, y >= 0, x + y <= 1.
+    /// `NaN` luminance or chromaticity alone means "not available" and passes.
+    #[inline]
+    pub fn needs_check(&self) -> bool {
+        !(self.relative >= 0.0 && self.relative.is_finite())
+            || self.luminance < 0.0
+            || self.luminance.is_infinite()
+            || self.x < 0.0
+            || self.y < 0.0
+            || self.x + self.y > 1.0
+            || self.x.is_infinite()
+            || self.y.is_infinite()
+    }
+
     /// As a [`SkySample`] (`NaN` becomes `None`).
     pub fn to_sample(&self) -> SkySample {
         SkySample {
@@ -267,15 +283,7 @@ fn diagnostics_where(
     log.extend(sky.diagnostics());
     let name = sky.name();
     for (k, b) in out.iter().enumerate() {
-        let bad = !(b.relative >= 0.0 && b.relative.is_finite())
-            || b.luminance < 0.0
-            || b.luminance.is_infinite()
-            || b.x < 0.0
-            || b.y < 0.0
-            || b.x + b.y > 1.0
-            || b.x.is_infinite()
-            || b.y.is_infinite();
-        if bad {
+        if b.needs_check() {
             log.extend(check_sample(name, &dir(k), &b.to_sample()));
         }
     }
