@@ -8,6 +8,10 @@ The directions are the sequence of crates/skylum/benches/bulk.rs (`directions_1e
 zenith = frac(0.618034 i) 90 deg, azimuth = frac(0.414214 i) 360 deg, so that criterion's figure
 for the Rust side is for the same directions. Targets (issue 12): Python <= 2x the Rust bulk
 path, >= 10x faster than numpy. The numpy versions are also an independent check of the values.
+
+`Sky.eval` writes into result buffers recycled from results already dropped (src/pool.rs); the
+"kept" figure holds every result of its runs alive, so that each call writes into fresh memory
+(the first call of a session, or a caller who keeps every result).
 """
 
 import argparse
@@ -121,6 +125,9 @@ def main():
         ref = npf(z, a)
         dev = max(float(np.nanmax(np.abs(got / want - 1))) for got, want in zip((r.luminance, r.relative, r.x, r.y), ref))
         py_best, py_med = best(lambda: sky.eval(z, a), args.repeats)
+        kept = [sky.eval(z, a)]  # takes what the pool holds: every timed call is fresh
+        kept_best, kept_med = best(lambda: kept.append(sky.eval(z, a)), args.repeats)
+        del kept
         rust = _skylum._bench_bulk(spec, SUN_ZENITH, SUN_AZIMUTH, z, a, args.repeats)
         rs_best, rs_med = min(rust), statistics.median(rust)
         np_best, np_med = best(lambda: npf(z, a), max(3, args.repeats // 2))
@@ -139,6 +146,10 @@ def main():
         print(
             f"{'':13} medians: python / rust = {py_med / rs_med:.2f}   numpy / python = "
             f"{np_med / py_med:.1f}"
+        )
+        print(
+            f"{'':13} every result kept (fresh memory each call): {kept_best * 1e3:.2f} ms "
+            f"(median {kept_med * 1e3:.2f}); numpy / python = {np_best / kept_best:.1f}"
         )
     print("targets met" if ok else "TARGETS NOT MET")
 

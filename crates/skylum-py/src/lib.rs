@@ -10,7 +10,7 @@
 //! written in place, the degrees validated, converted and checked for findings inside the one
 //! parallel pass.
 
-use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1};
+use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::exceptions::{PyOSError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
@@ -29,6 +29,8 @@ use skylum::sun::{solar_position, SpaConditions, SunAlgorithm};
 use skylum::sunlight::SunDisc;
 use skylum_render::envmap::{self, Encoding, EnvMapOptions, Ground, Layout, Units};
 use std::path::Path;
+
+mod pool;
 
 fn value_error(e: impl std::fmt::Display) -> PyErr {
     PyValueError::new_err(e.to_string())
@@ -324,47 +326,38 @@ impl NativeSky {
             )));
         }
         let n = z.len();
-        // The four result arrays, written in place by the bulk path (no copy, no
-        // initialisation: every element is written before Python sees it).
-        // SAFETY: new arrays, uninitialised until `evaluate_degrees` fills each element (or
-        // dropped on an error, unread); contiguous, one-dimensional, of `n` elements.
-        let cols = unsafe {
-            [
-                PyArray1::<f64>::new(py, n, false),
-                PyArray1::<f64>::new(py, n, false),
-                PyArray1::<f64>::new(py, n, false),
-                PyArray1::<f64>::new(py, n, false),
-            ]
-        };
-        // SAFETY: the arrays were just made here and nothing else refers to them.
-        let [l, r, x, y] = unsafe {
-            [
-                cols[0].as_slice_mut().map_err(value_error)?,
-                cols[1].as_slice_mut().map_err(value_error)?,
-                cols[2].as_slice_mut().map_err(value_error)?,
-                cols[3].as_slice_mut().map_err(value_error)?,
-            ]
-        };
+        // The four result columns, written in place by the bulk path (no copy, no
+        // initialisation: every element is written before Python sees it), in buffers recycled
+        // between calls (`pool`).
+        let mut cols = [
+            pool::take(n)?,
+            pool::take(n)?,
+            pool::take(n)?,
+            pool::take(n)?,
+        ];
         let sky = &self.sky;
-        let result = py.detach(|| {
-            let out = Columns {
-                luminance: l,
-                relative: r,
-                x,
-                y,
-            };
-            // The sky's own findings are reported once, by the Sky; keep the directions'.
-            evaluate_degrees(sky, z, a, out).map(|log| {
-                diagnostics_tuples(&log)
-                    .into_iter()
-                    .filter(|d| d.4.is_some())
-                    .collect::<Vec<DiagTuple>>()
+        let result = {
+            let [l, r, x, y] = &mut cols;
+            py.detach(|| {
+                let out = Columns {
+                    luminance: l,
+                    relative: r,
+                    x,
+                    y,
+                };
+                // The sky's own findings are reported once, by the Sky; keep the directions'.
+                evaluate_degrees(sky, z, a, out).map(|log| {
+                    diagnostics_tuples(&log)
+                        .into_iter()
+                        .filter(|d| d.4.is_some())
+                        .collect::<Vec<DiagTuple>>()
+                })
             })
-        });
+        };
         match result {
             Ok(d) => {
-                let [l, r, x, y] = cols;
-                Ok((l, r, x, y, d))
+                let [l, r, x, y] = cols.map(|c| pool::into_array(py, c));
+                Ok((l?, r?, x?, y?, d))
             }
             Err(BadDirection { index, error }) => {
                 let which = match &error {
@@ -983,10 +976,18 @@ fn _bench_bulk(
     }))
 }
 
+/// The bytes of result buffers the pool holds (for the tests, `tests/test_shapes.py`).
+#[pyfunction]
+fn _pooled_bytes() -> usize {
+    pool::pooled_bytes()
+}
+
 /// The native module.
 #[pymodule]
 fn _skylum(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<NativeSky>()?;
+    m.add_class::<pool::Buffer>()?;
+    m.add_function(wrap_pyfunction!(_pooled_bytes, m)?)?;
     m.add_class::<NativeMeasured>()?;
     m.add_class::<NativeTarget>()?;
     m.add_function(wrap_pyfunction!(_models, m)?)?;

@@ -90,3 +90,35 @@ def test_spectrum_shapes_and_units():
         skylum.Sky("cie:type=12", sun_zenith=40).spectrum(0, 0)
     with pytest.raises(ValueError, match="band"):
         s.spectrum(0, 0, band="uv")
+
+
+def test_result_buffers_are_recycled_without_sharing_values():
+    # Large result columns live in buffers that go back to a bounded pool when dropped
+    # (src/pool.rs); a result still alive is never reused, a view keeps its buffer alive, and a
+    # recycled buffer gives the same values as a fresh one.
+    from skylum import _skylum
+
+    n = 50_000  # 400 kB a column: pooled
+    z = np.linspace(0, 90, n)
+    a = np.linspace(0, 360, n)
+    first = SKY.eval(z, a)
+    keep = first.luminance.copy()
+    owner = first.luminance
+    while isinstance(owner, np.ndarray):
+        owner = owner.base
+    assert type(owner).__name__ == "Buffer"
+    del owner
+    assert first.luminance.flags.writeable and first.luminance.flags.c_contiguous
+    view = first.relative[::2]
+    rel = view.copy()
+    del first
+    before = _skylum._pooled_bytes()
+    assert before >= 3 * n * 8  # three columns back in the pool; `view` holds the fourth
+    second = SKY.eval(z[::-1].copy(), a[::-1].copy())
+    assert _skylum._pooled_bytes() < before  # reused
+    assert np.array_equal(view, rel)  # the view's buffer was not handed out
+    third = SKY.eval(z, a)
+    assert np.array_equal(third.luminance, keep)
+    assert not np.shares_memory(second.luminance, third.luminance)
+    second.luminance[:] = -1.0  # writing one result leaves the others alone
+    assert np.array_equal(third.luminance, keep)

@@ -449,11 +449,12 @@ trait Kernel: Sync {
     fn sun_vector(&self) -> [f64; 3];
     /// The per-row state for a view zenith angle's cosine.
     fn row(&self, cos_theta: f64) -> Self::Row;
-    /// [`Kernel::row`] in plain arithmetic ([`fastmath::exp_ieee`] for the gradation), for
-    /// the per-direction loop, where it must vectorise.
-    fn row_fast(&self, cos_theta: f64) -> Self::Row;
-    /// The value for a row state and the angle to the sun.
-    fn eval(&self, row: &Self::Row, gamma: f64, cos_gamma: f64) -> BulkSample;
+    /// [`Kernel::row`] in plain arithmetic ([`fastmath::exp_ieee`] for the gradation) with the
+    /// multiply-adds of `M`, for the per-direction loop, where it must vectorise.
+    fn row_fast<M: fastmath::Madd>(&self, cos_theta: f64) -> Self::Row;
+    /// The value for a row state and the angle to the sun, with the multiply-adds of `M`
+    /// ([`fastmath::Plain`] in the row loop of maps).
+    fn eval<M: fastmath::Madd>(&self, row: &Self::Row, gamma: f64, cos_gamma: f64) -> BulkSample;
 }
 
 /// `gamma` and `cos gamma` between unit vectors `v` and `s`, branch-free and exact to a few
@@ -476,12 +477,12 @@ fn gamma_between(v: &[f64; 3], s: &[f64; 3]) -> (f64, f64) {
 /// whose `z` are never both `-0`). What the per-direction loop uses; the row loop keeps
 /// [`gamma_between`], so that maps keep their bits.
 #[inline(always)]
-fn gamma_between_1sqrt(v: &[f64; 3], s: &[f64; 3]) -> (f64, f64) {
+fn gamma_between_1sqrt<M: fastmath::Madd>(v: &[f64; 3], s: &[f64; 3]) -> (f64, f64) {
     let (d0, d1, d2) = (v[0] - s[0], v[1] - s[1], v[2] - s[2]);
     let (e0, e1, e2) = (v[0] + s[0], v[1] + s[1], v[2] + s[2]);
-    let dd = d0 * d0 + d1 * d1 + d2 * d2;
-    let ee = e0 * e0 + e1 * e1 + e2 * e2;
-    let g = 2.0 * fastmath::atan_ratio((dd * ee).sqrt(), ee);
+    let dd = M::madd(d2, d2, M::madd(d1, d1, d0 * d0));
+    let ee = M::madd(e2, e2, M::madd(e1, e1, e0 * e0));
+    let g = 2.0 * fastmath::atan_ratio_in::<M>((dd * ee).sqrt(), ee);
     (g, 0.25 * (ee - dd))
 }
 
@@ -496,6 +497,37 @@ fn gamma_between_1sqrt(v: &[f64; 3], s: &[f64; 3]) -> (f64, f64) {
 #[allow(clippy::excessive_precision)] // the published digits
 pub(crate) mod fastmath {
     use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, LOG2_E};
+
+    /// How the functions here evaluate each `a * b + c` of their polynomials and reductions:
+    /// [`Plain`] (two roundings) or [`Fused`] (one). The names without a suffix are the
+    /// [`Plain`] ones, whose bits every target gives; maps and figures use those.
+    pub(crate) trait Madd {
+        /// `a * b + c`.
+        fn madd(a: f64, b: f64, c: f64) -> f64;
+    }
+
+    /// `a * b + c` rounded twice, as written: what every target computes alike.
+    pub(crate) struct Plain;
+
+    impl Madd for Plain {
+        #[inline(always)]
+        fn madd(a: f64, b: f64, c: f64) -> f64 {
+            a * b + c
+        }
+    }
+
+    /// `a.mul_add(b, c)`, rounded once (IEEE 754 fusedMultiplyAdd, so the same bits on every
+    /// target; fast only where the code is compiled with the FMA instructions, as the bulk
+    /// path's AVX2 and AVX-512 tasks are, and a libm call elsewhere). Half the operations of
+    /// a Horner step, and at least as accurate as [`Plain`].
+    pub(crate) struct Fused;
+
+    impl Madd for Fused {
+        #[inline(always)]
+        fn madd(a: f64, b: f64, c: f64) -> f64 {
+            a.mul_add(b, c)
+        }
+    }
 
     /// `1/n!`, `n = 0..=12`.
     const INV_FACT: [f64; 13] = {
@@ -515,19 +547,25 @@ pub(crate) mod fastmath {
     /// is needed.
     #[inline(always)]
     pub(crate) fn exp(x: f64) -> f64 {
+        exp_in::<Plain>(x)
+    }
+
+    /// [`exp`] with the multiply-adds of `M`.
+    #[inline(always)]
+    pub(crate) fn exp_in<M: Madd>(x: f64) -> f64 {
         const SHIFT: f64 = 6_755_399_441_055_744.0; // 1.5 * 2^52
         const LN2_HI: f64 = 6.931_471_803_691_238_164_90e-1;
         const LN2_LO: f64 = 1.908_214_929_270_587_700_02e-10;
         let x = x.clamp(-700.0, 700.0);
-        let t = x * LOG2_E + SHIFT;
+        let t = M::madd(x, LOG2_E, SHIFT);
         let kf = t - SHIFT;
         let k = (t.to_bits() as i64).wrapping_sub(SHIFT.to_bits() as i64);
-        let r = (x - kf * LN2_HI) - kf * LN2_LO;
+        let r = M::madd(-kf, LN2_LO, M::madd(-kf, LN2_HI, x));
         let mut p = INV_FACT[12];
         let mut n = 12;
         while n > 0 {
             n -= 1;
-            p = p * r + INV_FACT[n];
+            p = M::madd(p, r, INV_FACT[n]);
         }
         p * f64::from_bits(((k + 1023) as u64) << 52)
     }
@@ -539,6 +577,12 @@ pub(crate) mod fastmath {
     /// 2000; the same coefficients as Go's `math/atan.go`), with selects in place of branches.
     #[inline(always)]
     pub(crate) fn atan_ratio(num: f64, den: f64) -> f64 {
+        atan_ratio_in::<Plain>(num, den)
+    }
+
+    /// [`atan_ratio`] with the multiply-adds of `M`.
+    #[inline(always)]
+    pub(crate) fn atan_ratio_in<M: Madd>(num: f64, den: f64) -> f64 {
         const TAN_3PI_8: f64 = 2.414_213_562_373_095_048_80;
         const MOREBITS: f64 = 6.123_233_995_736_765_886_130e-17; // pi/2 - FRAC_PI_2
         const P: [f64; 5] = [
@@ -569,13 +613,17 @@ pub(crate) mod fastmath {
         // Q_h = d^10 Q(z). |n| <= d always; from `gamma_between` (num^2 + den^2 = 4) d lies
         // in 1.6..2.9, and any d up to 1e30 stays clear of overflow in d^10.
         let (n2, d2) = (n * n, d * d);
-        let ph = (((P[0] * n2 + P[1] * d2) * n2 + P[2] * d2 * d2) * n2 + P[3] * d2 * d2 * d2) * n2
-            + P[4] * d2 * d2 * d2 * d2;
-        let qh = ((((n2 + Q[0] * d2) * n2 + Q[1] * d2 * d2) * n2 + Q[2] * d2 * d2 * d2) * n2
-            + Q[3] * d2 * d2 * d2 * d2)
-            * n2
-            + Q[4] * d2 * d2 * d2 * d2 * d2;
-        base + ((n * n2 * ph + n * qh) / (d * qh) + more)
+        // Each `M::madd(acc, n2, t)` is `acc * n2 + t` of the homogeneous Horner scheme.
+        let ph = M::madd(P[0], n2, P[1] * d2);
+        let ph = M::madd(ph, n2, P[2] * d2 * d2);
+        let ph = M::madd(ph, n2, P[3] * d2 * d2 * d2);
+        let ph = M::madd(ph, n2, P[4] * d2 * d2 * d2 * d2);
+        let qh = M::madd(Q[0], d2, n2);
+        let qh = M::madd(qh, n2, Q[1] * d2 * d2);
+        let qh = M::madd(qh, n2, Q[2] * d2 * d2 * d2);
+        let qh = M::madd(qh, n2, Q[3] * d2 * d2 * d2 * d2);
+        let qh = M::madd(qh, n2, Q[4] * d2 * d2 * d2 * d2 * d2);
+        base + (M::madd(n * n2, ph, n * qh) / (d * qh) + more)
     }
 
     /// `e^x` with the standard library's limits: as [`exp`] (the same reduction and
@@ -585,22 +633,29 @@ pub(crate) mod fastmath {
     /// path uses where an argument may run off (Perez gradations at the horizon: `B / cos theta`),
     /// so that an infinite value stays infinite and keeps its diagnostic.
     #[inline(always)]
+    #[allow(dead_code)] // the bulk path takes `exp_ieee_in`; the tests hold this one to libm
     pub(crate) fn exp_ieee(x: f64) -> f64 {
+        exp_ieee_in::<Plain>(x)
+    }
+
+    /// [`exp_ieee`] with the multiply-adds of `M`.
+    #[inline(always)]
+    pub(crate) fn exp_ieee_in<M: Madd>(x: f64) -> f64 {
         const SHIFT: f64 = 6_755_399_441_055_744.0; // 1.5 * 2^52
         const LN2_HI: f64 = 6.931_471_803_691_238_164_90e-1;
         const LN2_LO: f64 = 1.908_214_929_270_587_700_02e-10;
         const OVER: f64 = 709.782_712_893_384; // ln(f64::MAX)
         const UNDER: f64 = -745.133_219_101_941_2; // ln of half the smallest subnormal
         let xc = x.clamp(UNDER, OVER);
-        let t = xc * LOG2_E + SHIFT;
+        let t = M::madd(xc, LOG2_E, SHIFT);
         let kf = t - SHIFT;
         let k = (t.to_bits() as i64).wrapping_sub(SHIFT.to_bits() as i64);
-        let r = (xc - kf * LN2_HI) - kf * LN2_LO;
+        let r = M::madd(-kf, LN2_LO, M::madd(-kf, LN2_HI, xc));
         let mut p = INV_FACT[12];
         let mut n = 12;
         while n > 0 {
             n -= 1;
-            p = p * r + INV_FACT[n];
+            p = M::madd(p, r, INV_FACT[n]);
         }
         let k1 = k >> 1;
         let k2 = k - k1;
@@ -624,6 +679,12 @@ pub(crate) mod fastmath {
     /// standard library on 10^6 random angles in `-10..10`.
     #[inline(always)]
     pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
+        sin_cos_in::<Plain>(x)
+    }
+
+    /// [`sin_cos`] with the multiply-adds of `M`.
+    #[inline(always)]
+    pub(crate) fn sin_cos_in<M: Madd>(x: f64) -> (f64, f64) {
         const SHIFT: f64 = 6_755_399_441_055_744.0; // 1.5 * 2^52
         const PIO2_1: f64 = 2.0 * 7.853_981_256_484_985_351_56e-1;
         const PIO2_2: f64 = 2.0 * 3.774_894_707_930_798_176_68e-8;
@@ -644,15 +705,15 @@ pub(crate) mod fastmath {
             -1.388_888_888_887_305_641_16e-3,
             4.166_666_666_666_659_292_18e-2,
         ];
-        let t = x * std::f64::consts::FRAC_2_PI + SHIFT;
+        let t = M::madd(x, std::f64::consts::FRAC_2_PI, SHIFT);
         let qf = t - SHIFT;
         let q = (t.to_bits() as i64).wrapping_sub(SHIFT.to_bits() as i64);
-        let r = ((x - qf * PIO2_1) - qf * PIO2_2) - qf * PIO2_3;
+        let r = M::madd(-qf, PIO2_3, M::madd(-qf, PIO2_2, M::madd(-qf, PIO2_1, x)));
         let z = r * r;
-        let ps = ((((S[0] * z + S[1]) * z + S[2]) * z + S[3]) * z + S[4]) * z + S[5];
-        let pc = ((((C[0] * z + C[1]) * z + C[2]) * z + C[3]) * z + C[4]) * z + C[5];
-        let s = r + r * z * ps;
-        let c = 1.0 - 0.5 * z + z * z * pc;
+        let horner = |k: &[f64; 6]| k[1..].iter().fold(k[0], |p, &c| M::madd(p, z, c));
+        let (ps, pc) = (horner(&S), horner(&C));
+        let s = M::madd(r * z, ps, r);
+        let c = M::madd(z * z, pc, M::madd(-0.5, z, 1.0));
         let (s1, c1) = if q & 1 != 0 { (c, s) } else { (s, c) };
         let s1 = if q & 2 != 0 { -s1 } else { s1 };
         let c1 = if (q + 1) & 2 != 0 { -c1 } else { c1 };
@@ -752,6 +813,33 @@ pub(crate) mod fastmath {
         }
 
         #[test]
+        fn fused_forms_match_the_standard_library() {
+            // The bulk path's AVX2 and AVX-512 forms (here each `mul_add` a libm `fma`, the
+            // same bits): the bounds of the plain forms above.
+            let (mut e, mut sc, mut at): (f64, f64, f64) = (0.0, 0.0, 0.0);
+            for u in uniform(13).take(300_000) {
+                let x = -708.0 + 1417.0 * u;
+                e = e.max((exp_ieee_in::<Fused>(x) / x.exp() - 1.0).abs());
+                let y = -40.0 + 80.0 * u;
+                e = e.max((exp_in::<Fused>(y) / y.exp() - 1.0).abs());
+                let w = -10.0 + 20.0 * u;
+                let (s, c) = sin_cos_in::<Fused>(w);
+                let (s0, c0) = w.sin_cos();
+                sc = sc.max((s - s0).abs()).max((c - c0).abs());
+                let a = u * FRAC_PI_2;
+                let (s, c) = a.sin_cos();
+                at = at.max((atan_ratio_in::<Fused>(s, c) - s.atan2(c)).abs());
+            }
+            eprintln!("fused: exp {e:e}, sin_cos {sc:e}, atan {at:e}");
+            assert!(e < 1e-15, "{e}");
+            assert!(sc < 2.3e-16, "{sc}");
+            assert!(at < 1e-15, "{at}");
+            assert_eq!(exp_ieee_in::<Fused>(710.0), f64::INFINITY);
+            assert_eq!(exp_ieee_in::<Fused>(-746.0), 0.0);
+            assert_eq!(sin_cos_in::<Fused>(0.0), (0.0, 1.0));
+        }
+
+        #[test]
         fn atan_matches_the_standard_library() {
             let mut worst: f64 = 0.0;
             for i in 0..=200_000 {
@@ -834,7 +922,7 @@ fn row_loop<K: Kernel>(
     for (o, &(sa, ca)) in line.iter_mut().zip(cols) {
         let v = [st * sa, st * ca, ct];
         let (g, cg) = gamma_between(&v, s);
-        *o = k.eval(state, g, cg);
+        *o = k.eval::<fastmath::Plain>(state, g, cg);
     }
 }
 
@@ -848,9 +936,9 @@ pub(crate) mod simd {
     /// The widest vector unit available.
     #[derive(Debug, Clone, Copy, PartialEq, Eq)]
     pub(crate) enum Level {
-        /// AVX-512F: 8 lanes of f64.
+        /// AVX-512F (with FMA): 8 lanes of f64.
         Avx512,
-        /// AVX2: 4 lanes.
+        /// AVX2 with FMA: 4 lanes.
         Avx2,
         /// What the target guarantees (SSE2 on x86_64: 2 lanes).
         Baseline,
@@ -863,7 +951,9 @@ pub(crate) mod simd {
             if std::arch::is_x86_feature_detected!("avx512f") {
                 return Level::Avx512;
             }
-            if std::arch::is_x86_feature_detected!("avx2") {
+            if std::arch::is_x86_feature_detected!("avx2")
+                && std::arch::is_x86_feature_detected!("fma")
+            {
                 return Level::Avx2;
             }
         }
@@ -899,6 +989,7 @@ pub(crate) mod simd {
 mod kernel {
     //! The concrete models' per-row and per-direction arithmetic.
 
+    use super::fastmath::{self, Madd};
     use super::{BulkSample, Kernel};
     use crate::models::cie::CieSky;
     use crate::models::perez_allweather::PerezAllWeatherSky;
@@ -930,9 +1021,11 @@ mod kernel {
             }
         }
 
+        /// With the multiply-adds of `M` (for [`fastmath::Plain`]: as written above).
         #[inline(always)]
-        fn eval(&self, gamma: f64, cos2: f64) -> f64 {
-            1.0 + self.c * (super::fastmath::exp(self.d * gamma) - self.offset) + self.e * cos2
+        fn eval<M: Madd>(&self, gamma: f64, cos2: f64) -> f64 {
+            let ed = fastmath::exp_in::<M>(self.d * gamma) - self.offset;
+            M::madd(self.e, cos2, M::madd(self.c, ed, 1.0))
         }
     }
 
@@ -956,8 +1049,8 @@ mod kernel {
         }
 
         #[inline(always)]
-        fn eval(&self, ct: f64) -> f64 {
-            let g = 1.0 + self.a * super::fastmath::exp_ieee(self.b / ct);
+        fn eval<M: Madd>(&self, ct: f64) -> f64 {
+            let g = M::madd(self.a, fastmath::exp_ieee_in::<M>(self.b / ct), 1.0);
             if ct > 0.0 {
                 g
             } else {
@@ -967,8 +1060,8 @@ mod kernel {
 
         /// As [`Gradation::eval`] with `1 / cos theta` given.
         #[inline(always)]
-        fn eval_inv(&self, ct: f64, inv_ct: f64) -> f64 {
-            let g = 1.0 + self.a * super::fastmath::exp_ieee(self.b * inv_ct);
+        fn eval_inv<M: Madd>(&self, ct: f64, inv_ct: f64) -> f64 {
+            let g = M::madd(self.a, fastmath::exp_ieee_in::<M>(self.b * inv_ct), 1.0);
             if ct > 0.0 {
                 g
             } else {
@@ -1042,24 +1135,24 @@ mod kernel {
         /// (a rounding of difference in the exponent, `|B / cos theta|` x 1e-16 relative in
         /// `e^(B / cos theta)`).
         #[inline(always)]
-        fn row_fast(&self, ct: f64) -> [f64; 3] {
+        fn row_fast<M: Madd>(&self, ct: f64) -> [f64; 3] {
             let inv = 1.0 / ct;
             [
-                self.grad[0].eval_inv(ct, inv) * self.scale[0],
-                self.grad[1].eval_inv(ct, inv) * self.scale[1],
-                self.grad[2].eval_inv(ct, inv) * self.scale[2],
+                self.grad[0].eval_inv::<M>(ct, inv) * self.scale[0],
+                self.grad[1].eval_inv::<M>(ct, inv) * self.scale[1],
+                self.grad[2].eval_inv::<M>(ct, inv) * self.scale[2],
             ]
         }
 
         #[inline(always)]
-        fn eval(&self, row: &[f64; 3], gamma: f64, cg: f64) -> BulkSample {
+        fn eval<M: Madd>(&self, row: &[f64; 3], gamma: f64, cg: f64) -> BulkSample {
             let c2 = cg * cg;
-            let rel = row[0] * self.ind[0].eval(gamma, c2);
+            let rel = row[0] * self.ind[0].eval::<M>(gamma, c2);
             BulkSample {
                 relative: rel,
                 luminance: self.zenith_luminance * rel,
-                x: row[1] * self.ind[1].eval(gamma, c2),
-                y: row[2] * self.ind[2].eval(gamma, c2),
+                x: row[1] * self.ind[1].eval::<M>(gamma, c2),
+                y: row[2] * self.ind[2].eval::<M>(gamma, c2),
             }
         }
     }
@@ -1117,13 +1210,13 @@ mod kernel {
         }
 
         #[inline(always)]
-        fn row_fast(&self, ct: f64) -> f64 {
-            self.grad.eval(ct) * self.inv_norm
+        fn row_fast<M: Madd>(&self, ct: f64) -> f64 {
+            self.grad.eval::<M>(ct) * self.inv_norm
         }
 
         #[inline(always)]
-        fn eval(&self, row: &f64, gamma: f64, cg: f64) -> BulkSample {
-            let rel = row * self.ind.eval(gamma, cg * cg);
+        fn eval<M: Madd>(&self, row: &f64, gamma: f64, cg: f64) -> BulkSample {
+            let rel = row * self.ind.eval::<M>(gamma, cg * cg);
             BulkSample {
                 relative: rel,
                 luminance: self.zenith_luminance * rel,
@@ -1161,12 +1254,12 @@ mod kernel {
         }
 
         #[inline(always)]
-        fn row_fast(&self, ct: f64) -> f64 {
+        fn row_fast<M: Madd>(&self, ct: f64) -> f64 {
             self.row(ct)
         }
 
         #[inline(always)]
-        fn eval(&self, row: &f64, _gamma: f64, _cg: f64) -> BulkSample {
+        fn eval<M: Madd>(&self, row: &f64, _gamma: f64, _cg: f64) -> BulkSample {
             BulkSample {
                 relative: *row,
                 luminance: self.zenith_luminance * row,

@@ -16,7 +16,8 @@
 //! building `SkyDirection`s from degrees and copying the samples into numpy's four columns,
 //! 12-15 % in the kernel zeroing fresh pages for those copies.
 
-use super::{fastmath, gamma_between_1sqrt, kernel, simd, BulkSample, Columns, Kernel};
+use super::fastmath::{self, Fused, Madd, Plain};
+use super::{gamma_between_1sqrt, kernel, simd, BulkSample, Columns, Kernel};
 use crate::angles::SkyDirection;
 use crate::models::Sky;
 use std::f64::consts::{FRAC_PI_2, TAU};
@@ -59,10 +60,10 @@ impl Values {
 }
 
 /// A model's arithmetic over one block: `zen` and `az` (radians, as [`SkyDirection`] holds
-/// them) into `out`, all of one length `<= BLOCK`. Inlined into [`task`], which is compiled
-/// for each vector width.
+/// them) into `out`, all of one length `<= BLOCK`, with the multiply-adds of `M`. Inlined into
+/// [`task`], which is compiled for each vector width.
 pub(crate) trait BlockEval: Sync {
-    fn eval_block(&self, zen: &[f64], az: &[f64], out: Columns<'_>);
+    fn eval_block<M: Madd>(&self, zen: &[f64], az: &[f64], out: Columns<'_>);
 }
 
 /// A Perez-type kernel ([`Kernel`]) over a block.
@@ -86,7 +87,7 @@ impl<K: Kernel> BlockEval for PerezBlocks<K> {
     /// the gradation with the fast `exp`, the model's indicatrix: nothing but arithmetic and
     /// selects, so that the loop vectorises.
     #[inline(always)]
-    fn eval_block(&self, zen: &[f64], az: &[f64], out: Columns<'_>) {
+    fn eval_block<M: Madd>(&self, zen: &[f64], az: &[f64], out: Columns<'_>) {
         let (k, s) = (&self.k, &self.sun);
         let n = zen.len().min(az.len()).min(out.len());
         let (zen, az) = (&zen[..n], &az[..n]);
@@ -95,12 +96,12 @@ impl<K: Kernel> BlockEval for PerezBlocks<K> {
         let xs = &mut out.x[..n];
         let ys = &mut out.y[..n];
         for i in 0..n {
-            let (st, ct) = fastmath::sin_cos(zen[i]);
-            let (sa, ca) = fastmath::sin_cos(az[i]);
+            let (st, ct) = fastmath::sin_cos_in::<M>(zen[i]);
+            let (sa, ca) = fastmath::sin_cos_in::<M>(az[i]);
             let v = [st * sa, st * ca, ct];
-            let (g, cg) = gamma_between_1sqrt(&v, s);
-            let row = k.row_fast(ct);
-            let b = k.eval(&row, g, cg);
+            let (g, cg) = gamma_between_1sqrt::<M>(&v, s);
+            let row = k.row_fast::<M>(ct);
+            let b = k.eval::<M>(&row, g, cg);
             rel[i] = b.relative;
             lum[i] = b.luminance;
             xs[i] = b.x;
@@ -122,15 +123,15 @@ struct HosekBlocks<'a> {
 #[cfg(feature = "hosek")]
 impl BlockEval for HosekBlocks<'_> {
     #[inline(always)]
-    fn eval_block(&self, zen: &[f64], az: &[f64], out: Columns<'_>) {
+    fn eval_block<M: Madd>(&self, zen: &[f64], az: &[f64], out: Columns<'_>) {
         let n = zen.len().min(az.len()).min(out.len()).min(BLOCK);
         // The geometry in a pass of its own (it vectorises; the crate's libm calls below do
         // not), then the model per direction.
         let mut gamma = [0.0; BLOCK];
         for i in 0..n {
-            let (st, ct) = fastmath::sin_cos(zen[i]);
-            let (sa, ca) = fastmath::sin_cos(az[i]);
-            gamma[i] = gamma_between_1sqrt(&[st * sa, st * ca, ct], &self.sun).0;
+            let (st, ct) = fastmath::sin_cos_in::<M>(zen[i]);
+            let (sa, ca) = fastmath::sin_cos_in::<M>(az[i]);
+            gamma[i] = gamma_between_1sqrt::<M>(&[st * sa, st * ca, ct], &self.sun).0;
         }
         for i in 0..n {
             let [r, l, x, y] = self.sky.bulk_angles(zen[i], gamma[i]);
@@ -142,20 +143,22 @@ impl BlockEval for HosekBlocks<'_> {
     }
 }
 
-/// The physical sky's block function.
+/// The physical sky's block function (its own arithmetic, [`Plain`] whatever `M`).
 struct PhysicalBlocks<'a>(&'a crate::models::physical::PhysicalSky);
 
 impl BlockEval for PhysicalBlocks<'_> {
     #[inline(always)]
-    fn eval_block(&self, zen: &[f64], az: &[f64], out: Columns<'_>) {
+    fn eval_block<M: Madd>(&self, zen: &[f64], az: &[f64], out: Columns<'_>) {
         self.0
             .eval_block(zen, az, out.relative, out.luminance, out.x, out.y);
     }
 }
 
 /// A block function with its tasks compiled for each vector width, the widest the CPU has
-/// chosen at run time (bit-identical results: Rust never contracts `a * b + c` into a fused
-/// multiply-add on its own).
+/// chosen at run time. The AVX2 and AVX-512 tasks are compiled with FMA and use [`Fused`]
+/// multiply-adds (the same bits at both widths: IEEE fusedMultiplyAdd is exact-defined), the
+/// baseline task [`Plain`] ones (Rust never contracts `a * b + c` on its own), a few units in
+/// the last place apart.
 trait Tasks: Sync {
     fn task(&self, input: Input<'_>, start: usize, out: Output<'_>, flag: bool) -> Found;
 }
@@ -172,14 +175,14 @@ impl<E: BlockEval> Tasks for Wide<E> {
             // `simd::level`).
             simd::Level::Avx512 => unsafe { task_avx512(&self.ev, input, start, out, flag) },
             simd::Level::Avx2 => unsafe { task_avx2(&self.ev, input, start, out, flag) },
-            simd::Level::Baseline => task(&self.ev, input, start, out, flag),
+            simd::Level::Baseline => task::<E, Plain>(&self.ev, input, start, out, flag),
         }
     }
 }
 
 macro_rules! wide_task {
     ($name:ident, $features:literal) => {
-        /// [`task`] compiled with more vector features.
+        /// [`task`] with [`Fused`] multiply-adds, compiled with more vector features and FMA.
         ///
         /// # Safety
         ///
@@ -192,13 +195,13 @@ macro_rules! wide_task {
             out: Output<'_>,
             flag: bool,
         ) -> Found {
-            task(ev, input, start, out, flag)
+            task::<E, Fused>(ev, input, start, out, flag)
         }
     };
 }
 
-wide_task!(task_avx2, "avx2");
-wide_task!(task_avx512, "avx512f");
+wide_task!(task_avx2, "avx2,fma");
+wide_task!(task_avx512, "avx512f,fma");
 
 /// The tasks of `sky`, the model matched once, at the CPU's widest vector width.
 fn tasks(sky: &Sky) -> Box<dyn Tasks + '_> {
@@ -352,7 +355,7 @@ struct Found {
 
 /// One task: directions `start..start + out.len()` of `input` into `out`, block by block.
 #[inline(always)]
-fn task<E: BlockEval>(
+fn task<E: BlockEval, M: Madd>(
     ev: &E,
     input: Input<'_>,
     start: usize,
@@ -381,7 +384,7 @@ fn task<E: BlockEval>(
             },
             Output::Samples(_) => vals.columns(n),
         };
-        ev.eval_block(&zen[..n], &az[..n], block);
+        ev.eval_block::<M>(&zen[..n], &az[..n], block);
         if let Output::Samples(s) = &mut out {
             for (i, o) in s[b..b + n].iter_mut().enumerate() {
                 *o = BulkSample {
@@ -481,27 +484,51 @@ mod tests {
     use crate::angles::Sun;
     use crate::models::Model;
 
-    #[test]
-    fn every_vector_width_gives_the_same_bits() {
-        // The tasks compiled for SSE2, AVX2 and AVX-512 (those this CPU has) on the same
-        // directions, every model: identical bits, so that `skylum eval` and `Sky.eval` agree
-        // whatever the machine chooses.
-        let levels: Vec<simd::Level> = match simd::level() {
-            simd::Level::Avx512 => vec![
-                simd::Level::Baseline,
-                simd::Level::Avx2,
-                simd::Level::Avx512,
-            ],
-            simd::Level::Avx2 => vec![simd::Level::Baseline, simd::Level::Avx2],
-            simd::Level::Baseline => vec![simd::Level::Baseline],
-        };
+    /// Directions with azimuths outside `0..360` too (the reduction), `3 BLOCK + 17` of them (a
+    /// short last block).
+    fn test_degrees() -> (Vec<f64>, Vec<f64>) {
         let n = 3 * BLOCK + 17;
-        let z: Vec<f64> = (0..n)
+        let z = (0..n)
             .map(|i| (i as f64 * 0.618_034).fract() * 90.0)
             .collect();
-        let a: Vec<f64> = (0..n)
+        let a = (0..n)
             .map(|i| (i as f64 * 0.414_214).fract() * 720.0 - 200.0)
             .collect();
+        (z, a)
+    }
+
+    /// The four columns' bits of `run` on the degrees `z`, `a`.
+    fn column_bits(
+        z: &[f64],
+        a: &[f64],
+        run: impl FnOnce(Input<'_>, Output<'_>) -> Found,
+    ) -> [Vec<u64>; 4] {
+        let n = z.len();
+        let mut out = [vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]];
+        let [l, r, x, y] = &mut out;
+        let cols = Columns {
+            luminance: l,
+            relative: r,
+            x,
+            y,
+        };
+        let found = run(Input::Degrees(z, a), Output::Columns(cols));
+        assert!(found.bad.is_none());
+        out.map(|c| c.iter().map(|v| v.to_bits()).collect::<Vec<u64>>())
+    }
+
+    #[test]
+    fn every_vector_width_gives_the_same_bits() {
+        // The tasks compiled for AVX2 and AVX-512 (those this CPU has; both with fused
+        // multiply-adds) on the same directions, every model: identical bits, so that `skylum
+        // eval` and `Sky.eval` agree whatever the machine chooses. The SSE2 task (plain
+        // multiply-adds) within a few units in the last place of them.
+        let wide: Vec<simd::Level> = match simd::level() {
+            simd::Level::Avx512 => vec![simd::Level::Avx2, simd::Level::Avx512],
+            simd::Level::Avx2 => vec![simd::Level::Avx2],
+            simd::Level::Baseline => vec![],
+        };
+        let (z, a) = test_degrees();
         for spec in [
             "preetham:T=2.7",
             "cie:type=9",
@@ -515,28 +542,56 @@ mod tests {
                 .unwrap()
                 .sky(Sun::from_degrees(33.0, 77.0).unwrap())
                 .unwrap();
-            let bits = |level| {
-                let mut out = [vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]];
-                let [l, r, x, y] = &mut out;
-                let cols = Columns {
-                    luminance: l,
-                    relative: r,
-                    x,
-                    y,
-                };
-                let found = tasks_at(&sky, level).task(
-                    Input::Degrees(&z, &a),
-                    0,
-                    Output::Columns(cols),
-                    true,
-                );
-                assert!(found.bad.is_none());
-                out.map(|c| c.iter().map(|v| v.to_bits()).collect::<Vec<u64>>())
-            };
-            let base = bits(levels[0]);
-            for &level in &levels[1..] {
-                assert!(bits(level) == base, "{spec}: {level:?} differs from SSE2");
+            let bits =
+                |level| column_bits(&z, &a, |i, o| tasks_at(&sky, level).task(i, 0, o, true));
+            let plain = bits(simd::Level::Baseline);
+            if let Some((&first, rest)) = wide.split_first() {
+                let fused = bits(first);
+                for &level in rest {
+                    assert!(
+                        bits(level) == fused,
+                        "{spec}: {level:?} differs from {first:?}"
+                    );
+                }
+                for (p, f) in plain.iter().flatten().zip(fused.iter().flatten()) {
+                    let (p, f) = (f64::from_bits(*p), f64::from_bits(*f));
+                    let close = (p - f).abs() <= 1e-14 * p.abs().max(f.abs());
+                    assert!(
+                        close || (p.is_nan() && f.is_nan()),
+                        "{spec}: {p:e} against {f:e}"
+                    );
+                }
             }
+        }
+    }
+
+    #[test]
+    fn fused_arithmetic_gives_the_same_bits_without_fma_instructions() {
+        // The Preetham and CIE tasks with fused multiply-adds compiled for the baseline target
+        // (each `mul_add` a libm `fma`): the same bits as the widest task this CPU runs, which
+        // is what makes the AVX2 and AVX-512 results machine-independent.
+        if simd::level() == simd::Level::Baseline {
+            return;
+        }
+        let (z, a) = test_degrees();
+        let sun = Sun::from_degrees(33.0, 77.0).unwrap();
+        for spec in ["preetham:T=2.7", "cie:type=9"] {
+            let sky = Model::parse(spec).unwrap().sky(sun).unwrap();
+            let want = column_bits(&z, &a, |i, o| {
+                tasks_at(&sky, simd::level()).task(i, 0, o, true)
+            });
+            let got = match &sky {
+                Sky::Preetham(s) => {
+                    let ev = PerezBlocks::new(kernel::Preetham::new(s));
+                    column_bits(&z, &a, |i, o| task::<_, Fused>(&ev, i, 0, o, true))
+                }
+                Sky::Cie(s) => {
+                    let ev = PerezBlocks::new(kernel::CiePerez::new(s).unwrap());
+                    column_bits(&z, &a, |i, o| task::<_, Fused>(&ev, i, 0, o, true))
+                }
+                _ => unreachable!(),
+            };
+            assert!(got == want, "{spec}");
         }
     }
 }
