@@ -10,8 +10,12 @@ for the Rust side is for the same directions. Targets (issue 12): Python <= 2x t
 path, >= 10x faster than numpy. The numpy versions are also an independent check of the values.
 
 `Sky.eval` writes into result buffers recycled from results already dropped (src/pool.rs); the
-"kept" figure holds every result of its runs alive, so that each call writes into fresh memory
-(the first call of a session, or a caller who keeps every result).
+"without the pool" figure empties that pool before each call (`_skylum._pool_clear`), so that
+the call gets its memory from the allocator, as before the pool.
+
+Each variant runs `--repeats` times back to back (the first call of each series not counted),
+its best time taken; the machine's speed drifts (a shared virtual machine), so that is done in
+`--blocks` blocks, each giving its own ratios, and the report shows the median block.
 """
 
 import argparse
@@ -93,24 +97,32 @@ def cie12_numpy(z_deg, a_deg, lz=5000.0):
     return lz * rel, rel
 
 
+def timed(f):
+    t0 = time.perf_counter()
+    f()
+    return time.perf_counter() - t0
+
+
 def best(f, repeats):
-    ts = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        f()
-        ts.append(time.perf_counter() - t0)
-    return min(ts), statistics.median(ts)
+    f()
+    return min(timed(f) for _ in range(repeats))
+
+
+def fresh(sky, z, a):
+    _skylum._pool_clear()
+    sky.eval(z, a)
 
 
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--n", type=int, default=1_000_000)
     ap.add_argument("--repeats", type=int, default=7)
+    ap.add_argument("--blocks", type=int, default=5)
     args = ap.parse_args()
     z, a = directions(args.n)
     load = " / ".join(f"{v:.2f}" for v in os.getloadavg())
     print(
-        f"{args.n} directions, sun ({SUN_ZENITH}, {SUN_AZIMUTH}) deg, best / median of {args.repeats}; "
+        f"{args.n} directions, sun ({SUN_ZENITH}, {SUN_AZIMUTH}) deg, best of {args.repeats}, median of {args.blocks} blocks; "
         f"load average {load} on {os.cpu_count()} cores"
     )
     ok = True
@@ -124,33 +136,33 @@ def main():
             r = sky.eval(z, a)
         ref = npf(z, a)
         dev = max(float(np.nanmax(np.abs(got / want - 1))) for got, want in zip((r.luminance, r.relative, r.x, r.y), ref))
-        py_best, py_med = best(lambda: sky.eval(z, a), args.repeats)
-        kept = [sky.eval(z, a)]  # takes what the pool holds: every timed call is fresh
-        kept_best, kept_med = best(lambda: kept.append(sky.eval(z, a)), args.repeats)
-        del kept
-        rust = _skylum._bench_bulk(spec, SUN_ZENITH, SUN_AZIMUTH, z, a, args.repeats)
-        rs_best, rs_med = min(rust), statistics.median(rust)
-        np_best, np_med = best(lambda: npf(z, a), max(3, args.repeats // 2))
-        ratio_rust = py_best / rs_best
-        ratio_np = np_best / py_best
+        del r
+        blocks = []
+        for _ in range(args.blocks):
+            blocks.append(
+                {
+                    "python": best(lambda: sky.eval(z, a), args.repeats),
+                    "fresh": best(lambda: fresh(sky, z, a), args.repeats),
+                    "rust": min(_skylum._bench_bulk(spec, SUN_ZENITH, SUN_AZIMUTH, z, a, args.repeats + 1)[1:]),
+                    "numpy": best(lambda: npf(z, a), max(3, args.repeats // 2)),
+                }
+            )
+        # The block of median numpy / python ratio.
+        blocks.sort(key=lambda b: b["numpy"] / b["python"])
+        m = blocks[len(blocks) // 2]
+        ratio_rust = m["python"] / m["rust"]
+        ratio_np = m["numpy"] / m["python"]
         ok &= ratio_rust <= 2.0 and ratio_np >= 10.0
+        span = ", ".join(f"{b['numpy'] / b['python']:.1f}" for b in blocks)
         print(
-            f"{name:13} python eval {py_best * 1e3:7.2f} ms (median {py_med * 1e3:7.2f})  "
-            f"rust bulk {rs_best * 1e3:7.2f} ms (median {rs_med * 1e3:7.2f})  "
-            f"numpy {np_best * 1e3:7.2f} ms (median {np_med * 1e3:7.2f})"
+            f"{name:13} python eval {m['python'] * 1e3:6.2f} ms   rust bulk {m['rust'] * 1e3:6.2f} ms   "
+            f"numpy {m['numpy'] * 1e3:6.2f} ms   without the pool {m['fresh'] * 1e3:6.2f} ms"
         )
         print(
             f"{'':13} python / rust = {ratio_rust:.2f} (target <= 2)   numpy / python = {ratio_np:.1f} "
-            f"(target >= 10)   max |skylum / numpy - 1| = {dev:.1e}"
+            f"(target >= 10; blocks {span})   without the pool {m['numpy'] / m['fresh']:.1f}"
         )
-        print(
-            f"{'':13} medians: python / rust = {py_med / rs_med:.2f}   numpy / python = "
-            f"{np_med / py_med:.1f}"
-        )
-        print(
-            f"{'':13} every result kept (fresh memory each call): {kept_best * 1e3:.2f} ms "
-            f"(median {kept_med * 1e3:.2f}); numpy / python = {np_best / kept_best:.1f}"
-        )
+        print(f"{'':13} max |skylum / numpy - 1| = {dev:.1e}")
     print("targets met" if ok else "TARGETS NOT MET")
 
 

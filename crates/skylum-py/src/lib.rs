@@ -982,12 +982,19 @@ fn _pooled_bytes() -> usize {
     pool::pooled_bytes()
 }
 
+/// Frees the buffers the pool holds (for the benchmark, `bench/bench_eval.py`).
+#[pyfunction]
+fn _pool_clear() {
+    pool::clear()
+}
+
 /// The native module.
 #[pymodule]
 fn _skylum(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<NativeSky>()?;
     m.add_class::<pool::Buffer>()?;
     m.add_function(wrap_pyfunction!(_pooled_bytes, m)?)?;
+    m.add_function(wrap_pyfunction!(_pool_clear, m)?)?;
     m.add_class::<NativeMeasured>()?;
     m.add_class::<NativeTarget>()?;
     m.add_function(wrap_pyfunction!(_models, m)?)?;

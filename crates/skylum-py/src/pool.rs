@@ -89,6 +89,13 @@ fn give(v: Vec<f64>) {
     pool.0.push(v);
 }
 
+/// Frees every pooled buffer (for the benchmark's first-call figure).
+pub(crate) fn clear() {
+    let mut pool = POOL.lock().unwrap_or_else(|e| e.into_inner());
+    pool.0.clear();
+    pool.1 = 0;
+}
+
 /// The bytes the pool holds now (for the tests).
 pub(crate) fn pooled_bytes() -> usize {
     POOL.lock().unwrap_or_else(|e| e.into_inner()).1
