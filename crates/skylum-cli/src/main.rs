@@ -8,6 +8,7 @@
 mod cache;
 mod cli_error;
 mod commands;
+mod direct_io;
 mod directions;
 mod limits;
 mod measured_io;

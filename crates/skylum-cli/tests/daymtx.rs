@@ -89,6 +89,52 @@ fn every_format_reads_back_the_same_matrix() {
 }
 
 #[test]
+fn every_io_mode_writes_the_same_file() {
+    // Past the page cache (O_DIRECT, or its buffered fallback where the file system refuses
+    // it), through it, and `auto` (buffered at this size): the same bytes, the same matrix,
+    // and no temporary file left. An unknown mode is refused before any work.
+    let d = dir("io");
+    let w = d.join("golden.wea");
+    std::fs::write(&w, wea()).unwrap();
+    let ws = w.to_str().unwrap();
+    let mut files = Vec::new();
+    for mode in ["direct", "buffered", "auto"] {
+        let o = d.join("sky.mtx");
+        let os = o.to_str().unwrap();
+        let out = skylum(&[
+            "daymtx",
+            "--weather",
+            ws,
+            "--patches",
+            "reinhart:2",
+            "--format",
+            "float",
+            "--io",
+            mode,
+            "-o",
+            os,
+        ]);
+        assert!(out.status.success(), "{mode}: {}", text(&out.stderr));
+        let bytes = std::fs::read(&o).unwrap();
+        let m = read_matrix(&bytes).unwrap();
+        assert_eq!((m.rows, m.cols), (578, 24), "{mode}");
+        // The header names the command line (which differs); the values must not.
+        files.push(m.data);
+        let names: Vec<_> = std::fs::read_dir(&d)
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert_eq!(names.len(), 2, "{mode}: {names:?}");
+    }
+    assert!(files[0] == files[1] && files[1] == files[2]);
+    assert_bad(
+        &skylum(&["daymtx", "--weather", ws, "--io", "fast", "-o", "-"]),
+        &["--io fast", "auto, direct or buffered"],
+    );
+    std::fs::remove_dir_all(&d).ok();
+}
+
+#[test]
 fn refusals_name_the_flag_or_the_line() {
     let d = dir("refusals");
     let w = d.join("golden.wea");

@@ -3,6 +3,7 @@
 
 use crate::cli_error::CliError;
 use crate::commands::warn;
+use crate::direct_io::{DirectWriter, IoMode};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use skylum::models::perez_allweather::Clamps;
 use skylum::patches::SkyPatches;
@@ -58,6 +59,11 @@ pub struct Args {
     /// The output matrix file, or - for standard output.
     #[arg(short = 'o', long = "output", value_name = "FILE")]
     output: PathBuf,
+    /// How the file is written: auto (past the page cache, O_DIRECT, from 64 MiB: a Reinhart
+    /// MF:4 year), direct (so whatever the size) or buffered (through the page cache). Where
+    /// the file system refuses O_DIRECT the write is buffered.
+    #[arg(long, value_name = "MODE", default_value = "auto")]
+    io: String,
 }
 
 fn colour(flag: &str, text: &str, one_ok: bool) -> Result<[f64; 3], CliError> {
@@ -153,6 +159,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
         }
     };
     let records = args.hours.as_deref().map(parse_hours).transpose()?;
+    let io = IoMode::parse(&args.io).map_err(CliError::input)?;
     let opts = SkyMatrixOptions {
         shape,
         sky: !args.sun_only,
@@ -249,9 +256,23 @@ pub fn run(args: Args) -> Result<(), CliError> {
             Err(e) => return Err(CliError::io("writing to standard output", e)),
         }
     } else {
+        // About the matrix's size (ASCII: 30 bytes an element, as `write_sky_matrix` plans).
+        let element = match format {
+            MatrixFormat::Float => 12,
+            MatrixFormat::Double => 24,
+            MatrixFormat::Ascii => 30,
+        };
+        let bytes = (m.rows() as u64) * (m.cols() as u64) * element;
+        let direct = io.direct_for(bytes) && !skylum_render::output::is_special(&args.output);
         skylum_render::output::write_atomically(&args.output, |tmp| {
-            let f = std::fs::File::create(tmp).map_err(|e| e.to_string())?;
-            writeback_ahead(&f, write).map_err(|e| e.to_string())
+            if direct {
+                let mut w = DirectWriter::create(tmp, true).map_err(|e| e.to_string())?;
+                write(&mut w).map_err(|e| e.to_string())?;
+                w.finish().map_err(|e| e.to_string())
+            } else {
+                let f = std::fs::File::create(tmp).map_err(|e| e.to_string())?;
+                writeback_ahead(&f, write).map_err(|e| e.to_string())
+            }
         })
         .map_err(|e| CliError::write(e.to_string()))?;
     }
@@ -279,7 +300,8 @@ pub fn run(args: Args) -> Result<(), CliError> {
 /// for). Without it, ext4 starts the writeback of the whole file at the rename that replaces an
 /// existing file (its `auto_da_alloc`, so that a replaced file is not left empty by a crash),
 /// in this process and after everything else: about 0.1 s for a year at MF:4. Started as the
-/// blocks come, that work runs beside the writing. Elsewhere just `write(file)`.
+/// blocks come, that work runs beside the writing. Elsewhere just `write(file)`. For the
+/// buffered writes (`--io buffered`, small matrices, special files).
 fn writeback_ahead(
     file: &std::fs::File,
     write: impl FnOnce(&mut (dyn Write + Send)) -> std::io::Result<()>,

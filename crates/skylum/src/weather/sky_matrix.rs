@@ -960,31 +960,35 @@ struct NodeSet<'a> {
 }
 
 /// `w F(theta, gamma)` for the nodes of `set` into `out[..set.r.len()]`, negative values set
-/// to 0; whether there were any. Compiled for AVX-512F and AVX2 too, chosen at run time (the
-/// same IEEE operations in each, so the same values).
+/// to 0; whether there were any. Compiled for AVX-512F and AVX2 with FMA too, chosen at run
+/// time: those two use fused multiply-adds in `atan` and `exp` ([`fastmath::Fused`], the same
+/// values at both widths), the baseline plain ones (a few units in the last place apart).
 fn flat(set: &NodeSet, out: &mut [f64]) -> bool {
     #[cfg(target_arch = "x86_64")]
     {
-        /// [`flat_loop`] with AVX-512F. Safety: only on a CPU that has it.
-        #[target_feature(enable = "avx512f")]
+        /// [`flat_loop`] with AVX-512F and FMA. Safety: only on a CPU that has them.
+        #[target_feature(enable = "avx512f,fma")]
         unsafe fn avx512(set: &NodeSet, out: &mut [f64]) -> bool {
-            flat_loop(set, out)
+            flat_loop::<fastmath::Fused>(set, out)
         }
-        /// [`flat_loop`] with AVX2. Safety: only on a CPU that has it.
-        #[target_feature(enable = "avx2")]
+        /// [`flat_loop`] with AVX2 and FMA. Safety: only on a CPU that has them.
+        #[target_feature(enable = "avx2,fma")]
         unsafe fn avx2(set: &NodeSet, out: &mut [f64]) -> bool {
-            flat_loop(set, out)
+            flat_loop::<fastmath::Fused>(set, out)
         }
-        if std::arch::is_x86_feature_detected!("avx512f") {
-            // SAFETY: the CPU has AVX-512F (checked just above).
+        if std::arch::is_x86_feature_detected!("avx512f")
+            && std::arch::is_x86_feature_detected!("fma")
+        {
+            // SAFETY: the CPU has AVX-512F and FMA (checked just above).
             return unsafe { avx512(set, out) };
         }
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU has AVX2 (checked just above).
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+        {
+            // SAFETY: the CPU has AVX2 and FMA (checked just above).
             return unsafe { avx2(set, out) };
         }
     }
-    flat_loop(set, out)
+    flat_loop::<fastmath::Plain>(set, out)
 }
 
 /// The body of [`flat`]. The nodes go in chunks of [`CHUNK`], each through four short loops
@@ -993,7 +997,7 @@ fn flat(set: &NodeSet, out: &mut [f64]) -> bool {
 /// `atan` and `exp`), which the CPU cannot overlap across nodes; short loops over independent
 /// nodes it can. The operations on each node, and so the values, are those of the one loop.
 #[inline(always)]
-fn flat_loop(set: &NodeSet, out: &mut [f64]) -> bool {
+fn flat_loop<M: fastmath::Madd>(set: &NodeSet, out: &mut [f64]) -> bool {
     let PerezCoefficients { c, d, e, .. } = *set.k;
     let (r, s) = (set.r.clone(), set.s);
     let nodes = set.nodes;
@@ -1027,21 +1031,23 @@ fn flat_loop(set: &NodeSet, out: &mut [f64]) -> bool {
         let out = &mut out[span];
         for i in 0..m {
             #[allow(clippy::manual_clamp)] // min/max vectorise; clamp's NaN assertion does not
-            let cg = (x[i] * s[0] + y[i] * s[1] + z[i] * s[2]).min(1.0).max(-1.0);
+            let cg = M::madd(z[i], s[2], M::madd(y[i], s[1], x[i] * s[0]))
+                .min(1.0)
+                .max(-1.0);
             cgs[i] = cg;
             t[i] = ((1.0 - cg) / (1.0 + cg)).sqrt();
         }
         // gamma = 2 atan(|v - s| / |v + s|), |v -+ s|^2 = 2 -+ 2 cos gamma for unit vectors
         // (nodes lie above the horizon and the sun on or above it, so 1 + cos gamma > 0).
         for v in t.iter_mut() {
-            *v = d * (2.0 * fastmath::atan_ratio(*v, 1.0));
+            *v = d * (2.0 * fastmath::atan_ratio_in::<M>(*v, 1.0));
         }
         for v in t.iter_mut() {
-            *v = fastmath::exp(*v);
+            *v = fastmath::exp_in::<M>(*v);
         }
         for i in 0..m {
             let cg = cgs[i];
-            let o = g[i] * (1.0 + c * t[i] + e * cg * cg);
+            let o = g[i] * M::madd(e * cg, cg, M::madd(c, t[i], 1.0));
             neg |= o < 0.0;
             out[i] = o.max(0.0) * w[i];
         }
