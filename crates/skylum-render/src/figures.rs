@@ -57,6 +57,10 @@ pub struct FigureOptions {
     pub models_turbidity: f64,
     /// Ground albedo of Hosek-Wilkie and of the physical sky in the model sheets.
     pub hosek_albedo: f64,
+    /// Tables of physical atmospheres already at hand (a caller's cache, see
+    /// [`FigureOptions::physical_models`]): a model sheet's physical sky takes the tables of its
+    /// key from here instead of precomputing them (5 s on two cores).
+    pub physical_tables: Vec<Arc<Tables>>,
 }
 
 impl Default for FigureOptions {
@@ -73,6 +77,7 @@ impl Default for FigureOptions {
             measured: Vec::new(),
             models_turbidity: 2.4,
             hosek_albedo: 0.1,
+            physical_tables: Vec::new(),
         }
     }
 }
@@ -85,6 +90,22 @@ pub const KD06_NOTE: &str = "The review's band is Kittler & Darula 2006 (The met
     Dv/Ev of Kittler & Darula's eq. 12 is a stated choice (option --cie-dv-ev).";
 
 impl FigureOptions {
+    /// The physical atmospheres whose tables the model sheets need (without tables), so that a
+    /// caller can take them from a cache into [`FigureOptions::physical_tables`].
+    pub fn physical_models(&self) -> Vec<skylum::models::physical::Physical> {
+        let mut out: Vec<skylum::models::physical::Physical> = Vec::new();
+        for absolute in [false, true] {
+            for (_, m) in models_rows(self, absolute).0 {
+                if let Model::Physical(p) = m {
+                    if !out.iter().any(|q| q.table_key() == p.table_key()) {
+                        out.push(p);
+                    }
+                }
+            }
+        }
+        out
+    }
+
     /// Circles the relative and the absolute sheets hold (each group is drawn with one colour
     /// scale, so all its circles are kept until the scale is known).
     pub fn circles_per_scale(&self) -> (usize, usize) {
@@ -194,7 +215,7 @@ pub fn render_all(
     tick("Fig. 3", 1);
     // One colour scale for all relative sheets, one for all absolute ones: compute each group,
     // then draw it.
-    let mut tables = Vec::new();
+    let mut tables = opts.physical_tables.clone();
     let relative = [
         compute_sheet(opts, fig4_spec(), &|| tick("Fig. 4", 1)),
         compute_sheet(opts, fig67_spec(opts, false), &|| tick("Fig. 6", 1)),

@@ -438,6 +438,30 @@ fn fitting_a_physical_sky_recovers_its_aod() {
     assert!(search.solves() < 2 * after_one - AOD_SCAN.len() + 4);
 }
 
+/// Tables computed now are the tables a cache file gives back, to the bit (so that a figure or a
+/// fit is the same file whether the cache was warm or cold): `compute` returns them as
+/// `to_bytes` stores them.
+#[test]
+fn computed_tables_are_their_own_stored_form() {
+    let coarse = Resolution {
+        streams: 4,
+        layers: 12,
+        modes: 6,
+        source_zeniths: 8,
+        path_steps: 16,
+        view_zeniths: 21,
+        view_azimuths: 13,
+        ..Resolution::default()
+    };
+    let p = match Model::parse("physical:aod=0.15").unwrap() {
+        Model::Physical(p) => p.with_resolution(coarse),
+        _ => unreachable!(),
+    };
+    let t = p.precompute(&mut |_, _| {});
+    let back = Tables::from_bytes(&t.to_bytes(), &p.table_key()).unwrap();
+    assert!(back == t);
+}
+
 /// `fit --physical-fit aod,ssa`: the coordinate descent recovers both from a physical sky made
 /// with them (at a coarse resolution, shared by target and fit, to keep the test short); an
 /// unknown parameter name is refused with the list of those that can be freed.

@@ -255,6 +255,15 @@ pub fn run(args: Args) -> Result<(), CliError> {
         }
     }
     let start = Instant::now();
+    // The model sheets' physical sky from the cache of its tables (computed, with a progress
+    // bar, and stored there when missing), as `compare` and `fit` take it.
+    for p in opts.physical_models() {
+        if let skylum::models::Model::Physical(p) =
+            crate::cache::prepare(skylum::models::Model::Physical(p), None)?
+        {
+            opts.physical_tables.extend(p.tables().cloned());
+        }
+    }
     let bar = ProgressBar::with_draw_target(Some(1), ProgressDrawTarget::stderr());
     bar.set_style(
         ProgressStyle::with_template("{msg:>8} [{bar:40}] {pos}/{len} circles and plots")

@@ -417,6 +417,11 @@ impl Physical {
         self.tables.is_some()
     }
 
+    /// The precomputed tables it carries, if any.
+    pub fn tables(&self) -> Option<&Arc<Tables>> {
+        self.tables.as_ref()
+    }
+
     /// The sky for one sun.
     pub fn at(&self, sun: Sun) -> PhysicalSky {
         let optics = self.optics();

@@ -47,7 +47,10 @@ impl Tables {
     pub const SUN_NODES: usize = 19;
 
     /// Solves the atmosphere at [`Tables::SUN_NODES`] sun angles. `progress(done, total)` is
-    /// called after each.
+    /// called after each. The tables come back as [`Tables::to_bytes`] stores them (the values
+    /// rounded to `f32`, about 6e-8 relative; the convergence of the whole set in each field),
+    /// so that tables computed now and tables read from a cache give the same bits (a figure
+    /// made with either is the same file).
     pub fn compute(
         key: String,
         optics: &Optics,
@@ -63,11 +66,12 @@ impl Tables {
             fields.push(multiple_scattering(optics, res, z.cos()));
             progress(i + 1, n);
         }
-        Self {
+        let solved = Self {
             key,
             sun_zeniths,
             fields,
-        }
+        };
+        Self::from_bytes(&solved.to_bytes(), &solved.key).expect("a table's own bytes read back")
     }
 
     /// Tables from fields solved at the given sun zenith angles (radians, increasing, at least
