@@ -527,6 +527,40 @@ impl ColumnTable {
         Self { nt, nu, h0, data }
     }
 
+    /// The table of `optics`, shared by every atmosphere of the same ground altitude and aerosol
+    /// scale height: the table holds columns of the density profiles
+    /// ([`Optics::profile`]), not optical depths, so it depends on nothing else (not on aod,
+    /// alpha, ssa, g, ozone or albedo). A fit that solves 150 atmospheres of one place builds it
+    /// once: it was three quarters of the time of each solve at a coarse resolution. The last
+    /// [`ColumnTable::SHARED`] tables are kept (a memo of a pure function: the same values as
+    /// [`ColumnTable::new`]).
+    pub fn shared(optics: &Optics) -> std::sync::Arc<Self> {
+        type Memo = Vec<((u64, u64), std::sync::Arc<ColumnTable>)>;
+        static MEMO: std::sync::Mutex<Memo> = std::sync::Mutex::new(Vec::new());
+        let key = (
+            optics.ground_altitude.to_bits(),
+            optics.aerosol_scale_height.to_bits(),
+        );
+        let found = {
+            let memo = MEMO.lock().unwrap_or_else(|e| e.into_inner());
+            memo.iter().find(|(k, _)| *k == key).map(|(_, t)| t.clone())
+        };
+        if let Some(t) = found {
+            return t;
+        }
+        // Built outside the lock (two threads may both build one; the values are the same).
+        let t = std::sync::Arc::new(Self::new(optics));
+        let mut memo = MEMO.lock().unwrap_or_else(|e| e.into_inner());
+        if memo.len() >= Self::SHARED {
+            memo.remove(0);
+        }
+        memo.push((key, t.clone()));
+        t
+    }
+
+    /// Tables [`ColumnTable::shared`] keeps.
+    pub const SHARED: usize = 4;
+
     fn grazing(optics: &Optics, h: f64) -> f64 {
         let r = EARTH_RADIUS + h.max(optics.ground_altitude);
         let q = optics.ground_radius() / r;
@@ -568,6 +602,38 @@ impl ColumnTable {
 #[cfg(test)]
 mod table_tests {
     use super::*;
+
+    #[test]
+    fn the_shared_column_table_is_the_table_of_any_aerosol_amount() {
+        // Columns of density: the same table for every aod, ssa and albedo of one place, and
+        // another for another ground altitude or aerosol scale height.
+        let params = |aod: f64, altitude: f64, ha: f64| AtmosphereParams {
+            aod,
+            alpha: 1.3,
+            ssa: 0.9,
+            g: 0.7,
+            ozone: 300.0,
+            albedo: 0.1,
+            altitude,
+            aerosol_scale_height: ha,
+            solar_factor: 1.0,
+        };
+        let a = Optics::new(&params(0.05, 0.0, 1200.0));
+        let b = Optics::new(&AtmosphereParams {
+            ssa: 0.8,
+            albedo: 0.3,
+            ozone: 250.0,
+            ..params(0.4, 0.0, 1200.0)
+        });
+        let ta = ColumnTable::shared(&a);
+        assert!(*ta == ColumnTable::new(&b));
+        assert!(std::sync::Arc::ptr_eq(&ta, &ColumnTable::shared(&b)));
+        let high = Optics::new(&params(0.05, 1500.0, 1200.0));
+        assert!(*ColumnTable::shared(&high) == ColumnTable::new(&high));
+        assert!(*ColumnTable::shared(&high) != *ta);
+        let thick = Optics::new(&params(0.05, 0.0, 2000.0));
+        assert!(*ColumnTable::shared(&thick) != *ta);
+    }
 
     #[test]
     fn column_table_matches_the_direct_quadrature() {

@@ -505,7 +505,7 @@ impl PhysicalSky {
         let (nv, na) = (res.view_zeniths, res.view_azimuths);
         let sun_vec = sun_vector(sun.zenith());
         let cmf = band_cmf();
-        let columns = atmosphere::ColumnTable::new(&optics);
+        let columns = atmosphere::ColumnTable::shared(&optics);
         let scale = LUMINOUS_EFFICACY * BAND_WIDTH_NM;
         let cells: Vec<(usize, usize)> =
             (0..nv).flat_map(|v| (0..na).map(move |a| (v, a))).collect();
