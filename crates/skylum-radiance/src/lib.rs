@@ -54,11 +54,7 @@ pub fn write_sky_matrix<W: std::io::Write + Send>(
     }
     w.write_all(matrix::header_text(header, rows, cols, format).as_bytes())?;
     let (sky, sunc, ground) = (sky[0], sunc[0], ground[0]);
-    let element = match format {
-        matrix::MatrixFormat::Float => 12,
-        matrix::MatrixFormat::Double => 24,
-        matrix::MatrixFormat::Ascii => 30,
-    };
+    let element = format.element_bytes();
     let per_block = (BLOCK_BYTES / (element * cols).max(1)).clamp(1, rows.max(1));
     thread_local! {
         static VALUES: std::cell::RefCell<Vec<f32>> = const { std::cell::RefCell::new(Vec::new()) };

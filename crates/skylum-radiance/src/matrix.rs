@@ -24,6 +24,16 @@ pub enum MatrixFormat {
 }
 
 impl MatrixFormat {
+    /// Bytes of one element (three components): 12 in float, 24 in double, and for ASCII the
+    /// 30 of a typical `{:e} {:e} {:e}` line (a planning figure: the exact length varies).
+    pub fn element_bytes(&self) -> usize {
+        match self {
+            Self::Float => 12,
+            Self::Double => 24,
+            Self::Ascii => 30,
+        }
+    }
+
     /// The `FORMAT=` name: `ascii`, `float` or `double`.
     pub fn name(&self) -> &'static str {
         match self {
@@ -125,12 +135,8 @@ pub fn write_blocks<W: Write + Send>(
     fill: impl Fn(usize, usize, usize, &mut [[f32; 3]]) + Sync,
 ) -> io::Result<()> {
     w.write_all(header_text(header, rows, cols, format).as_bytes())?;
-    let element = match format {
-        MatrixFormat::Float => 12,
-        MatrixFormat::Double => 24,
-        // Ascii: an estimate, for the block size only.
-        MatrixFormat::Ascii => 30,
-    };
+    // For ASCII an estimate, for the block size only.
+    let element = format.element_bytes();
     let per_block = (BLOCK_BYTES / (element * cols).max(1)).clamp(1, rows.max(1));
     let row_bytes = element * cols;
     let encode = |r0: usize, r1: usize, buf: &mut Vec<u8>| match format {

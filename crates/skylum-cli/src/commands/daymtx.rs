@@ -256,13 +256,8 @@ pub fn run(args: Args) -> Result<(), CliError> {
             Err(e) => return Err(CliError::io("writing to standard output", e)),
         }
     } else {
-        // About the matrix's size (ASCII: 30 bytes an element, as `write_sky_matrix` plans).
-        let element = match format {
-            MatrixFormat::Float => 12,
-            MatrixFormat::Double => 24,
-            MatrixFormat::Ascii => 30,
-        };
-        let bytes = (m.rows() as u64) * (m.cols() as u64) * element;
+        // About the matrix's size (as `write_sky_matrix` plans its blocks).
+        let bytes = (m.rows() as u64) * (m.cols() as u64) * format.element_bytes() as u64;
         let direct = io.direct_for(bytes) && !skylum_render::output::is_special(&args.output);
         skylum_render::output::write_atomically(&args.output, |tmp| {
             if direct {
