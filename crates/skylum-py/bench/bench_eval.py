@@ -20,7 +20,6 @@ its best time taken; the machine's speed drifts (a shared virtual machine), so t
 
 import argparse
 import os
-import statistics
 import time
 import warnings
 

@@ -944,16 +944,15 @@ pub(crate) mod simd {
         Baseline,
     }
 
-    /// The level of this CPU.
+    /// The level of this CPU (the wide levels with FMA, which their tasks are compiled with).
     pub(crate) fn level() -> Level {
         #[cfg(target_arch = "x86_64")]
         {
-            if std::arch::is_x86_feature_detected!("avx512f") {
+            let fma = std::arch::is_x86_feature_detected!("fma");
+            if std::arch::is_x86_feature_detected!("avx512f") && fma {
                 return Level::Avx512;
             }
-            if std::arch::is_x86_feature_detected!("avx2")
-                && std::arch::is_x86_feature_detected!("fma")
-            {
+            if std::arch::is_x86_feature_detected!("avx2") && fma {
                 return Level::Avx2;
             }
         }

@@ -976,16 +976,13 @@ fn flat(set: &NodeSet, out: &mut [f64]) -> bool {
         unsafe fn avx2(set: &NodeSet, out: &mut [f64]) -> bool {
             flat_loop::<fastmath::Fused>(set, out)
         }
-        if std::arch::is_x86_feature_detected!("avx512f")
-            && std::arch::is_x86_feature_detected!("fma")
-        {
-            // SAFETY: the CPU has AVX-512F and FMA (checked just above).
-            return unsafe { avx512(set, out) };
-        }
-        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
-        {
-            // SAFETY: the CPU has AVX2 and FMA (checked just above).
-            return unsafe { avx2(set, out) };
+        // The bulk path's one detection of the vector level (AVX2 and AVX-512 with FMA).
+        match crate::field::simd::level() {
+            // SAFETY: the CPU has AVX-512F and FMA (`simd::level` checked them).
+            crate::field::simd::Level::Avx512 => return unsafe { avx512(set, out) },
+            // SAFETY: the CPU has AVX2 and FMA (`simd::level` checked them).
+            crate::field::simd::Level::Avx2 => return unsafe { avx2(set, out) },
+            crate::field::simd::Level::Baseline => {}
         }
     }
     flat_loop::<fastmath::Plain>(set, out)
