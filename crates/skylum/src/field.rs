@@ -153,6 +153,52 @@ impl BulkSample {
             | (y == INF)
     }
 
+    /// Whether any of the samples in four columns (the first `n` places of each, `n` the
+    /// shortest length) [`needs_check`](Self::needs_check): the same answer, with fewer
+    /// comparisons per sample, so that a block's scan costs a few vector operations per lane
+    /// group. Per sample:
+    /// - `r` lies in `0..inf` exactly where the bits of `r + 0` (which makes `-0` into `+0`)
+    ///   are below those of `inf`, as unsigned integers (negative values have the sign bit,
+    ///   `NaN`s lie above `inf`);
+    /// - `min(0, l, x, y)` over the values that are not `NaN` is below 0 exactly where one of
+    ///   them is;
+    /// - `max(0, l, x, y)` likewise is `inf` exactly where one of them is;
+    /// - `x + y > 1` as it stands.
+    #[inline(always)]
+    pub(crate) fn any_needs_check(r: &[f64], l: &[f64], x: &[f64], y: &[f64]) -> bool {
+        const INF_BITS: u64 = f64::INFINITY.to_bits();
+        /// `min(acc, v)` by one comparison (one `minpd`), `acc` where `v` is `NaN`.
+        #[inline(always)]
+        fn lower(acc: f64, v: f64) -> f64 {
+            if v < acc {
+                v
+            } else {
+                acc
+            }
+        }
+        /// `max(acc, v)` by one comparison (one `maxpd`), `acc` where `v` is `NaN`.
+        #[inline(always)]
+        fn upper(acc: f64, v: f64) -> f64 {
+            if v > acc {
+                v
+            } else {
+                acc
+            }
+        }
+        let n = r.len().min(l.len()).min(x.len()).min(y.len());
+        let (r, l, x, y) = (&r[..n], &l[..n], &x[..n], &y[..n]);
+        let mut any = false;
+        for i in 0..n {
+            let low = lower(lower(lower(0.0, l[i]), x[i]), y[i]);
+            let high = upper(upper(upper(0.0, l[i]), x[i]), y[i]);
+            any |= ((r[i] + 0.0).to_bits() >= INF_BITS)
+                | (low < 0.0)
+                | (high == f64::INFINITY)
+                | (x[i] + y[i] > 1.0);
+        }
+        any
+    }
+
     /// As a [`SkySample`] (`NaN` becomes `None`).
     pub fn to_sample(&self) -> SkySample {
         SkySample {
@@ -449,12 +495,18 @@ trait Kernel: Sync {
     fn sun_vector(&self) -> [f64; 3];
     /// The per-row state for a view zenith angle's cosine.
     fn row(&self, cos_theta: f64) -> Self::Row;
-    /// [`Kernel::row`] in plain arithmetic ([`fastmath::exp_ieee`] for the gradation) with the
+    /// [`Kernel::row`] in plain arithmetic ([`fastmath::exp_upper`] for the gradation) with the
     /// multiply-adds of `M`, for the per-direction loop, where it must vectorise.
     fn row_fast<M: fastmath::Madd>(&self, cos_theta: f64) -> Self::Row;
     /// The value for a row state and the angle to the sun, with the multiply-adds of `M`
     /// ([`fastmath::Plain`] in the row loop of maps).
     fn eval<M: fastmath::Madd>(&self, row: &Self::Row, gamma: f64, cos_gamma: f64) -> BulkSample;
+    /// Whether [`Kernel::row_fast`] gives the plain values (to rounding): false where a
+    /// gradation's `A` is too large for [`fastmath::exp_upper`]'s lower end (no model's
+    /// valid parameters come near), and the bulk path takes the plain one instead.
+    fn row_fast_holds(&self) -> bool {
+        true
+    }
 }
 
 /// `gamma` and `cos gamma` between unit vectors `v` and `s`, branch-free and exact to a few
@@ -489,8 +541,8 @@ fn gamma_between_1sqrt<M: fastmath::Madd>(v: &[f64; 3], s: &[f64; 3]) -> (f64, f
 /// Branch-free `exp`, `sin`/`cos` and `atan` in plain arithmetic, so that the inner loops
 /// vectorise (a call into the system's libm does not). All are accurate to a few units in the
 /// last place; the tests hold them against the standard library (measured worst cases in
-/// brackets): `exp` and `exp_ieee` to 1e-15 relative (4.7e-16 on 10^6 random arguments in
-/// -708..709; `exp_ieee` also keeps libm's `inf`, `0` and subnormals at the ends), `sin_cos` to
+/// brackets): `exp` and `exp_upper` to 1e-15 relative (4.7e-16 on 10^6 random arguments in
+/// -700..709.78; `exp_upper` also keeps libm's `inf` at the top end), `sin_cos` to
 /// 2.3e-16 absolute and 1.2e-15 relative where `|value| > 1e-3` (2.2e-16 and 3.1e-16 on 10^6
 /// random angles in -10..10 and the bulk path's ranges; 1.5e-15 relative at the zeros
 /// `k pi / 2`), `atan_ratio` to 1e-15 absolute.
@@ -540,6 +592,32 @@ pub(crate) mod fastmath {
         out
     };
 
+    /// `sum r^n / n!, n = 0..=12` (the Taylor polynomial of [`exp`]) by Estrin's scheme:
+    /// pairs of terms, then pairs of pairs in `r^2`, `r^4`, `r^8` (D. E. Knuth, The Art of
+    /// Computer Programming, vol. 2, 4.6.4). Three multiplications more than Horner's rule,
+    /// but a chain of 4 multiply-adds where Horner's has 12: 5 % less time for Preetham in
+    /// the per-direction loops, which are bound by latency more than by the count of
+    /// operations (measured on an AMD Zen 5, AVX-512).
+    #[inline(always)]
+    fn exp_taylor<M: Madd>(r: f64) -> f64 {
+        let c = &INV_FACT;
+        let r2 = r * r;
+        let r4 = r2 * r2;
+        let r8 = r4 * r4;
+        let a0 = M::madd(c[1], r, c[0]);
+        let a1 = M::madd(c[3], r, c[2]);
+        let a2 = M::madd(c[5], r, c[4]);
+        let a3 = M::madd(c[7], r, c[6]);
+        let a4 = M::madd(c[9], r, c[8]);
+        let a5 = M::madd(c[11], r, c[10]);
+        let b0 = M::madd(a1, r2, a0);
+        let b1 = M::madd(a3, r2, a2);
+        let b2 = M::madd(a5, r2, a4);
+        let d0 = M::madd(b1, r4, b0);
+        let d1 = M::madd(c[12], r4, b2);
+        M::madd(d1, r8, d0)
+    }
+
     /// `e^x` for `x` in `-700..=700` (clamped there): `x = k ln 2 + r`, `|r| <= ln 2 / 2`, with
     /// `ln 2` split in two (Cody & Waite 1980; the split of fdlibm `e_exp.c`), `e^r` by its Taylor
     /// polynomial of degree 12 (truncation below 1.6e-16 relative), and `2^k` built in the
@@ -561,17 +639,11 @@ pub(crate) mod fastmath {
         let kf = t - SHIFT;
         let k = (t.to_bits() as i64).wrapping_sub(SHIFT.to_bits() as i64);
         let r = M::madd(-kf, LN2_LO, M::madd(-kf, LN2_HI, x));
-        let mut p = INV_FACT[12];
-        let mut n = 12;
-        while n > 0 {
-            n -= 1;
-            p = M::madd(p, r, INV_FACT[n]);
-        }
+        let p = exp_taylor::<M>(r);
         p * f64::from_bits(((k + 1023) as u64) << 52)
     }
 
-    /// `atan(num / den)` for `num, den >= 0` (not both zero, both below 1e30), in `0..=pi/2`:
-    /// the Cephes
+    /// `atan(num / den)` for finite `num, den >= 0` (not both zero), in `0..=pi/2`: the Cephes
     /// `atan.c` reduction (to `|x| <= 0.66` through `tan(3 pi/8)` and `pi/4`) and its rational
     /// approximation `x + x z P(z) / Q(z)`, `z = x^2` (S. L. Moshier, Cephes Math Library 2.8,
     /// 2000; the same coefficients as Go's `math/atan.go`), with selects in place of branches.
@@ -608,66 +680,45 @@ pub(crate) mod fastmath {
         } else {
             (num, den, 0.0, 0.0)
         };
-        // x + x z P(z) / Q(z) with x = n/d, z = x^2, written homogeneously in (n^2, d^2) so
-        // that one division remains: (n^3 P_h + n Q_h) / (d Q_h), P_h = d^8 P(z),
-        // Q_h = d^10 Q(z). |n| <= d always; from `gamma_between` (num^2 + den^2 = 4) d lies
-        // in 1.6..2.9, and any d up to 1e30 stays clear of overflow in d^10.
-        let (n2, d2) = (n * n, d * d);
-        // Each `M::madd(acc, n2, t)` is `acc * n2 + t` of the homogeneous Horner scheme.
-        let ph = M::madd(P[0], n2, P[1] * d2);
-        let ph = M::madd(ph, n2, P[2] * d2 * d2);
-        let ph = M::madd(ph, n2, P[3] * d2 * d2 * d2);
-        let ph = M::madd(ph, n2, P[4] * d2 * d2 * d2 * d2);
-        let qh = M::madd(Q[0], d2, n2);
-        let qh = M::madd(qh, n2, Q[1] * d2 * d2);
-        let qh = M::madd(qh, n2, Q[2] * d2 * d2 * d2);
-        let qh = M::madd(qh, n2, Q[3] * d2 * d2 * d2 * d2);
-        let qh = M::madd(qh, n2, Q[4] * d2 * d2 * d2 * d2 * d2);
-        base + (M::madd(n * n2, ph, n * qh) / (d * qh) + more)
+        // x + x z P(z) / Q(z), x = n / d (|x| <= 0.66), z = x^2, Q monic: two divisions in
+        // place of the powers of d^2 that a form with one division needs (a vector division
+        // issues every few cycles; the powers cost more operations and a longer chain).
+        let x = n / d;
+        let z = x * x;
+        let p = P[1..].iter().fold(P[0], |acc, &c| M::madd(acc, z, c));
+        let q = Q[1..].iter().fold(z + Q[0], |acc, &c| M::madd(acc, z, c));
+        base + (M::madd(x * z, p / q, x) + more)
     }
 
-    /// `e^x` with the standard library's limits: as [`exp`] (the same reduction and
-    /// polynomial, so the same bits wherever `e^x` is a normal number), but `+inf` above
-    /// `ln(f64::MAX)` = 709.78, `0` below -745.13 and the subnormal results in between (`2^k`
-    /// applied in two halves so that neither overflows), and `NaN` for `NaN`. What the bulk
-    /// path uses where an argument may run off (Perez gradations at the horizon: `B / cos theta`),
-    /// so that an infinite value stays infinite and keeps its diagnostic.
+    /// `e^x` as the standard library gives it for `x >= -700`, with its upper limit: `+inf`
+    /// where `e^x` overflows (above `ln(f64::MAX)` = 709.78), `NaN` for `NaN`; below -700 it
+    /// gives `e^-700` (1e-304). [`exp`]'s reduction and polynomial (the same bits where both
+    /// are defined), the scale `2^k` applied as `2^(k - 1)` times 2, so that the top end
+    /// (`k = 1024`) overflows by itself, with no select. What the bulk path uses for the
+    /// gradation `1 + A e^x` (`x = B / cos theta`, which runs off to `-inf` or `+inf` at the
+    /// horizon): there an infinite value must stay infinite and keep its diagnostic, while
+    /// the lower end cannot show, as `|A| e^-700 < 2^-54` (for `|A| < 5e287`) rounds away
+    /// against 1 exactly as `e^x` itself does (so subnormals need no care).
     #[inline(always)]
-    #[allow(dead_code)] // the bulk path takes `exp_ieee_in`; the tests hold this one to libm
-    pub(crate) fn exp_ieee(x: f64) -> f64 {
-        exp_ieee_in::<Plain>(x)
+    #[allow(dead_code)] // the bulk path takes `exp_upper_in`; the tests hold this one to libm
+    pub(crate) fn exp_upper(x: f64) -> f64 {
+        exp_upper_in::<Plain>(x)
     }
 
-    /// [`exp_ieee`] with the multiply-adds of `M`.
+    /// [`exp_upper`] with the multiply-adds of `M`.
     #[inline(always)]
-    pub(crate) fn exp_ieee_in<M: Madd>(x: f64) -> f64 {
+    pub(crate) fn exp_upper_in<M: Madd>(x: f64) -> f64 {
         const SHIFT: f64 = 6_755_399_441_055_744.0; // 1.5 * 2^52
         const LN2_HI: f64 = 6.931_471_803_691_238_164_90e-1;
         const LN2_LO: f64 = 1.908_214_929_270_587_700_02e-10;
-        const OVER: f64 = 709.782_712_893_384; // ln(f64::MAX)
-        const UNDER: f64 = -745.133_219_101_941_2; // ln of half the smallest subnormal
-        let xc = x.clamp(UNDER, OVER);
+        // Past ln(f64::MAX), so that e^x overflows; k stays <= 1024.
+        let xc = x.clamp(-700.0, 710.0);
         let t = M::madd(xc, LOG2_E, SHIFT);
         let kf = t - SHIFT;
         let k = (t.to_bits() as i64).wrapping_sub(SHIFT.to_bits() as i64);
         let r = M::madd(-kf, LN2_LO, M::madd(-kf, LN2_HI, xc));
-        let mut p = INV_FACT[12];
-        let mut n = 12;
-        while n > 0 {
-            n -= 1;
-            p = M::madd(p, r, INV_FACT[n]);
-        }
-        let k1 = k >> 1;
-        let k2 = k - k1;
-        let y = p
-            * f64::from_bits(((k1 + 1023) as u64) << 52)
-            * f64::from_bits(((k2 + 1023) as u64) << 52);
-        let y = if x > OVER { f64::INFINITY } else { y };
-        if x < UNDER {
-            0.0
-        } else {
-            y
-        }
+        let p = exp_taylor::<M>(r);
+        p * f64::from_bits(((k + 1022) as u64) << 52) * 2.0
     }
 
     /// `(sin x, cos x)` for `|x| <= 1e6`, branch-free: `x = q pi/2 + r`, `|r| <= pi/4`, with
@@ -750,29 +801,66 @@ pub(crate) mod fastmath {
         }
 
         #[test]
-        fn exp_ieee_matches_the_standard_library_with_its_limits() {
+        fn exp_upper_matches_the_standard_library_with_its_upper_limit() {
             let mut worst: f64 = 0.0;
             for u in uniform(7).take(1_000_000) {
-                let x = -708.0 + 1417.0 * u;
+                let x = -700.0 + 1409.78 * u;
                 let e = x.exp();
-                worst = worst.max(((exp_ieee(x) - e) / e).abs());
-                if (-700.0..=700.0).contains(&x) {
-                    assert_eq!(exp_ieee(x).to_bits(), exp(x).to_bits(), "{x}");
+                worst = worst.max(((exp_upper(x) - e) / e).abs());
+                if x <= 700.0 {
+                    assert_eq!(exp_upper(x).to_bits(), exp(x).to_bits(), "{x}");
                 }
             }
-            eprintln!("exp_ieee: max rel error {worst:e}");
+            eprintln!("exp_upper: max rel error {worst:e}");
             assert!(worst < 1e-15, "{worst}");
-            assert_eq!(exp_ieee(710.0), f64::INFINITY);
-            assert_eq!(exp_ieee(f64::INFINITY), f64::INFINITY);
-            assert_eq!(exp_ieee(-746.0), 0.0);
-            assert_eq!(exp_ieee(f64::NEG_INFINITY), 0.0);
-            assert!(exp_ieee(f64::NAN).is_nan());
-            // Subnormal results: to the absolute precision of the format there.
-            for x in [-709.0, -720.0, -740.0, -745.0] {
-                assert!(
-                    (exp_ieee(x) - x.exp()).abs() <= 4.0 * f64::from_bits(1),
-                    "{x}"
-                );
+            // The top end: finite up to ln(f64::MAX), then infinite.
+            assert!(exp_upper(709.78).is_finite());
+            assert!((exp_upper(709.78) / 709.78f64.exp() - 1.0).abs() < 1e-15);
+            assert_eq!(exp_upper(709.79), f64::INFINITY);
+            assert_eq!(exp_upper(710.0), f64::INFINITY);
+            assert_eq!(exp_upper(1e300), f64::INFINITY);
+            assert_eq!(exp_upper(f64::INFINITY), f64::INFINITY);
+            assert!(exp_upper(f64::NAN).is_nan());
+        }
+
+        #[test]
+        fn gradations_with_exp_upper_equal_those_with_the_standard_exp() {
+            // 1 + A e^x, both ways of rounding, over the whole line, the lower end included:
+            // below -700 the same bits as with libm's `exp` (whose subnormals and zeros vanish
+            // against 1 as e^-700 does), infinite where it is, and elsewhere the same value to
+            // 1e-15 of the terms.
+            let mut xs: Vec<f64> = uniform(3)
+                .take(200_000)
+                .map(|u| -1000.0 + 1720.0 * u)
+                .collect();
+            xs.extend([
+                -745.2,
+                -745.1,
+                -720.0,
+                -700.0,
+                709.78,
+                709.79,
+                f64::INFINITY,
+            ]);
+            xs.push(f64::NEG_INFINITY);
+            for a in [-1.0, -0.3, 0.1, 4.0, 16.0, -1e6] {
+                for &x in &xs {
+                    let want = [a * x.exp() + 1.0, a.mul_add(x.exp(), 1.0)];
+                    let got = [
+                        a * exp_upper(x) + 1.0,
+                        a.mul_add(exp_upper_in::<Fused>(x), 1.0),
+                    ];
+                    for (g, w) in got.into_iter().zip(want) {
+                        if x < -700.0 {
+                            assert_eq!(g.to_bits(), w.to_bits(), "A {a}, x {x}");
+                        } else if w.is_infinite() {
+                            assert_eq!(g, w, "A {a}, x {x}");
+                        } else {
+                            let scale = a.abs() * x.exp() + 1.0;
+                            assert!((g - w).abs() <= 1e-15 * scale, "A {a}, x {x}: {g} {w}");
+                        }
+                    }
+                }
             }
         }
 
@@ -818,8 +906,8 @@ pub(crate) mod fastmath {
             // same bits): the bounds of the plain forms above.
             let (mut e, mut sc, mut at): (f64, f64, f64) = (0.0, 0.0, 0.0);
             for u in uniform(13).take(300_000) {
-                let x = -708.0 + 1417.0 * u;
-                e = e.max((exp_ieee_in::<Fused>(x) / x.exp() - 1.0).abs());
+                let x = -700.0 + 1409.0 * u;
+                e = e.max((exp_upper_in::<Fused>(x) / x.exp() - 1.0).abs());
                 let y = -40.0 + 80.0 * u;
                 e = e.max((exp_in::<Fused>(y) / y.exp() - 1.0).abs());
                 let w = -10.0 + 20.0 * u;
@@ -834,8 +922,7 @@ pub(crate) mod fastmath {
             assert!(e < 1e-15, "{e}");
             assert!(sc < 2.3e-16, "{sc}");
             assert!(at < 1e-15, "{at}");
-            assert_eq!(exp_ieee_in::<Fused>(710.0), f64::INFINITY);
-            assert_eq!(exp_ieee_in::<Fused>(-746.0), 0.0);
+            assert_eq!(exp_upper_in::<Fused>(710.0), f64::INFINITY);
             assert_eq!(sin_cos_in::<Fused>(0.0), (0.0, 1.0));
         }
 
@@ -1029,7 +1116,7 @@ mod kernel {
     }
 
     /// The gradation of one Perez channel, `1 + A e^(B / cos theta)`, in plain arithmetic:
-    /// [`PerezFunction::gradation`] with [`super::fastmath::exp_ieee`], its horizon limit
+    /// [`PerezFunction::gradation`] with [`super::fastmath::exp_upper`], its horizon limit
     /// (`cos theta <= 0`) taken by a select.
     #[derive(Clone, Copy)]
     struct Gradation {
@@ -1047,9 +1134,15 @@ mod kernel {
             }
         }
 
+        /// Whether `A e^-700` vanishes against 1 (`|A| < 5.6e287`, so that
+        /// [`fastmath::exp_upper`] serves; false for `NaN`).
+        fn fits_exp_upper(&self) -> bool {
+            self.a.abs() < 1e287
+        }
+
         #[inline(always)]
         fn eval<M: Madd>(&self, ct: f64) -> f64 {
-            let g = M::madd(self.a, fastmath::exp_ieee_in::<M>(self.b / ct), 1.0);
+            let g = M::madd(self.a, fastmath::exp_upper_in::<M>(self.b / ct), 1.0);
             if ct > 0.0 {
                 g
             } else {
@@ -1060,7 +1153,7 @@ mod kernel {
         /// As [`Gradation::eval`] with `1 / cos theta` given.
         #[inline(always)]
         fn eval_inv<M: Madd>(&self, ct: f64, inv_ct: f64) -> f64 {
-            let g = M::madd(self.a, fastmath::exp_ieee_in::<M>(self.b * inv_ct), 1.0);
+            let g = M::madd(self.a, fastmath::exp_upper_in::<M>(self.b * inv_ct), 1.0);
             if ct > 0.0 {
                 g
             } else {
@@ -1119,6 +1212,10 @@ mod kernel {
 
         fn sun_vector(&self) -> [f64; 3] {
             self.sun
+        }
+
+        fn row_fast_holds(&self) -> bool {
+            self.grad.iter().all(Gradation::fits_exp_upper)
         }
 
         #[inline(always)]
@@ -1201,6 +1298,10 @@ mod kernel {
 
         fn sun_vector(&self) -> [f64; 3] {
             self.sun
+        }
+
+        fn row_fast_holds(&self) -> bool {
+            self.grad.fits_exp_upper()
         }
 
         #[inline(always)]
@@ -1620,10 +1721,42 @@ mod bulk_tests {
                             y,
                         };
                         assert_eq!(b.needs_check(), plain(&b), "{b:?}");
+                        // The block form: this sample at a few places of a column of clean
+                        // ones, with and without chromaticity.
+                        for clean_xy in [0.3, f64::NAN] {
+                            for at in [0, 5, 8, 16, 18] {
+                                let mut cols = [
+                                    vec![0.5; 19],
+                                    vec![100.0; 19],
+                                    vec![clean_xy; 19],
+                                    vec![clean_xy; 19],
+                                ];
+                                cols[0][at] = relative;
+                                cols[1][at] = luminance;
+                                cols[2][at] = x;
+                                cols[3][at] = y;
+                                let [r, l, xs, ys] = &cols;
+                                assert_eq!(
+                                    BulkSample::any_needs_check(r, l, xs, ys),
+                                    b.needs_check(),
+                                    "{b:?} at {at}"
+                                );
+                            }
+                        }
                     }
                 }
             }
         }
+        let clean = [
+            vec![0.5; 19],
+            vec![f64::NAN; 19],
+            vec![f64::NAN; 19],
+            vec![f64::NAN; 19],
+        ];
+        assert!(!BulkSample::any_needs_check(
+            &clean[0], &clean[1], &clean[2], &clean[3]
+        ));
+        assert!(!BulkSample::any_needs_check(&[], &[], &[], &[]));
     }
 
     #[test]

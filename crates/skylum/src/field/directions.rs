@@ -20,7 +20,7 @@ use super::fastmath::{self, Fused, Madd, Plain};
 use super::{gamma_between_1sqrt, kernel, simd, BulkSample, Columns, Kernel};
 use crate::angles::SkyDirection;
 use crate::models::Sky;
-use std::f64::consts::{FRAC_PI_2, TAU};
+use std::f64::consts::TAU;
 
 /// Directions per block: the working set of a block (six arrays of this many `f64`) stays in
 /// the L1 cache.
@@ -82,26 +82,33 @@ impl<K: Kernel> PerezBlocks<K> {
 }
 
 impl<K: Kernel> BlockEval for PerezBlocks<K> {
-    /// The view vector from the fast `sin_cos` of both angles, `gamma` by the half-angle form
-    /// (one square root),
-    /// the gradation with the fast `exp`, the model's indicatrix: nothing but arithmetic and
-    /// selects, so that the loop vectorises.
+    /// Two passes over the block, each a loop of nothing but arithmetic and selects, so that
+    /// both vectorise: the geometry (the view vector from the fast `sin_cos` of both angles,
+    /// `gamma` by the half-angle form with one square root), then the model's channels (the
+    /// gradation with the fast `exp`, the indicatrix). Split, the loop bodies are short enough
+    /// for the CPU to overlap more iterations of each: 6 % less time than one loop for
+    /// Preetham (measured on an AMD Zen 5, AVX-512).
     #[inline(always)]
     fn eval_block<M: Madd>(&self, zen: &[f64], az: &[f64], out: Columns<'_>) {
         let (k, s) = (&self.k, &self.sun);
-        let n = zen.len().min(az.len()).min(out.len());
+        let n = zen.len().min(az.len()).min(out.len()).min(BLOCK);
         let (zen, az) = (&zen[..n], &az[..n]);
+        let (mut cos_theta, mut gamma, mut cos_gamma) = ([0.0; BLOCK], [0.0; BLOCK], [0.0; BLOCK]);
+        for i in 0..n {
+            let (st, ct) = fastmath::sin_cos_in::<M>(zen[i]);
+            let (sa, ca) = fastmath::sin_cos_in::<M>(az[i]);
+            let (g, cg) = gamma_between_1sqrt::<M>(&[st * sa, st * ca, ct], s);
+            cos_theta[i] = ct;
+            gamma[i] = g;
+            cos_gamma[i] = cg;
+        }
         let rel = &mut out.relative[..n];
         let lum = &mut out.luminance[..n];
         let xs = &mut out.x[..n];
         let ys = &mut out.y[..n];
         for i in 0..n {
-            let (st, ct) = fastmath::sin_cos_in::<M>(zen[i]);
-            let (sa, ca) = fastmath::sin_cos_in::<M>(az[i]);
-            let v = [st * sa, st * ca, ct];
-            let (g, cg) = gamma_between_1sqrt::<M>(&v, s);
-            let row = k.row_fast::<M>(ct);
-            let b = k.eval::<M>(&row, g, cg);
+            let row = k.row_fast::<M>(cos_theta[i]);
+            let b = k.eval::<M>(&row, gamma[i], cos_gamma[i]);
             rel[i] = b.relative;
             lum[i] = b.luminance;
             xs[i] = b.x;
@@ -151,6 +158,25 @@ impl BlockEval for PhysicalBlocks<'_> {
     fn eval_block<M: Madd>(&self, zen: &[f64], az: &[f64], out: Columns<'_>) {
         self.0
             .eval_block(zen, az, out.relative, out.luminance, out.x, out.y);
+    }
+}
+
+/// Any sky by its plain [`Sky::sample`] per direction: the bulk path's fallback for the
+/// rare sky whose fast kernel would not give the plain values ([`Kernel::row_fast_holds`]).
+struct PlainBlocks<'a>(&'a Sky);
+
+impl BlockEval for PlainBlocks<'_> {
+    #[inline(always)]
+    fn eval_block<M: Madd>(&self, zen: &[f64], az: &[f64], out: Columns<'_>) {
+        let n = zen.len().min(az.len()).min(out.len());
+        for i in 0..n {
+            let d = SkyDirection::new(zen[i], az[i]).expect("validated by the bulk path");
+            let b = BulkSample::from_sample(&self.0.sample(&d));
+            out.relative[i] = b.relative;
+            out.luminance[i] = b.luminance;
+            out.x[i] = b.x;
+            out.y[i] = b.y;
+        }
     }
 }
 
@@ -213,13 +239,21 @@ fn tasks_at(sky: &Sky, level: simd::Level) -> Box<dyn Tasks + '_> {
     fn wide<'a, E: BlockEval + 'a>(ev: E, level: simd::Level) -> Box<dyn Tasks + 'a> {
         Box::new(Wide { ev, level })
     }
+    /// A Perez-type kernel's blocks, or the plain path where its fast rows do not hold.
+    fn perez<'a, K: Kernel + 'a>(k: K, sky: &'a Sky, level: simd::Level) -> Box<dyn Tasks + 'a> {
+        if k.row_fast_holds() {
+            wide(PerezBlocks::new(k), level)
+        } else {
+            wide(PlainBlocks(sky), level)
+        }
+    }
     match sky {
-        Sky::Preetham(s) => wide(PerezBlocks::new(kernel::Preetham::new(s)), level),
+        Sky::Preetham(s) => perez(kernel::Preetham::new(s), sky, level),
         Sky::Cie(s) => match kernel::CiePerez::new(s) {
-            Some(k) => wide(PerezBlocks::new(k), level),
-            None => wide(PerezBlocks::new(kernel::CieOvercast::new(s)), level),
+            Some(k) => perez(k, sky, level),
+            None => perez(kernel::CieOvercast::new(s), sky, level),
         },
-        Sky::PerezAllWeather(s) => wide(PerezBlocks::new(kernel::CiePerez::all_weather(s)), level),
+        Sky::PerezAllWeather(s) => perez(kernel::CiePerez::all_weather(s), sky, level),
         #[cfg(feature = "hosek")]
         Sky::Hosek(s) => wide(
             HosekBlocks {
@@ -286,19 +320,26 @@ impl Input<'_> {
 /// zenith angle in `0..=90` deg and within `0..=pi/2` once converted, the azimuth finite and
 /// reduced to `0..2pi` by `rem_euclid` where it lies outside), in one vectorised pass with a
 /// scalar pass only for the rare azimuths to reduce; `Some(offset)` of the first invalid pair.
+///
+/// The pass tests each pair with three comparisons: the bits of `z + 0` (which makes `-0`
+/// into `+0`) at most those of 90 as unsigned integers (negative values have the sign bit,
+/// `NaN` lies above), `a.is_finite()`, and, for the reduction, the bits of
+/// `a.to_radians() + 0` below those of `2 pi`. `z <= 90` implies `z.to_radians() <= pi/2`,
+/// as the conversion is monotonic and takes 90 deg to `pi/2` exactly (a test holds it), so
+/// the converted zenith angle needs no test of its own.
 #[inline(always)]
 fn degrees_to_radians(zd: &[f64], ad: &[f64], zen: &mut [f64], az: &mut [f64]) -> Option<usize> {
+    const NINETY_BITS: u64 = 90f64.to_bits();
     let n = zd.len().min(ad.len()).min(zen.len()).min(az.len());
     let (zd, ad, zen, az) = (&zd[..n], &ad[..n], &mut zen[..n], &mut az[..n]);
     let mut ok = true;
     let mut inside = true;
     for i in 0..n {
         let (z, a) = (zd[i], ad[i]);
-        let zr = z.to_radians();
         let ar = a.to_radians();
-        ok &= (0.0..=90.0).contains(&z) & (0.0..=FRAC_PI_2).contains(&zr) & a.is_finite();
-        inside &= (0.0..TAU).contains(&ar);
-        zen[i] = zr;
+        ok &= ((z + 0.0).to_bits() <= NINETY_BITS) & a.is_finite();
+        inside &= (ar + 0.0).to_bits() < TAU.to_bits();
+        zen[i] = z.to_radians();
         az[i] = ar;
     }
     if !ok {
@@ -416,11 +457,8 @@ fn task<E: BlockEval, M: Madd>(
                 x: x[i],
                 y: y[i],
             };
-            // No short circuit, so that the scan vectorises; the indices only where needed.
-            let mut any = false;
-            for i in 0..n.min(r.len()).min(l.len()).min(x.len()).min(y.len()) {
-                any |= at(i).needs_check();
-            }
+            // The block in one pass of running extremes; the indices only where needed.
+            let any = BulkSample::any_needs_check(r, l, x, y);
             if any {
                 for i in 0..n {
                     if at(i).needs_check() {
@@ -483,6 +521,7 @@ mod tests {
     use super::*;
     use crate::angles::Sun;
     use crate::models::Model;
+    use std::f64::consts::FRAC_PI_2;
 
     /// Directions with azimuths outside `0..360` too (the reduction), `3 BLOCK + 17` of them (a
     /// short last block).
@@ -515,6 +554,89 @@ mod tests {
         let found = run(Input::Degrees(z, a), Output::Columns(cols));
         assert!(found.bad.is_none());
         out.map(|c| c.iter().map(|v| v.to_bits()).collect::<Vec<u64>>())
+    }
+
+    #[test]
+    fn ninety_degrees_convert_to_half_pi() {
+        // What lets `degrees_to_radians` skip the test of the converted zenith angle.
+        assert_eq!(90f64.to_radians(), FRAC_PI_2);
+        assert!(90f64.next_up().to_radians() > FRAC_PI_2);
+    }
+
+    #[test]
+    fn degrees_are_checked_and_converted_as_one_direction_is() {
+        // Every pair of special and ordinary values, at every place of a block with a tail:
+        // the same first invalid offset as `SkyDirection::from_degrees` finds, and for a valid
+        // block the same radians.
+        let v = [
+            0.0,
+            -0.0,
+            45.0,
+            90.0,
+            90f64.next_up(),
+            -1e-300,
+            359.9,
+            360.0,
+            -720.5,
+            1e300,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+        ];
+        let n = 2 * 8 + 3;
+        for &bad_z in &v {
+            for &bad_a in &v {
+                for at in [0, 7, 8, 15, 16, 18] {
+                    let mut zd: Vec<f64> = (0..n).map(|i| i as f64 * 4.0).collect();
+                    let mut ad: Vec<f64> = (0..n).map(|i| i as f64 * 19.0).collect();
+                    zd[at] = bad_z;
+                    ad[at] = bad_a;
+                    let (mut zen, mut az) = (vec![0.0; n], vec![0.0; n]);
+                    let got = degrees_to_radians(&zd, &ad, &mut zen, &mut az);
+                    let want = (0..n).find(|&i| SkyDirection::from_degrees(zd[i], ad[i]).is_err());
+                    assert_eq!(got, want, "z {bad_z}, a {bad_a} at {at}");
+                    if want.is_none() {
+                        for i in 0..n {
+                            let d = SkyDirection::from_degrees(zd[i], ad[i]).unwrap();
+                            assert_eq!(zen[i].to_bits(), d.zenith().to_bits());
+                            assert_eq!(az[i].to_bits(), d.azimuth().to_bits());
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn absurd_gradations_take_the_plain_path() {
+        // Preetham at T = 1e308 (a sky the CLI evaluates with its diagnostics): gradation
+        // coefficients A near 1e306, for which e^-700 does not vanish against 1; the bulk path
+        // gives exactly the plain samples.
+        let (z, a) = test_degrees();
+        let sky = Model::parse("preetham:T=1e308")
+            .unwrap()
+            .sky(Sun::from_degrees(33.0, 77.0).unwrap())
+            .unwrap();
+        let Sky::Preetham(s) = &sky else {
+            unreachable!()
+        };
+        assert!(!kernel::Preetham::new(s).row_fast_holds());
+        let got = column_bits(&z, &a, |i, o| tasks(&sky).task(i, 0, o, true));
+        for k in 0..z.len() {
+            let d = SkyDirection::from_degrees(z[k], a[k]).unwrap();
+            let want = BulkSample::from_sample(&sky.sample(&d));
+            let want = [want.luminance, want.relative, want.x, want.y].map(f64::to_bits);
+            let row = [got[0][k], got[1][k], got[2][k], got[3][k]];
+            assert_eq!(row, want, "{k}");
+        }
+        let sane = Model::parse("preetham:T=2.7")
+            .unwrap()
+            .sky(Sun::from_degrees(33.0, 77.0).unwrap())
+            .unwrap();
+        let Sky::Preetham(s) = &sane else {
+            unreachable!()
+        };
+        assert!(kernel::Preetham::new(s).row_fast_holds());
     }
 
     #[test]
