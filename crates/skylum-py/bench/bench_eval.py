@@ -23,10 +23,17 @@ import os
 import time
 import warnings
 
-import numpy as np
+# OpenBLAS's worker threads (numpy's, started at import) spin for a while after each call that
+# wakes them, and on a machine of two cores they take one from the Rust path's two threads:
+# `Sky.eval` measured up to 35 % slower beside them. The numpy formulas here are elementwise,
+# one thread whatever this says, so one BLAS thread changes nothing on their side. Set the
+# variable before running to measure with the threads instead.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-import skylum
-from skylum import _skylum
+import numpy as np  # noqa: E402
+
+import skylum  # noqa: E402
+from skylum import _skylum  # noqa: E402
 
 SUN_ZENITH, SUN_AZIMUTH = 50.0, 135.0
 
@@ -122,7 +129,7 @@ def main():
     load = " / ".join(f"{v:.2f}" for v in os.getloadavg())
     print(
         f"{args.n} directions, sun ({SUN_ZENITH}, {SUN_AZIMUTH}) deg, best of {args.repeats}, median of {args.blocks} blocks; "
-        f"load average {load} on {os.cpu_count()} cores"
+        f"load average {load} on {os.cpu_count()} cores; OPENBLAS_NUM_THREADS={os.environ['OPENBLAS_NUM_THREADS']}"
     )
     ok = True
     for name, spec, npf in (
