@@ -2,7 +2,7 @@
 directions (in the same process, `skylum._skylum._bench_bulk`) and against the same formulas
 written in numpy.
 
-    python crates/skylum-py/bench/bench_eval.py [--n 1000000] [--repeats 7]
+    python crates/skylum-py/bench/bench_eval.py [--n 1000000] [--rounds 15] [--burst 5]
 
 The directions are the sequence of crates/skylum/benches/bulk.rs (`directions_1e6`):
 zenith = frac(0.618034 i) 90 deg, azimuth = frac(0.414214 i) 360 deg, so that criterion's figure
@@ -13,9 +13,17 @@ path, >= 10x faster than numpy. The numpy versions are also an independent check
 "without the pool" figure empties that pool before each call (`_skylum._pool_clear`), so that
 the call gets its memory from the allocator, as before the pool.
 
-Each variant runs `--repeats` times back to back (the first call of each series not counted),
-its best time taken; the machine's speed drifts (a shared virtual machine), so that is done in
-`--blocks` blocks, each giving its own ratios, and the report shows the median block.
+The machine's speed drifts (a shared virtual machine: the same numpy call takes 55 ms in one
+minute and 80 in the next), so the variants are interleaved: each of `--rounds` rounds times a
+burst of calls of each variant back to back (`--burst` of each skylum variant, two of numpy)
+and keeps the best of each burst, and a ratio is taken within each round, of bursts run within
+a fraction of a second of each other. The report gives the median over the rounds of each time
+and of each ratio, with the quartiles of the numpy ratio.
+
+The first call of each `Sky.eval` burst follows numpy's work of 50-80 ms on one core, with the
+other core idle; on this machine that call is slower (the idle virtual CPU is slow to resume:
+an eval after 60 ms of a busy loop takes 9.3 ms against 6.3 back to back, and no slower after
+a 128 MB cache flush), and the report gives its median on a line of its own.
 """
 
 import argparse
@@ -109,11 +117,6 @@ def timed(f):
     return time.perf_counter() - t0
 
 
-def best(f, repeats):
-    f()
-    return min(timed(f) for _ in range(repeats))
-
-
 def fresh(sky, z, a):
     _skylum._pool_clear()
     sky.eval(z, a)
@@ -122,13 +125,13 @@ def fresh(sky, z, a):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--n", type=int, default=1_000_000)
-    ap.add_argument("--repeats", type=int, default=7)
-    ap.add_argument("--blocks", type=int, default=5)
+    ap.add_argument("--rounds", type=int, default=15)
+    ap.add_argument("--burst", type=int, default=5)
     args = ap.parse_args()
     z, a = directions(args.n)
     load = " / ".join(f"{v:.2f}" for v in os.getloadavg())
     print(
-        f"{args.n} directions, sun ({SUN_ZENITH}, {SUN_AZIMUTH}) deg, best of {args.repeats}, median of {args.blocks} blocks; "
+        f"{args.n} directions, sun ({SUN_ZENITH}, {SUN_AZIMUTH}) deg, medians of {args.rounds} interleaved rounds of bursts of {args.burst}; "
         f"load average {load} on {os.cpu_count()} cores; OPENBLAS_NUM_THREADS={os.environ['OPENBLAS_NUM_THREADS']}"
     )
     ok = True
@@ -143,30 +146,42 @@ def main():
         ref = npf(z, a)
         dev = max(float(np.nanmax(np.abs(got / want - 1))) for got, want in zip((r.luminance, r.relative, r.x, r.y), ref))
         del r
-        blocks = []
-        for _ in range(args.blocks):
-            blocks.append(
-                {
-                    "python": best(lambda: sky.eval(z, a), args.repeats),
-                    "fresh": best(lambda: fresh(sky, z, a), args.repeats),
-                    "rust": min(_skylum._bench_bulk(spec, SUN_ZENITH, SUN_AZIMUTH, z, a, args.repeats + 1)[1:]),
-                    "numpy": best(lambda: npf(z, a), max(3, args.repeats // 2)),
-                }
-            )
-        # The block of median numpy / python ratio.
-        blocks.sort(key=lambda b: b["numpy"] / b["python"])
-        m = blocks[len(blocks) // 2]
-        ratio_rust = m["python"] / m["rust"]
-        ratio_np = m["numpy"] / m["python"]
-        ok &= ratio_rust <= 2.0 and ratio_np >= 10.0
-        span = ", ".join(f"{b['numpy'] / b['python']:.1f}" for b in blocks)
+        variants = {
+            "python": lambda: sky.eval(z, a),
+            "fresh": lambda: fresh(sky, z, a),
+            # One timed call of the Rust bulk path (the first of the two warms it).
+            "rust": lambda: _skylum._bench_bulk(spec, SUN_ZENITH, SUN_AZIMUTH, z, a, 2)[1],
+            "numpy": lambda: npf(z, a),
+        }
+        for f in variants.values():
+            f()
+        rounds, first_calls = [], []
+        for _ in range(args.rounds):
+            t = {}
+            for key, f in variants.items():
+                calls = 2 if key == "numpy" else args.burst
+                times = [f() if key == "rust" else timed(f) for _ in range(calls)]
+                if key == "python":
+                    first_calls.append(times[0])
+                t[key] = min(times)
+            rounds.append(t)
+        med = {key: float(np.median([t[key] for t in rounds])) for key in variants}
+        vs_numpy = np.array([t["numpy"] / t["python"] for t in rounds])
+        vs_rust = float(np.median([t["python"] / t["rust"] for t in rounds]))
+        fresh_numpy = float(np.median([t["numpy"] / t["fresh"] for t in rounds]))
+        q1, q2, q3 = (float(v) for v in np.percentile(vs_numpy, [25, 50, 75]))
+        ok &= vs_rust <= 2.0 and q2 >= 10.0
         print(
-            f"{name:13} python eval {m['python'] * 1e3:6.2f} ms   rust bulk {m['rust'] * 1e3:6.2f} ms   "
-            f"numpy {m['numpy'] * 1e3:6.2f} ms   without the pool {m['fresh'] * 1e3:6.2f} ms"
+            f"{name:13} python eval {med['python'] * 1e3:6.2f} ms   rust bulk {med['rust'] * 1e3:6.2f} ms   "
+            f"numpy {med['numpy'] * 1e3:6.2f} ms   without the pool {med['fresh'] * 1e3:6.2f} ms"
         )
         print(
-            f"{'':13} python / rust = {ratio_rust:.2f} (target <= 2)   numpy / python = {ratio_np:.1f} "
-            f"(target >= 10; blocks {span})   without the pool {m['numpy'] / m['fresh']:.1f}"
+            f"{'':13} python / rust = {vs_rust:.2f} (target <= 2)   numpy / python = {q2:.1f} "
+            f"(target >= 10; quartiles {q1:.1f}, {q3:.1f})   without the pool {fresh_numpy:.1f}"
+        )
+        print(
+            f"{'':13} first call after numpy's work: {np.median(first_calls) * 1e3:.2f} ms, "
+            f"numpy / that = {med['numpy'] / float(np.median(first_calls)):.1f}"
         )
         print(f"{'':13} max |skylum / numpy - 1| = {dev:.1e}")
     print("targets met" if ok else "TARGETS NOT MET")
