@@ -1083,66 +1083,80 @@ mod kernel {
     use crate::perez::{PerezForm, PerezFunction};
     use std::f64::consts::FRAC_PI_2;
 
-    /// The indicatrix of one Perez channel, `1 + C (e^(D gamma) - offset) + E cos^2 gamma`.
+    /// The indicatrix of one Perez channel, `1 + C (e^(D gamma) - offset) + E cos^2 gamma`,
+    /// as `C e^(D gamma) + (1 - C offset) + E cos^2 gamma` (one subtraction fewer per
+    /// direction; the offset is 0 in the original form, `e^(D pi/2)` in the CIE 2003 one, and
+    /// no model's coefficients bring the terms near cancelling).
     #[derive(Clone, Copy)]
     struct Indicatrix {
         c: f64,
         d: f64,
         e: f64,
-        offset: f64,
+        /// `1 - C offset`.
+        base: f64,
     }
 
     impl Indicatrix {
         fn of(f: &PerezFunction) -> Self {
             let k = f.coefficients;
+            // As PerezFunction::new computes it.
+            let offset = match f.form {
+                PerezForm::Original => 0.0,
+                PerezForm::Cie2003 => (k.d * FRAC_PI_2).exp(),
+            };
             Self {
                 c: k.c,
                 d: k.d,
                 e: k.e,
-                // As PerezFunction::new computes it.
-                offset: match f.form {
-                    PerezForm::Original => 0.0,
-                    PerezForm::Cie2003 => (k.d * FRAC_PI_2).exp(),
-                },
+                base: 1.0 - k.c * offset,
             }
         }
 
         /// With the multiply-adds of `M` (for [`fastmath::Plain`]: as written above).
         #[inline(always)]
         fn eval<M: Madd>(&self, gamma: f64, cos2: f64) -> f64 {
-            let ed = fastmath::exp_in::<M>(self.d * gamma) - self.offset;
-            M::madd(self.e, cos2, M::madd(self.c, ed, 1.0))
+            let ed = fastmath::exp_in::<M>(self.d * gamma);
+            M::madd(self.e, cos2, M::madd(self.c, ed, self.base))
         }
     }
 
-    /// The gradation of one Perez channel, `1 + A e^(B / cos theta)`, in plain arithmetic:
+    /// The gradation of one Perez channel times a factor `s` (the channel's normalisation),
+    /// `s (1 + A e^(B / cos theta))` as `(s A) e^(B / cos theta) + s`, in plain arithmetic:
     /// [`PerezFunction::gradation`] with [`super::fastmath::exp_upper`], its horizon limit
     /// (`cos theta <= 0`) taken by a select.
     #[derive(Clone, Copy)]
     struct Gradation {
+        /// `A` itself, for [`Gradation::fits_exp_upper`].
         a: f64,
+        /// `s A`.
+        sa: f64,
         b: f64,
+        s: f64,
+        /// `s` times the horizon limit.
         horizon: f64,
     }
 
     impl Gradation {
-        fn of(f: &PerezFunction) -> Self {
+        fn scaled(f: &PerezFunction, s: f64) -> Self {
             Self {
                 a: f.coefficients.a,
+                sa: s * f.coefficients.a,
                 b: f.coefficients.b,
-                horizon: f.gradation(0.0),
+                s,
+                horizon: f.gradation(0.0) * s,
             }
         }
 
         /// Whether `A e^-700` vanishes against 1 (`|A| < 5.6e287`, so that
-        /// [`fastmath::exp_upper`] serves; false for `NaN`).
+        /// [`fastmath::exp_upper`] serves) and the factor and `s A` are finite, so that the
+        /// fused form has the values of the plain one (false for `NaN`).
         fn fits_exp_upper(&self) -> bool {
-            self.a.abs() < 1e287
+            self.a.abs() < 1e287 && self.s.is_finite() && self.sa.is_finite()
         }
 
         #[inline(always)]
         fn eval<M: Madd>(&self, ct: f64) -> f64 {
-            let g = M::madd(self.a, fastmath::exp_upper_in::<M>(self.b / ct), 1.0);
+            let g = M::madd(self.sa, fastmath::exp_upper_in::<M>(self.b / ct), self.s);
             if ct > 0.0 {
                 g
             } else {
@@ -1153,7 +1167,11 @@ mod kernel {
         /// As [`Gradation::eval`] with `1 / cos theta` given.
         #[inline(always)]
         fn eval_inv<M: Madd>(&self, ct: f64, inv_ct: f64) -> f64 {
-            let g = M::madd(self.a, fastmath::exp_upper_in::<M>(self.b * inv_ct), 1.0);
+            let g = M::madd(
+                self.sa,
+                fastmath::exp_upper_in::<M>(self.b * inv_ct),
+                self.s,
+            );
             if ct > 0.0 {
                 g
             } else {
@@ -1184,6 +1202,11 @@ mod kernel {
             ];
             let ts = s.sun().zenith();
             let [xz, yz] = s.zenith_chromaticity();
+            let scale = [
+                1.0 / f[0].at_zenith(ts),
+                xz / f[1].at_zenith(ts),
+                yz / f[2].at_zenith(ts),
+            ];
             Self {
                 sun: s.sun().direction().unit_vector(),
                 ind: [
@@ -1191,16 +1214,12 @@ mod kernel {
                     Indicatrix::of(&f[1]),
                     Indicatrix::of(&f[2]),
                 ],
-                scale: [
-                    1.0 / f[0].at_zenith(ts),
-                    xz / f[1].at_zenith(ts),
-                    yz / f[2].at_zenith(ts),
-                ],
                 grad: [
-                    Gradation::of(&f[0]),
-                    Gradation::of(&f[1]),
-                    Gradation::of(&f[2]),
+                    Gradation::scaled(&f[0], scale[0]),
+                    Gradation::scaled(&f[1], scale[1]),
+                    Gradation::scaled(&f[2], scale[2]),
                 ],
+                scale,
                 f,
                 zenith_luminance: s.zenith_luminance(),
             }
@@ -1234,9 +1253,9 @@ mod kernel {
         fn row_fast<M: Madd>(&self, ct: f64) -> [f64; 3] {
             let inv = 1.0 / ct;
             [
-                self.grad[0].eval_inv::<M>(ct, inv) * self.scale[0],
-                self.grad[1].eval_inv::<M>(ct, inv) * self.scale[1],
-                self.grad[2].eval_inv::<M>(ct, inv) * self.scale[2],
+                self.grad[0].eval_inv::<M>(ct, inv),
+                self.grad[1].eval_inv::<M>(ct, inv),
+                self.grad[2].eval_inv::<M>(ct, inv),
             ]
         }
 
@@ -1270,7 +1289,7 @@ mod kernel {
             let f = PerezFunction::new(k, PerezForm::Cie2003);
             Some(Self {
                 sun: s.sun().direction().unit_vector(),
-                grad: Gradation::of(&f),
+                grad: Gradation::scaled(&f, 1.0 / f.at_zenith(s.sun().zenith())),
                 ind: Indicatrix::of(&f),
                 inv_norm: 1.0 / f.at_zenith(s.sun().zenith()),
                 f,
@@ -1284,7 +1303,7 @@ mod kernel {
             let f = *s.perez_function();
             Self {
                 sun: s.sun().direction().unit_vector(),
-                grad: Gradation::of(&f),
+                grad: Gradation::scaled(&f, 1.0 / s.norm()),
                 ind: Indicatrix::of(&f),
                 inv_norm: 1.0 / s.norm(),
                 f,
@@ -1311,7 +1330,7 @@ mod kernel {
 
         #[inline(always)]
         fn row_fast<M: Madd>(&self, ct: f64) -> f64 {
-            self.grad.eval::<M>(ct) * self.inv_norm
+            self.grad.eval::<M>(ct)
         }
 
         #[inline(always)]
