@@ -565,8 +565,8 @@ mod tests {
 
     #[test]
     fn degrees_are_checked_and_converted_as_one_direction_is() {
-        // Every pair of special and ordinary values, at every place of a block with a tail:
-        // the same first invalid offset as `SkyDirection::from_degrees` finds, and for a valid
+        // Every pair of special and ordinary values, at a few places of a short block: the
+        // same first invalid offset as `SkyDirection::from_degrees` finds, and for a valid
         // block the same radians.
         let v = [
             0.0,
@@ -613,14 +613,19 @@ mod tests {
         // coefficients A near 1e306, for which e^-700 does not vanish against 1; the bulk path
         // gives exactly the plain samples.
         let (z, a) = test_degrees();
-        let sky = Model::parse("preetham:T=1e308")
-            .unwrap()
-            .sky(Sun::from_degrees(33.0, 77.0).unwrap())
-            .unwrap();
-        let Sky::Preetham(s) = &sky else {
-            unreachable!()
+        let preetham = |t: &str| {
+            Model::parse(&format!("preetham:T={t}"))
+                .unwrap()
+                .sky(Sun::from_degrees(33.0, 77.0).unwrap())
+                .unwrap()
         };
-        assert!(!kernel::Preetham::new(s).row_fast_holds());
+        let holds = |sky: &Sky| match sky {
+            Sky::Preetham(s) => kernel::Preetham::new(s).row_fast_holds(),
+            _ => unreachable!(),
+        };
+        assert!(holds(&preetham("2.7")));
+        let sky = preetham("1e308");
+        assert!(!holds(&sky));
         let got = column_bits(&z, &a, |i, o| tasks(&sky).task(i, 0, o, true));
         for k in 0..z.len() {
             let d = SkyDirection::from_degrees(z[k], a[k]).unwrap();
@@ -629,14 +634,6 @@ mod tests {
             let row = [got[0][k], got[1][k], got[2][k], got[3][k]];
             assert_eq!(row, want, "{k}");
         }
-        let sane = Model::parse("preetham:T=2.7")
-            .unwrap()
-            .sky(Sun::from_degrees(33.0, 77.0).unwrap())
-            .unwrap();
-        let Sky::Preetham(s) = &sane else {
-            unreachable!()
-        };
-        assert!(kernel::Preetham::new(s).row_fast_holds());
     }
 
     #[test]
