@@ -1147,9 +1147,10 @@ mod kernel {
             }
         }
 
-        /// Whether `A e^-700` vanishes against 1 (`|A| < 5.6e287`, so that
-        /// [`fastmath::exp_upper`] serves) and the factor and `s A` are finite, so that the
-        /// fused form has the values of the plain one (false for `NaN`).
+        /// Whether `A e^-700` vanishes against 1 (it does for `|A| < 5.6e287`; the test takes
+        /// 1e287, with room to spare), so that [`fastmath::exp_upper`] serves, and the factor
+        /// and `s A` are finite, so that the fused form has the values of the plain one (false
+        /// for `NaN`).
         fn fits_exp_upper(&self) -> bool {
             self.a.abs() < 1e287 && self.s.is_finite() && self.sa.is_finite()
         }
