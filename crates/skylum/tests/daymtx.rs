@@ -212,9 +212,10 @@ fn three_formats_three_conventions_one_matrix() {
 
 #[test]
 fn no_nan_and_irreproducible_hours_are_counted() {
-    // Diffuse zero with direct light, and a sky with the sun below the horizon.
+    // Diffuse zero with direct light, and a sky with the sun below the horizon (after the last
+    // day of `wea()`: the readers refuse hours out of time order).
     let mut t = wea();
-    t.push_str("6 21 12.5 800 0\n6 21 23.5 0 30\n");
+    t.push_str("12 21 12.5 800 0\n12 21 23.5 0 30\n");
     let w = read("g.wea", &t).unwrap();
     let p = SkyPatches::tregenza();
     for clamps in [Clamps::Radiance, Clamps::None] {

@@ -108,6 +108,9 @@ pub fn parse_hours(text: &str) -> Result<std::ops::Range<usize>, CliError> {
     Ok(a - 1..b)
 }
 
+// The weather readers bound a line as `eval` bounds its input lines (one limit for both).
+const _: () = assert!(skylum::weather::MAX_LINE_BYTES == crate::directions::MAX_LINE_BYTES);
+
 fn check_output(path: &Path) -> Result<(), CliError> {
     if path == Path::new("-") {
         return Ok(());
@@ -178,15 +181,33 @@ pub fn run(args: Args) -> Result<(), CliError> {
         kernel: Default::default(),
     };
     check_output(&args.output)?;
-    let text = std::fs::read_to_string(&args.weather).map_err(|e| {
+    let file = std::fs::File::open(&args.weather).map_err(|e| {
         CliError::input(format!(
             "--weather {}: cannot read: {e}",
             args.weather.display()
         ))
     })?;
     let source = args.weather.display().to_string();
-    let weather =
-        skylum::weather::read(&source, &text).map_err(|e| CliError::input(e.to_string()))?;
+    // Line by line, each line at most `MAX_LINE_BYTES` and the lines within the memory limit,
+    // as `eval` reads its input (`directions`): `/dev/zero` or a binary file is refused at its
+    // first line, an endless stream at the bound.
+    let record_bytes = std::mem::size_of::<skylum::weather::WeatherRecord>() as u64;
+    let limit = crate::limits::memory_limit();
+    let limits = skylum::weather::ReadLimits {
+        max_lines: usize::try_from(limit / record_bytes).unwrap_or(usize::MAX),
+        hint: format!(
+            "the records ({record_bytes} bytes each) would pass the memory limit of {}; raise it \
+             with --memory-limit SIZE (or {}=SIZE), or split the file",
+            crate::limits::format_bytes(limit),
+            crate::limits::MEMORY_LIMIT_ENV
+        ),
+    };
+    let weather = skylum::weather::read_from(
+        &source,
+        std::io::BufReader::with_capacity(1 << 16, file),
+        limits,
+    )
+    .map_err(|e| CliError::input(e.to_string()))?;
     if let Some(r) = &opts.records {
         if r.end > weather.records.len() {
             return Err(CliError::input(format!(

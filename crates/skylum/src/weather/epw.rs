@@ -15,11 +15,21 @@
 //!
 //! The sun's instant: the mid-hour `hour - 0.5` for hourly files, `hour - 1 + minute / 60`
 //! otherwise (Radiance `loadEPW.c`, see [`super`]).
+//!
+//! Refused, each with the file and the line: a header line out of place; a record of fewer than
+//! 19 fields; a date that is not in the calendar (February 29 of a year that is not a leap year
+//! included); an hour outside 1..=24 or a minute outside 0..=60; a number that is not one; a
+//! negative irradiance or illuminance, or one above the plausible bound
+//! ([`super::MAX_PLAUSIBLE_IRRADIANCE_W_M2`], [`super::MAX_PLAUSIBLE_ILLUMINANCE_LX`]); records
+//! out of time order or repeated, and a year that changes within a month
+//! ([`super::TimeOrder`]). The missing-value markers are read as missing as EnergyPlus reads
+//! them: an irradiance `>= 9999`, an illuminance `>= 999900`, a dew point `>= 99.9`.
 
 use super::{
-    check_date, field_value, non_negative, Problem, ReadError, Weather, WeatherFormat,
-    WeatherRecord, WeatherSite,
+    check_date, check_leap_day, field_value, illuminance, irradiance, Lines, Problem, Problems,
+    ReadError, TimeOrder, Weather, WeatherFormat, WeatherRecord, WeatherSite,
 };
+use std::io::BufRead;
 
 const HEADERS: [&str; 8] = [
     "LOCATION",
@@ -51,23 +61,33 @@ const HEADERS: [&str; 8] = [
 /// assert_eq!(r.dhv_lx, Some(16000.0));
 /// ```
 pub fn read(source: &str, text: &str) -> Result<Weather, ReadError> {
+    read_lines(&mut Lines::new(source, text.as_bytes(), Default::default()))
+}
+
+/// Reads an EPW file line by line (see [`super::read_from`]).
+pub(crate) fn read_lines<R: BufRead>(lines: &mut Lines<R>) -> Result<Weather, ReadError> {
+    let source = lines.source().to_string();
+    let source = source.as_str();
     let one = |line: usize, m: String| ReadError::one(Problem::at(source, line, m));
-    let lines: Vec<&str> = text.lines().collect();
+    let mut head: Vec<String> = Vec::with_capacity(8);
     for (k, want) in HEADERS.iter().enumerate() {
-        let got = lines.get(k).copied().unwrap_or("");
-        let got = got.trim_start_matches('\u{feff}');
+        let got = lines
+            .next_line()
+            .map_err(ReadError::one)?
+            .map_or(String::new(), |(_, t)| t.to_string());
         if !got.to_ascii_uppercase().starts_with(&format!("{want},")) {
             return Err(one(
                 k + 1,
                 format!(
                     "EPW header line {} should start with '{want},' (found '{}')",
                     k + 1,
-                    truncate(got)
+                    truncate(&got)
                 ),
             ));
         }
+        head.push(got);
     }
-    let loc: Vec<&str> = lines[0].trim_start_matches('\u{feff}').split(',').collect();
+    let loc: Vec<&str> = head[0].split(',').collect();
     if loc.len() < 10 {
         return Err(one(
             1,
@@ -96,7 +116,7 @@ pub fn read(source: &str, text: &str) -> Result<Weather, ReadError> {
         elevation_m: num(9, "elevation")?,
     };
     site.check(source, 1).map_err(ReadError::one)?;
-    let periods: Vec<&str> = lines[7].split(',').collect();
+    let periods: Vec<&str> = head[7].split(',').collect();
     let per_hour = periods
         .get(2)
         .and_then(|s| s.trim().parse::<u32>().ok())
@@ -106,28 +126,32 @@ pub fn read(source: &str, text: &str) -> Result<Weather, ReadError> {
                 8,
                 format!(
                     "DATA PERIODS: records per hour = '{}' is not valid: expected 1..=60",
-                    periods.get(2).map_or("", |s| s.trim())
+                    truncate(periods.get(2).map_or("", |s| s.trim()))
                 ),
             )
         })?;
     let mut records = Vec::new();
-    let mut problems = Vec::new();
-    for (k, raw) in lines.iter().enumerate().skip(8) {
-        let line = k + 1;
+    let mut problems = Problems::new(source);
+    let mut order = TimeOrder::default();
+    while let Some((line, raw)) = lines.next_line().map_err(ReadError::one)? {
         if raw.trim().is_empty() {
             continue;
         }
-        match record(raw, line, per_hour) {
+        let result =
+            record(raw, line, per_hour).and_then(|(r, label)| order.check(&r, label).map(|()| r));
+        match result {
             Ok(r) => records.push(r),
-            Err(m) => problems.push(Problem::at(source, line, m)),
+            Err(m) => {
+                if !problems.push(line, m) {
+                    break;
+                }
+            }
         }
     }
-    if !problems.is_empty() {
-        return Err(ReadError { problems });
-    }
+    problems.finish()?;
     if records.is_empty() {
         return Err(one(
-            lines.len().max(8),
+            lines.last_line().max(8),
             "no data records after the header".into(),
         ));
     }
@@ -143,7 +167,9 @@ fn truncate(s: &str) -> String {
     s.chars().take(40).collect()
 }
 
-fn record(raw: &str, line: usize, per_hour: u32) -> Result<WeatherRecord, String> {
+/// One record and its time as the file writes it (`hour 13 of 6/21`, with the minute in a file
+/// of several records an hour).
+fn record(raw: &str, line: usize, per_hour: u32) -> Result<(WeatherRecord, String), String> {
     let f: Vec<&str> = raw.split(',').collect();
     if f.len() < 19 {
         return Err(format!(
@@ -155,7 +181,7 @@ fn record(raw: &str, line: usize, per_hour: u32) -> Result<WeatherRecord, String
     let int = |i: usize, name: &str| -> Result<i64, String> {
         f[i].trim()
             .parse::<i64>()
-            .map_err(|_| format!("{name} = '{}' is not an integer", f[i].trim()))
+            .map_err(|_| format!("{name} = '{}' is not an integer", truncate(f[i].trim())))
     };
     let year = int(0, "year")?;
     let month = int(1, "month")?;
@@ -166,6 +192,14 @@ fn record(raw: &str, line: usize, per_hour: u32) -> Result<WeatherRecord, String
         return Err(format!("date {month}/{day} is not valid"));
     }
     check_date(month as u32, day as u32)?;
+    let year = i32::try_from(year).map_err(|_| {
+        format!(
+            "year = {year} is not valid: expected {}..={}",
+            i32::MIN,
+            i32::MAX
+        )
+    })?;
+    check_leap_day(Some(year), month as u32, day as u32)?;
     if !(1..=24).contains(&hour) {
         return Err(format!(
             "hour = {hour} is not valid: expected 1..=24 (hour 1 ends at 01:00)"
@@ -179,37 +213,37 @@ fn record(raw: &str, line: usize, per_hour: u32) -> Result<WeatherRecord, String
     } else {
         hour as f64 - 1.0 + minute as f64 / 60.0
     };
-    let mut r = WeatherRecord::empty(line, Some(year as i32), month as u32, day as u32, t);
+    let mut r = WeatherRecord::empty(line, Some(year), month as u32, day as u32, t);
+    let label = if per_hour == 1 {
+        format!("hour {hour} of {month}/{day}")
+    } else {
+        format!("hour {hour} minute {minute} of {month}/{day}")
+    };
     // Fields numbered from 1 as in the data dictionary; index = number - 1.
     let w = |i: usize, name: &str| field_value(f[i], name, |v| v >= 9999.0);
     let lx = |i: usize, name: &str| field_value(f[i], name, |v| v >= 999_900.0);
     r.dew_point_c = field_value(f[7], "dew point (field 8)", |v| v >= 99.9)?;
-    r.ghi_w_m2 = non_negative(
+    r.ghi_w_m2 = irradiance(
         w(13, "global horizontal irradiance (field 14)")?,
-        "global horizontal irradiance",
-        "W/m^2",
+        "global horizontal irradiance (field 14)",
     )?;
-    r.dni_w_m2 = non_negative(
+    r.dni_w_m2 = irradiance(
         w(14, "direct normal irradiance (field 15)")?,
         "direct normal irradiance (field 15)",
-        "W/m^2",
     )?;
-    r.dhi_w_m2 = non_negative(
+    r.dhi_w_m2 = irradiance(
         w(15, "diffuse horizontal irradiance (field 16)")?,
         "diffuse horizontal irradiance (field 16)",
-        "W/m^2",
     )?;
-    r.dnv_lx = non_negative(
+    r.dnv_lx = illuminance(
         lx(17, "direct normal illuminance (field 18)")?,
         "direct normal illuminance (field 18)",
-        "lx",
     )?;
-    r.dhv_lx = non_negative(
+    r.dhv_lx = illuminance(
         lx(18, "diffuse horizontal illuminance (field 19)")?,
         "diffuse horizontal illuminance (field 19)",
-        "lx",
     )?;
-    Ok(r)
+    Ok((r, label))
 }
 
 #[cfg(test)]
@@ -226,8 +260,13 @@ mod tests {
     }
 
     fn rec(mo: u32, d: u32, h: u32, min: u32, dew: &str, dni: &str, dhi: &str) -> String {
+        rec_y(2001, mo, d, h, min, dew, dni, dhi)
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn rec_y(y: i32, mo: u32, d: u32, h: u32, min: u32, dew: &str, dni: &str, dhi: &str) -> String {
         format!(
-            "2001,{mo},{d},{h},{min},?9?9?9?9E0?9?9?9?9?9?9?9?9?9?9?9?9?9*9*9?9?9?9,20.0,{dew},50,\
+            "{y},{mo},{d},{h},{min},?9?9?9?9E0?9?9?9?9?9?9?9?9?9?9?9?9?9*9*9?9?9?9,20.0,{dew},50,\
              100000,1000,1300,300,500,{dni},{dhi},999999,999999,999999,9999,180,2.0,5,5,20.0,77777,\
              9,999999999,0,0.1,0,88,0,0,0\n"
         )
@@ -279,5 +318,84 @@ mod tests {
         assert!(e.to_string().starts_with("s.epw:1: latitude = 95"), "{e}");
         let e = read("h.epw", "LOCATION,a,b,c,d,e,1,2,3,4\nnope\n").unwrap_err();
         assert!(e.to_string().starts_with("h.epw:2:"), "{e}");
+    }
+
+    fn problems(t: &str) -> String {
+        read("b.epw", t).unwrap_err().to_string()
+    }
+
+    #[test]
+    fn records_out_of_order_or_repeated_are_refused_with_the_line() {
+        let h = header(52.0, 13.4, 1.0, 1);
+        let a = rec(1, 1, 1, 60, "1", "0", "0");
+        let b = rec(1, 1, 2, 60, "1", "0", "0");
+        assert_eq!(
+            problems(&format!("{h}{a}{b}{b}")),
+            "b.epw:11: hour 2 of 1/1 repeats line 10: each time step must come once"
+        );
+        assert_eq!(
+            problems(&format!("{h}{b}{a}")),
+            "b.epw:10: hour 1 of 1/1 precedes line 9 (hour 2 of 1/1): the records must be in \
+             time order"
+        );
+        // Several records an hour: the minute counts.
+        let h4 = header(52.0, 13.4, 1.0, 4);
+        let q = |m| rec(1, 1, 1, m, "1", "0", "0");
+        assert!(read("b.epw", &format!("{h4}{}{}", q(15), q(30))).is_ok());
+        assert!(problems(&format!("{h4}{}{}", q(30), q(15)))
+            .contains("b.epw:10: hour 1 minute 15 of 1/1 precedes"));
+    }
+
+    #[test]
+    fn years_change_only_between_months_and_feb_29_needs_a_leap_year() {
+        let h = header(52.0, 13.4, 1.0, 1);
+        // A typical year: each month from its own year (as TMY-derived EPW files are).
+        let tmy = format!(
+            "{h}{}{}",
+            rec_y(1999, 1, 31, 24, 60, "1", "0", "0"),
+            rec_y(2005, 2, 1, 1, 60, "1", "0", "0")
+        );
+        assert!(read("b.epw", &tmy).is_ok());
+        // A file of two calendar years.
+        let two = format!(
+            "{h}{}{}",
+            rec_y(2001, 12, 31, 24, 60, "1", "0", "0"),
+            rec_y(2002, 1, 1, 1, 60, "1", "0", "0")
+        );
+        assert_eq!(read("b.epw", &two).unwrap().records.len(), 2);
+        let mixed = format!(
+            "{h}{}{}",
+            rec_y(2001, 1, 1, 1, 60, "1", "0", "0"),
+            rec_y(1997, 1, 1, 2, 60, "1", "0", "0")
+        );
+        assert_eq!(
+            problems(&mixed),
+            "b.epw:10: hour 2 of 1/1: year 1997 differs from year 2001 of line 9 in the same \
+             month: the year may change only where the month does"
+        );
+        let leap = |y| format!("{h}{}", rec_y(y, 2, 29, 12, 60, "1", "0", "0"));
+        assert_eq!(
+            problems(&leap(2001)),
+            "b.epw:9: date 2/29/2001 is not valid: 2001 is not a leap year (February has 28 days)"
+        );
+        assert!(read("b.epw", &leap(2004)).is_ok());
+    }
+
+    #[test]
+    fn implausible_irradiance_is_refused_and_the_marker_is_missing() {
+        let h = header(52.0, 13.4, 1.0, 1);
+        let e = problems(&format!("{h}{}", rec(6, 1, 12, 60, "1", "5000", "100")));
+        assert_eq!(
+            e,
+            "b.epw:9: direct normal irradiance (field 15) = 5000 W/m^2 is not plausible: \
+             expected 0..=2734 W/m^2 (twice the solar constant)"
+        );
+        // 9999 and above: EnergyPlus's missing marker.
+        let w = read(
+            "b.epw",
+            &format!("{h}{}", rec(6, 1, 12, 60, "1", "1e40", "9999")),
+        )
+        .unwrap();
+        assert_eq!((w.records[0].dni_w_m2, w.records[0].dhi_w_m2), (None, None));
     }
 }

@@ -376,7 +376,7 @@ impl Counts {
 /// use skylum::patches::SkyPatches;
 /// use skylum::weather::{read, sky_matrix::{sky_matrix, SkyMatrixOptions}};
 /// let wea = "place Golden\nlatitude 39.74\nlongitude 105.18\ntime_zone 105\n\
-///            site_elevation 1829\nweather_data_file_units 1\n6 21 12.5 850 110\n6 21 0.5 0 0\n";
+///            site_elevation 1829\nweather_data_file_units 1\n6 21 12.5 850 110\n6 22 0.5 0 0\n";
 /// let w = read("g.wea", wea).unwrap();
 /// let p = SkyPatches::tregenza();
 /// let m = sky_matrix(&w, &p, &SkyMatrixOptions::default(), &|_| {}).unwrap();

@@ -19,16 +19,30 @@
 //! `3` direct normal and diffuse horizontal illuminance, lx. Units `2` are refused: Radiance
 //! 6's `loadEPW.c` reads them as direct *horizontal* irradiance, while older `gendaymtx` read
 //! them as illuminance, so a file with units 2 cannot be read without knowing its writer.
+//!
+//! Refused, each with the file and the line: a header line out of place; a row of fewer than
+//! five fields; a date that is not in the calendar; an hour outside `0..=24`; a number that is
+//! not one; a negative irradiance or illuminance, or one above the plausible bound
+//! ([`super::MAX_PLAUSIBLE_IRRADIANCE_W_M2`], [`super::MAX_PLAUSIBLE_ILLUMINANCE_LX`]; a `.wea`
+//! has no missing-value marker); rows out of time order or repeated ([`super::TimeOrder`]: a
+//! file of several years goes from December 31 back to January 1).
 
 use super::{
-    check_date, field_value, non_negative, Problem, ReadError, Weather, WeatherFormat,
-    WeatherRecord, WeatherSite,
+    check_date, field_value, illuminance, irradiance, shown_text, Lines, Problem, Problems,
+    ReadError, TimeOrder, Weather, WeatherFormat, WeatherRecord, WeatherSite,
 };
+use std::io::BufRead;
 
 /// Reads a `.wea` file from its text; `source` names it in messages.
 pub fn read(source: &str, text: &str) -> Result<Weather, ReadError> {
+    read_lines(&mut Lines::new(source, text.as_bytes(), Default::default()))
+}
+
+/// Reads a `.wea` file line by line (see [`super::read_from`]).
+pub(crate) fn read_lines<R: BufRead>(lines: &mut Lines<R>) -> Result<Weather, ReadError> {
+    let source = lines.source().to_string();
+    let source = source.as_str();
     let one = |line: usize, m: String| ReadError::one(Problem::at(source, line, m));
-    let lines: Vec<&str> = text.lines().collect();
     let keys = [
         "place",
         "latitude",
@@ -40,10 +54,9 @@ pub fn read(source: &str, text: &str) -> Result<Weather, ReadError> {
     let mut vals = Vec::new();
     for (k, key) in keys.iter().enumerate() {
         let l = lines
-            .get(k)
-            .copied()
-            .unwrap_or("")
-            .trim_start_matches('\u{feff}');
+            .next_line()
+            .map_err(ReadError::one)?
+            .map_or(String::new(), |(_, t)| t.to_string());
         let rest = l
             .trim()
             .strip_prefix(key)
@@ -87,26 +100,30 @@ pub fn read(source: &str, text: &str) -> Result<Weather, ReadError> {
                     6,
                     format!(
                         "weather_data_file_units = '{}' is not valid: expected 1 (W/m^2) or 3 (lx)",
-                        vals[5]
+                        shown_text(&vals[5])
                     ),
                 ))
             }
         };
     let mut records = Vec::new();
-    let mut problems = Vec::new();
-    for (k, raw) in lines.iter().enumerate().skip(6) {
-        let line = k + 1;
+    let mut problems = Problems::new(source);
+    let mut order = TimeOrder::default();
+    while let Some((line, raw)) = lines.next_line().map_err(ReadError::one)? {
         if raw.trim().is_empty() {
             continue;
         }
-        match record(raw, line, photometric) {
+        let result = record(raw, line, photometric)
+            .and_then(|(r, label)| order.check(&r, label).map(|()| r));
+        match result {
             Ok(r) => records.push(r),
-            Err(m) => problems.push(Problem::at(source, line, m)),
+            Err(m) => {
+                if !problems.push(line, m) {
+                    break;
+                }
+            }
         }
     }
-    if !problems.is_empty() {
-        return Err(ReadError { problems });
-    }
+    problems.finish()?;
     if records.is_empty() {
         return Err(one(6, "no data records after the header".into()));
     }
@@ -118,7 +135,8 @@ pub fn read(source: &str, text: &str) -> Result<Weather, ReadError> {
     })
 }
 
-fn record(raw: &str, line: usize, photometric: bool) -> Result<WeatherRecord, String> {
+/// One row and its time as the file writes it (`month day hour`).
+fn record(raw: &str, line: usize, photometric: bool) -> Result<(WeatherRecord, String), String> {
     let f: Vec<&str> = raw.split_whitespace().collect();
     if f.len() < 5 {
         return Err(format!(
@@ -128,24 +146,28 @@ fn record(raw: &str, line: usize, photometric: bool) -> Result<WeatherRecord, St
     }
     let int = |i: usize, name: &str| {
         f[i].parse::<u32>()
-            .map_err(|_| format!("{name} = '{}' is not a whole number", f[i]))
+            .map_err(|_| format!("{name} = '{}' is not a whole number", shown_text(f[i])))
     };
     let (month, day) = (int(0, "month")?, int(1, "day")?);
     check_date(month, day)?;
     let hour = field_value(f[2], "hour", |_| false)?.unwrap_or(f64::NAN);
     if !(0.0..=24.0).contains(&hour) {
-        return Err(format!("hour = {hour} is not valid: expected 0..=24"));
+        return Err(format!(
+            "hour = {} is not valid: expected 0..=24",
+            super::show(hour)
+        ));
     }
     let mut r = WeatherRecord::empty(line, None, month, day, hour);
-    let unit = if photometric { "lx" } else { "W/m^2" };
-    let dir = non_negative(field_value(f[3], "direct", |_| false)?, "direct", unit)?;
-    let dif = non_negative(field_value(f[4], "diffuse", |_| false)?, "diffuse", unit)?;
+    let label = format!("hour {month} {day} {}", shown_text(f[2]));
+    let bound = if photometric { illuminance } else { irradiance };
+    let dir = bound(field_value(f[3], "direct", |_| false)?, "direct")?;
+    let dif = bound(field_value(f[4], "diffuse", |_| false)?, "diffuse")?;
     if photometric {
         (r.dnv_lx, r.dhv_lx) = (dir, dif);
     } else {
         (r.dni_w_m2, r.dhi_w_m2) = (dir, dif);
     }
-    Ok(r)
+    Ok((r, label))
 }
 
 #[cfg(test)]
