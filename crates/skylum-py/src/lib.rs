@@ -22,9 +22,9 @@ use skylum::field::{evaluate_degrees, evaluate_directions, BadDirection, BulkSam
 use skylum::fit::{fit_cie, fit_preetham, Candidate, Measure, Search, Target};
 use skylum::measured::kider::{AzimuthOffset, KiderAzimuth};
 use skylum::measured::{MeasuredSample, MeasuredSky};
-use skylum::models::{catalogue, Model, Sky};
+use skylum::models::{Model, Sky};
 use skylum::perez::PerezForm;
-use skylum::spectrum::{sky_spectral_radiance, Band};
+use skylum::spectrum::Band;
 use skylum::sun::{solar_position, SpaConditions, SunAlgorithm};
 use skylum::sunlight::SunDisc;
 use skylum_render::envmap::{self, Encoding, EnvMapOptions, Ground, Layout, Units};
@@ -77,8 +77,12 @@ fn parse_algorithm(text: &str) -> PyResult<SunAlgorithm> {
     SunAlgorithm::parse(text).map_err(|e| value_error(format!("sun_algorithm: {e}")))
 }
 
+/// A model spec given as argument `name`, with the physical sky's cached tables attached when
+/// there (the command line's policy, [`skylum_render::options::model_cached`]).
 fn parse_model(name: &str, spec: &str) -> PyResult<Model> {
-    Model::parse(spec).map_err(|e| value_error(format!("{name} {spec}: {e}")))
+    Model::parse(spec)
+        .map(|m| skylum_render::cache::attach_if_cached(m, None))
+        .map_err(|e| value_error(format!("{name} {spec}: {e}")))
 }
 
 /// The sun from `sun_zenith`/`sun_azimuth` (degrees), or from `lat`/`lon`/`time` as the command
@@ -186,32 +190,11 @@ fn _solar_position(
     Ok((p.zenith_deg, p.azimuth_deg))
 }
 
-/// The model catalogue, as `skylum models --format json` prints it.
+/// The model catalogue as JSON text: the one catalogue of `skylum models --format json` and
+/// the viewer's `/api/models` ([`skylum_render::json::catalogue_json`]).
 #[pyfunction]
-fn _models(py: Python<'_>) -> PyResult<Bound<'_, PyList>> {
-    let out = PyList::empty(py);
-    for m in catalogue() {
-        let d = PyDict::new(py);
-        d.set_item("name", m.name)?;
-        d.set_item("summary", m.summary)?;
-        d.set_item("source", m.source)?;
-        d.set_item("colour", m.colour)?;
-        d.set_item("example", m.example)?;
-        let params = PyList::empty(py);
-        for p in m.params {
-            let pd = PyDict::new(py);
-            pd.set_item("key", p.key)?;
-            pd.set_item("unit", p.unit)?;
-            pd.set_item("default", p.default)?;
-            pd.set_item("valid", p.valid)?;
-            pd.set_item("description", p.description)?;
-            params.append(pd)?;
-        }
-        d.set_item("parameters", params)?;
-        d.set_item("notes", m.notes.to_vec())?;
-        out.append(d)?;
-    }
-    Ok(out)
+fn _models() -> String {
+    skylum_render::json::catalogue_json().to_string()
 }
 
 /// A model with its sun: the native half of `skylum.Sky`.
@@ -371,8 +354,10 @@ impl NativeSky {
         }
     }
 
-    /// Spectral radiance (W m^-2 sr^-1 nm^-1) through the CIE daylight basis in each direction
-    /// of flat degree arrays: `(wavelengths_nm, values)` with `values` of `n x wavelengths`.
+    /// Spectral radiance (W m^-2 sr^-1 nm^-1) in each direction of flat degree arrays:
+    /// `(wavelengths_nm, values)` with `values` of `n x wavelengths`. A model with spectra of
+    /// its own gives them by `Sky::spectral_radiance` (the bits of `skylum eval --spectral`);
+    /// the others through the CIE daylight basis of their chromaticity or `white`'s.
     fn spectrum<'py>(
         &self,
         py: Python<'py>,
@@ -403,20 +388,32 @@ impl NativeSky {
         let dirs =
             directions(z, a).map_err(|(i, which, msg)| PyValueError::new_err((msg, i, which)))?;
         let sky = &self.sky;
-        let (wl, values) = py.detach(|| {
-            let spectra: Vec<_> = dirs
-                .par_iter()
-                .map(|d| sky_spectral_radiance(sky, d, white, band).expect("absolute sky"))
-                .collect();
-            let (lo, hi) = band.range_nm();
-            let n = ((hi - lo) / 10.0).round() as usize + 1;
-            let wl: Vec<f64> = (0..n).map(|k| lo + 10.0 * k as f64).collect();
-            let mut values = Vec::with_capacity(spectra.len() * n);
-            for s in &spectra {
-                values.extend(wl.iter().map(|&l| s.at(l)));
-            }
-            (wl, values)
+        // Models with spectra of their own: the band's 10 nm grid within the model's range,
+        // through `Sky::spectral_radiance`, the path `skylum eval --spectral` takes.
+        let own = sky.info().spectra;
+        let (lo, hi) = match (own, band) {
+            (Some(s), Band::Full) => (s.first_nm, s.last_nm),
+            _ => band.range_nm(),
+        };
+        let n = ((hi - lo) / 10.0).round() as usize + 1;
+        let wl: Vec<f64> = (0..n).map(|k| lo + 10.0 * k as f64).collect();
+        let values = py.detach(|| -> Result<Vec<f64>, skylum::Error> {
+            let spectra: Vec<Vec<f64>> = match own {
+                Some(_) => dirs
+                    .par_iter()
+                    .map(|d| sky.spectral_radiance(d, &wl))
+                    .collect::<Result<_, _>>()?,
+                None => dirs
+                    .par_iter()
+                    .map(|d| {
+                        let s = sky.spectrum_in_white(d, white, band).expect("absolute sky");
+                        wl.iter().map(|&l| s.at(l)).collect()
+                    })
+                    .collect(),
+            };
+            Ok(spectra.concat())
         });
+        let values = values.map_err(value_error)?;
         Ok((PyArray1::from_vec(py, wl), PyArray1::from_vec(py, values)))
     }
 }
@@ -864,17 +861,24 @@ fn _envmap<'py>(
         .map_err(|e| value_error(format!("sun_zenith/sun_azimuth: {e}")))?;
     let sk = model.sky(s).map_err(value_error)?;
     let disc = if sun {
-        let t = match (&model, sun_turbidity) {
-            (_, Some(t)) => t,
-            (Model::Preetham(p), None) => p.turbidity(),
-            _ => {
+        let spec = model.spec();
+        Some(match (sun_turbidity, sk.own_sun_disc()) {
+            (Some(_), _) if !sk.sun_takes_turbidity() => {
                 return Err(value_error(format!(
-                    "sun=True with {}: give sun_turbidity=T (>= 1) for the sun's atmosphere",
-                    model.spec()
+                    "sun_turbidity with {spec}: the sun of this sky passes through the model's \
+                     own atmosphere; leave sun_turbidity out"
                 )))
             }
-        };
-        Some(SunDisc::preetham(s, t).map_err(|e| value_error(format!("sun_turbidity: {e}")))?)
+            (Some(t), _) => {
+                SunDisc::preetham(s, t).map_err(|e| value_error(format!("sun_turbidity: {e}")))?
+            }
+            (None, Some(d)) => d.map_err(|e| value_error(format!("sun: {e}")))?,
+            (None, None) => {
+                return Err(value_error(format!(
+                    "sun=True with {spec}: give sun_turbidity=T (>= 1) for the sun's atmosphere"
+                )))
+            }
+        })
     } else {
         None
     };

@@ -69,6 +69,9 @@ pub fn catalogue_json() -> Value {
                     "valid": p.valid, "description": p.description,
                 })).collect::<Vec<_>>(),
                 "notes": m.notes,
+                "spectra": m.spectra.map(|s| serde_json::json!({
+                    "first_nm": s.first_nm, "last_nm": s.last_nm, "source": s.source,
+                })),
             })
         })
         .collect::<Vec<_>>()

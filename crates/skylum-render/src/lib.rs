@@ -16,8 +16,10 @@
 //! - [`output`]: how every output reaches the disk: atomic files, all-or-nothing sets, the one
 //!   CSV writer, numbers at a stated precision.
 
+pub mod cache;
 pub mod canvas;
 pub mod envmap;
+pub mod figure_files;
 pub mod figures;
 pub mod json;
 pub mod measured_io;

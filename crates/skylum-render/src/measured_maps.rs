@@ -4,7 +4,7 @@
 
 use crate::canvas::RenderError;
 use crate::canvas::{Align, Canvas};
-use crate::figures::Figure;
+use crate::figure_files::Figure;
 use crate::plot::{LinePlot, Series};
 use crate::scale::{DecadeScale, DivergingScale};
 use crate::skymap::{self, Quantity, BACKGROUND, OUTLINE};
@@ -593,7 +593,7 @@ pub fn fig2(
         Align::Left,
         [0, 0, 0],
     );
-    let mut table = crate::figures::CsvTable::new(&[
+    let mut table = crate::figure_files::CsvTable::new(&[
         "scan",
         "sun_zenith_deg",
         "sun_azimuth_deg",
@@ -644,7 +644,7 @@ pub fn fig2(
             sun.map(|s| s.zenith().to_degrees()),
             sun.map(|s| s.azimuth().to_degrees()),
         );
-        use crate::figures::V;
+        use crate::figure_files::V;
         for (s, w) in scan.samples.iter().zip(scan.solid_angles()) {
             table.row(&[
                 V::S(&scan.name),

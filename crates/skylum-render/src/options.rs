@@ -5,6 +5,7 @@
 //! Every error is an [`OptionError`]: the option it is about (named as the command line spells
 //! it, e.g. `--sun-zenith`) and a message that starts with that option and says what is valid.
 
+use crate::output::Precision;
 use skylum::angles::Sun;
 use skylum::models::{AbsoluteScale, Model, Sky};
 use skylum::projection::{Orientation, Projection};
@@ -47,6 +48,14 @@ impl std::error::Error for OptionError {}
 /// ```
 pub fn model(option: &'static str, spec: &str) -> Result<Model, OptionError> {
     Model::parse(spec).map_err(|e| OptionError::new(option, format!("{option} {spec}: {e}")))
+}
+
+/// [`model`], with the physical sky's tables from the on-disk cache attached when they are
+/// there ([`crate::cache::attach_if_cached`]): how `skylum eval`, `compare`, `sunlight`, the
+/// viewer and the Python package read a spec, so that the same spec gives the same numbers
+/// through each of them whatever the cache holds for the others.
+pub fn model_cached(option: &'static str, spec: &str) -> Result<Model, OptionError> {
+    model(option, spec).map(|m| crate::cache::attach_if_cached(m, None))
 }
 
 /// The sky of `model` under `sun`, with an error naming `option` when the model refuses the sun.
@@ -326,6 +335,82 @@ impl SunOptions {
             )
         })
     }
+}
+
+/// Parses a precision: `full` (the shortest decimal that reads back as the same `f64`), or
+/// significant digits 1..=17 (`--precision` of the command line, `precision=` of the viewer).
+///
+/// ```
+/// use skylum_render::{options::precision, output::Precision};
+/// assert_eq!(precision("full"), Ok(Precision::Full));
+/// assert_eq!(precision("6"), Ok(Precision::Significant(6)));
+/// assert!(precision("18").is_err());
+/// ```
+pub fn precision(text: &str) -> Result<Precision, String> {
+    let t = text.trim();
+    if t.eq_ignore_ascii_case("full") {
+        return Ok(Precision::Full);
+    }
+    match t.parse::<u8>() {
+        Ok(n @ 1..=17) => Ok(Precision::Significant(n)),
+        _ => Err(format!(
+            "'{text}': expected significant digits 1..=17, or full"
+        )),
+    }
+}
+
+/// The most wavelengths a list or range may give.
+pub const MAX_WAVELENGTHS: usize = 10_000;
+
+/// Parses a wavelength list given to `option` (nm): comma-separated values (`450,550,650`), or
+/// `FROM..TO:STEP` (`380..780:10`); at most [`MAX_WAVELENGTHS`].
+///
+/// ```
+/// use skylum_render::options::wavelengths;
+/// assert_eq!(wavelengths("--spectral", "400..420:10").unwrap(), vec![400.0, 410.0, 420.0]);
+/// assert!(wavelengths("--spectral", "420..400:10").is_err());
+/// let list = vec!["500"; 10_001].join(",");
+/// assert!(wavelengths("--spectral", &list).is_err()); // as a range of 10001 would be
+/// assert!(wavelengths("--spectral", "1..10001:1").is_err());
+/// assert_eq!(wavelengths("--spectral", "1..10000:1").unwrap().len(), 10_000);
+/// ```
+pub fn wavelengths(option: &'static str, text: &str) -> Result<Vec<f64>, OptionError> {
+    let bad = |why: &str| {
+        OptionError::new(
+            option,
+            format!("{option} {text}: {why}; give wavelengths in nm as 450,550,650 or 380..780:10"),
+        )
+    };
+    let num = |s: &str| -> Result<f64, OptionError> {
+        s.trim()
+            .parse::<f64>()
+            .ok()
+            .filter(|v| v.is_finite() && *v > 0.0)
+            .ok_or_else(|| bad(&format!("'{s}' is not a positive number")))
+    };
+    let out = if let Some((range, step)) = text.split_once(':') {
+        let (a, b) = range
+            .split_once("..")
+            .ok_or_else(|| bad("a range is FROM..TO:STEP"))?;
+        let (a, b, s) = (num(a)?, num(b)?, num(step)?);
+        if b < a {
+            return Err(bad("TO is below FROM"));
+        }
+        let n = ((b - a) / s + 1e-9).floor();
+        if n >= MAX_WAVELENGTHS as f64 {
+            return Err(bad("more than 10000 wavelengths"));
+        }
+        (0..=n as usize).map(|i| a + i as f64 * s).collect()
+    } else {
+        text.split(',').map(num).collect::<Result<Vec<_>, _>>()?
+    };
+    if out.is_empty() {
+        return Err(bad("no wavelength"));
+    }
+    if out.len() > MAX_WAVELENGTHS {
+        return Err(bad("more than 10000 wavelengths"));
+    }
+    Ok(out)
 }
 
 #[cfg(test)]

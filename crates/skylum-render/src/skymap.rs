@@ -191,19 +191,14 @@ pub fn bulk_samples(
     use skylum::field::{evaluate_directions, BulkSample};
     let mut out = vec![BulkSample::default(); dirs.len()];
     evaluate_directions(sky, dirs, &mut out);
-    let z = sky.zenith();
-    let (has_luminance, has_colour) = (z.luminance.is_some(), z.chromaticity.is_some());
+    let available = sky.availability();
     let name = sky.name();
     let mut log = DiagnosticLog::new();
     let samples = out
         .iter()
         .zip(dirs)
         .map(|(b, d)| {
-            let s = SkySample {
-                luminance: has_luminance.then_some(b.luminance),
-                relative: b.relative,
-                chromaticity: has_colour.then_some([b.x, b.y]),
-            };
+            let s = b.sample_of(available);
             if b.needs_check() {
                 // As skylum::field::directions_diagnostics checks them.
                 log.extend(skylum::diagnostics::check_sample(name, d, &b.to_sample()));

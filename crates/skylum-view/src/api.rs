@@ -67,6 +67,8 @@ pub const KEYS: &[&str] = &[
     "client",
     "slot",
     "seq",
+    "precision",
+    "spectral",
     "download",
     "bare",
     "zenith_deg",
@@ -320,7 +322,7 @@ pub fn scale_of(q: Quantity) -> DecadeScale {
 /// A model from query key `key` (the command line's option `flag`), with the spec key at fault
 /// when the library names one.
 pub fn model(key: &str, flag: &'static str, spec: &str) -> Result<Model, ApiError> {
-    options::model(flag, spec).map_err(|e| {
+    options::model_cached(flag, spec).map_err(|e| {
         let mut err = ApiError::bad(key, e.message);
         err.key = spec_key(spec);
         err
@@ -1194,7 +1196,9 @@ fn cut(q: &Query, measured: Option<&skylum::measured::MeasuredSky>, csv: bool) -
     ))
 }
 
-/// `/api/eval.json?spec=S1...&<sun>&zenith_deg&azimuth_deg`: every sky in one direction, the
+/// `/api/eval.json?spec=S1...&<sun>&zenith_deg&azimuth_deg[&precision][&spectral]`: every sky in
+/// one direction (with `spectral=450,550,650` or `380..780:10` also its spectral radiance,
+/// W m^-2 sr^-1 nm^-1, for models with spectra; `precision=full|DIGITS` as `--precision`), the
 /// numbers `skylum eval` prints.
 fn eval_json(q: &Query) -> ApiResult {
     let sun = q.sun()?;
@@ -1207,20 +1211,38 @@ fn eval_json(q: &Query) -> ApiResult {
         .ok_or_else(|| ApiError::bad("azimuth_deg", "azimuth_deg is needed"))?;
     let d = skylum::angles::SkyDirection::from_degrees(z, a)
         .map_err(|e| ApiError::bad("zenith_deg", format!("zenith_deg {z}: {e}")))?;
-    let pr = Precision::DEFAULT;
-    let values: Vec<serde_json::Value> = skies
-        .iter()
-        .map(|(m, s)| {
-            let x = s.sample(&d);
-            json!({
-                "spec": m.spec(),
-                "luminance": json_optional(x.luminance, pr),
-                "relative": json_number(x.relative, pr),
-                "x": json_optional(x.chromaticity.map(|c| c[0]), pr),
-                "y": json_optional(x.chromaticity.map(|c| c[1]), pr),
-            })
-        })
-        .collect();
+    let pr = match q.get("precision")? {
+        None => Precision::DEFAULT,
+        Some(t) => skylum_render::options::precision(t)
+            .map_err(|e| ApiError::bad("precision", format!("precision {e}")))?,
+    };
+    let nms = match q.get("spectral")? {
+        None => None,
+        Some(t) => Some(
+            skylum_render::options::wavelengths("spectral", t)
+                .map_err(|e| ApiError::bad("spectral", e.message))?,
+        ),
+    };
+    let mut values: Vec<serde_json::Value> = Vec::with_capacity(skies.len());
+    for (m, s) in &skies {
+        // Through the bulk path, as `skylum eval` and Python evaluate: the same bits.
+        let x = skylum_render::skymap::bulk_samples(s, &[d]).0[0];
+        let mut v = json!({
+            "spec": m.spec(),
+            "luminance": json_optional(x.luminance, pr),
+            "relative": json_number(x.relative, pr),
+            "x": json_optional(x.chromaticity.map(|c| c[0]), pr),
+            "y": json_optional(x.chromaticity.map(|c| c[1]), pr),
+        });
+        if let Some(nms) = &nms {
+            // The one path of every front end: the model's own spectra, or an error naming it.
+            let l = s
+                .spectral_radiance(&d, nms)
+                .map_err(|e| ApiError::bad("spectral", format!("spectral: {e}")))?;
+            v["spectral"] = l.iter().map(|&l| json_number(l, pr)).collect();
+        }
+        values.push(v);
+    }
     Ok(Response::json(
         200,
         &json!({

@@ -78,7 +78,7 @@ impl fmt::Display for Range {
         } else {
             format!(" {}", self.unit)
         };
-        let n = crate::spec::spec_number;
+        let n = spec_number;
         match (self.min, self.max) {
             (Some(a), Some(b)) => write!(f, "{}..={}{unit}", n(a), n(b)),
             (Some(a), None) if self.min_exclusive => write!(f, "> {}{unit}", n(a)),
@@ -167,7 +167,7 @@ impl fmt::Display for Error {
             } => write!(
                 f,
                 "{parameter} = {} is not valid: expected {valid}",
-                crate::spec::spec_number(*value)
+                spec_number(*value)
             ),
             Error::Invalid {
                 parameter,
@@ -204,3 +204,22 @@ impl fmt::Display for Error {
 }
 
 impl std::error::Error for Error {}
+
+/// A number as a spec (and a message) shows it: the shortest decimal that reads back as the same
+/// number, in exponent form outside 1e-5..1e16, so `T=1e308` echoes as `1e308`, not as 309 digits.
+///
+/// ```
+/// use skylum::spec::spec_number;
+/// assert_eq!(spec_number(2.4), "2.4");
+/// assert_eq!(spec_number(20000.0), "20000");
+/// assert_eq!(spec_number(1e308), "1e308");
+/// assert_eq!(spec_number(2.5e-7), "2.5e-7");
+/// ```
+pub fn spec_number(v: f64) -> String {
+    let a = v.abs();
+    if v == 0.0 || !v.is_finite() || (1e-5..1e16).contains(&a) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}

@@ -60,6 +60,7 @@
 #![warn(missing_docs)]
 
 pub mod angles;
+pub mod bulk;
 pub mod colour;
 pub mod compare;
 pub mod diagnostics;
@@ -68,6 +69,7 @@ pub mod field;
 pub mod fit;
 pub mod grid;
 pub mod integrate;
+pub(crate) mod math;
 pub mod measured;
 pub mod models;
 pub mod patches;

@@ -61,24 +61,7 @@ impl Spec {
     }
 }
 
-/// A number as a spec (and a message) shows it: the shortest decimal that reads back as the same
-/// number, in exponent form outside 1e-5..1e16, so `T=1e308` echoes as `1e308`, not as 309 digits.
-///
-/// ```
-/// use skylum::spec::spec_number;
-/// assert_eq!(spec_number(2.4), "2.4");
-/// assert_eq!(spec_number(20000.0), "20000");
-/// assert_eq!(spec_number(1e308), "1e308");
-/// assert_eq!(spec_number(2.5e-7), "2.5e-7");
-/// ```
-pub fn spec_number(v: f64) -> String {
-    let a = v.abs();
-    if v == 0.0 || !v.is_finite() || (1e-5..1e16).contains(&a) {
-        format!("{v}")
-    } else {
-        format!("{v:e}")
-    }
-}
+pub use crate::error::spec_number;
 
 /// Levenshtein distance between two short strings (parameter keys), by characters.
 fn edit_distance(a: &str, b: &str) -> usize {

@@ -8,11 +8,9 @@
 //!
 //! Skies that give luminance only (the CIE general skies) get their colour from a stated white,
 //! [`White`] (CIE D65 unless said otherwise): the same chromaticity everywhere, the luminance of
-//! the model ([`sample_xyz`], [`sky_spectral_radiance`]).
+//! the model ([`sample_xyz`], [`crate::models::Sky::spectrum_in_white`]).
 
-use crate::angles::SkyDirection;
 use crate::colour::{daylight_relative, xyy_to_xyz, Spectrum, White};
-use crate::models::Sky;
 use crate::sample::SkySample;
 
 /// The wavelength band of a spectrum.
@@ -86,25 +84,10 @@ pub fn sample_xyz(sample: &SkySample, white: White) -> Option<[f64; 3]> {
     Some(xyy_to_xyz(x, y, lum))
 }
 
-/// Spectral radiance of `sky` in a direction (W m^-2 sr^-1 nm^-1), through the daylight basis
-/// from the model's chromaticity (Preetham) or the white's (CIE skies). `None` when the sky has
-/// no absolute luminance.
-pub fn sky_spectral_radiance(
-    sky: &Sky,
-    dir: &SkyDirection,
-    white: White,
-    band: Band,
-) -> Option<Spectrum> {
-    let s = sky.sample(dir);
-    let lum = s.luminance?;
-    let [x, y] = chromaticity_or_white(&s, white);
-    Some(radiance_from_xy(x, y, lum, band))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::angles::Sun;
+    use crate::angles::{SkyDirection, Sun};
     use crate::colour::{cmf, xyz_to_xy, D65_XY};
     use crate::models::Model;
 
@@ -142,7 +125,7 @@ mod tests {
                 let lum = smp.luminance.unwrap();
                 let [x, y] = smp.chromaticity.unwrap();
                 for band in [Band::Visible, Band::Full] {
-                    let s = sky_spectral_radiance(&sky, &d, White::D65, band).unwrap();
+                    let s = sky.spectrum_in_white(&d, White::D65, band).unwrap();
                     let xyz = xyz_10nm(&s);
                     let [sx, sy] = xyz_to_xy(xyz);
                     let ctx = format!("T {t} sun {sz} view ({z}, {a}) {band:?}");
@@ -185,7 +168,7 @@ mod tests {
             let [x, y] = xyz_to_xy(xyz);
             let w = white.chromaticity();
             assert!((x - w[0]).abs() < 1e-12 && (y - w[1]).abs() < 1e-12);
-            let s = sky_spectral_radiance(&sky, &d, white, Band::Visible).unwrap();
+            let s = sky.spectrum_in_white(&d, white, Band::Visible).unwrap();
             let [sx, sy] = s.chromaticity();
             assert!(
                 (sx - w[0]).abs() < 5e-4 && (sy - w[1]).abs() < 5e-4,
@@ -200,6 +183,6 @@ mod tests {
             .sky(Sun::from_degrees(40.0, 0.0).unwrap())
             .unwrap();
         assert!(sample_xyz(&rel.sample(&d), White::D65).is_none());
-        assert!(sky_spectral_radiance(&rel, &d, White::D65, Band::Full).is_none());
+        assert!(rel.spectrum_in_white(&d, White::D65, Band::Full).is_none());
     }
 }

@@ -6,7 +6,6 @@ use crate::commands::{parse_model, warn};
 use crate::sun_args::SunArgs;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use skylum::colour::White;
-use skylum::models::Model;
 use skylum::sunlight::SunDisc;
 use skylum_render::envmap::{
     self, Compression, Encoding, EnvMapError, EnvMapOptions, EnvMapRenderer, Ground, Layout,
@@ -201,34 +200,8 @@ pub fn run(args: Args) -> Result<(), CliError> {
         // A relative-only sky: relative units unless asked otherwise (then refused below).
         opts.units = Units::default_for(&sky);
     }
-    let disc = if let (true, skylum::models::Sky::Physical(ps)) = (args.sun_disc, &sky) {
-        if args.sun_turbidity.is_some() {
-            return Err(CliError::input(format!(
-                "--sun-turbidity with --model {}: the physical sky's sun passes through the \
-                 model's own atmosphere; leave --sun-turbidity out",
-                model.spec()
-            )));
-        }
-        Some(
-            ps.sun_disc()
-                .map_err(|e| CliError::input(format!("--sun: {e}")))?,
-        )
-    } else if args.sun_disc {
-        let t = match (&model, args.sun_turbidity) {
-            (_, Some(t)) => t,
-            (Model::Preetham(p), None) => p.turbidity(),
-            _ => {
-                return Err(CliError::input(format!(
-                    "--sun with --model {}: give --sun-turbidity T (>= 1) for the sun's \
-                     atmosphere",
-                    model.spec()
-                )))
-            }
-        };
-        Some(
-            SunDisc::preetham(sun, t)
-                .map_err(|e| CliError::input(format!("--sun-turbidity: {e}")))?,
-        )
+    let disc = if args.sun_disc {
+        Some(sun_disc(&sky, &model.spec(), args.sun_turbidity)?)
     } else {
         None
     };
@@ -280,4 +253,25 @@ pub fn run(args: Args) -> Result<(), CliError> {
             .unwrap_or("")
     );
     Ok(())
+}
+
+/// The sun for `--sun`: a Preetham sun of `--sun-turbidity` where one is given (and the sky
+/// takes one), else the sky's own ([`skylum::models::Sky::own_sun_disc`]).
+fn sun_disc(
+    sky: &skylum::models::Sky,
+    spec: &str,
+    turbidity: Option<f64>,
+) -> Result<SunDisc, CliError> {
+    match (turbidity, sky.own_sun_disc()) {
+        (Some(_), _) if !sky.sun_takes_turbidity() => Err(CliError::input(format!(
+            "--sun-turbidity with --model {spec}: the sun of this sky passes through the \
+             model's own atmosphere; leave --sun-turbidity out"
+        ))),
+        (Some(t), _) => SunDisc::preetham(sky.sun(), t)
+            .map_err(|e| CliError::input(format!("--sun-turbidity: {e}"))),
+        (None, Some(disc)) => disc.map_err(|e| CliError::input(format!("--sun: {e}"))),
+        (None, None) => Err(CliError::input(format!(
+            "--sun with --model {spec}: give --sun-turbidity T (>= 1) for the sun's atmosphere"
+        ))),
+    }
 }

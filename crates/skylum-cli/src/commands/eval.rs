@@ -231,13 +231,16 @@ fn rows_of(
     log.merge(found);
     // What is available comes from the sky, not from the values: the bulk path stores "not
     // available" as NaN, and a NaN luminance of an absolute sky must print as NaN, not as empty.
-    let z = sky.zenith();
-    let (has_luminance, has_colour) = (z.luminance.is_some(), z.chromaticity.is_some());
+    let available = sky.availability();
     let samples: Vec<SkySample> = (0..n)
-        .map(|k| SkySample {
-            luminance: has_luminance.then_some(l[k]),
-            relative: r[k],
-            chromaticity: has_colour.then_some([x[k], y[k]]),
+        .map(|k| {
+            skylum::field::BulkSample {
+                relative: r[k],
+                luminance: l[k],
+                x: x[k],
+                y: y[k],
+            }
+            .sample_of(available)
         })
         .collect();
     let sun = sky.sun();

@@ -51,18 +51,9 @@ pub struct PrecisionArg {
     pub precision: Precision,
 }
 
-/// Parses `--precision`: `full`, or significant digits 1..=17.
+/// Parses `--precision` ([`skylum_render::options::precision`]).
 pub fn parse_precision(text: &str) -> Result<Precision, String> {
-    let t = text.trim();
-    if t.eq_ignore_ascii_case("full") {
-        return Ok(Precision::Full);
-    }
-    match t.parse::<u8>() {
-        Ok(n @ 1..=17) => Ok(Precision::Significant(n)),
-        _ => Err(format!(
-            "'{text}': expected significant digits 1..=17, or full"
-        )),
-    }
+    skylum_render::options::precision(text)
 }
 
 pub use skylum_render::json::{diagnostics_json, json_number, json_optional};

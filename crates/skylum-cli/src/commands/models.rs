@@ -27,6 +27,12 @@ pub fn run(args: Args) -> Result<(), CliError> {
                     },
                     m.example
                 ));
+                if let Some(s) = m.spectra {
+                    out.push_str(&format!(
+                        "  spectra: {}..{} nm, {}\n",
+                        s.first_nm, s.last_nm, s.source
+                    ));
+                }
                 let mut rows = vec![["key", "unit", "default", "valid"].map(String::from)];
                 for p in m.params {
                     rows.push([

@@ -5,11 +5,12 @@ use crate::cli_error::CliError;
 use crate::commands::{parse_model, warn};
 use crate::sun_args::SunArgs;
 use skylum::diagnostics::DiagnosticLog;
-use skylum::models::perez_allweather::{direct_efficacy, precipitable_water, Conditions};
-use skylum::models::{Model, Sky};
-use skylum::sunlight::SunDisc;
 use skylum_radiance::scene::{scene, SceneOptions};
 use std::path::PathBuf;
+
+/// The ground's reflectance under skies whose model has no ground albedo: 0.2, the value
+/// Radiance's gensky and gendaylit assume (their `-g` option's default).
+const DEFAULT_GROUND_REFLECTANCE: f64 = 0.2;
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -18,42 +19,22 @@ pub struct Args {
     model: String,
     #[command(flatten)]
     sun_position: SunArgs,
-    /// Direct normal illuminance of the sun, lx (default: Preetham's attenuated sun for
-    /// preetham, the Perez 1990 direct efficacy for perez:dni=..., dnv for perez:dnv=...;
-    /// other models have no sun unless given). 0 leaves the sun out.
+    /// Direct normal illuminance of the sun, lx (default: the model's own sun: Preetham's
+    /// attenuated sun for preetham, the direct beam for physical, the Perez 1990 direct
+    /// efficacy for perez:dni=..., dnv for perez:dnv=...; other models have no sun unless
+    /// given). 0 leaves the sun out.
     #[arg(long, value_name = "LX")]
     sun_dnv: Option<f64>,
-    /// Ground reflectance, 0..=1.
-    #[arg(long, value_name = "RHO", default_value_t = 0.2)]
-    ground_reflectance: f64,
+    /// Ground reflectance, 0..=1 (default: the model's ground albedo where it has one, as
+    /// physical and hosek do, else 0.2).
+    #[arg(long, value_name = "RHO")]
+    ground_reflectance: Option<f64>,
     /// Grid step of the sky data, degrees (0 < step <= 10), in zenith angle and azimuth.
     #[arg(long, value_name = "DEG", default_value_t = 1.0)]
     resolution: f64,
     /// The scene file, FILE.rad; FILE.dat and FILE.cal are written next to it.
     #[arg(short = 'o', long = "output", value_name = "FILE.rad")]
     output: PathBuf,
-}
-
-fn default_dnv(model: &Model, sky: &Sky) -> Result<Option<f64>, CliError> {
-    Ok(match (model, sky) {
-        (Model::Preetham(p), _) => Some(
-            SunDisc::preetham(sky.sun(), p.turbidity())
-                .map_err(CliError::from)?
-                .normal_illuminance(),
-        ),
-        (Model::PerezAllWeather(m), Sky::PerezAllWeather(s)) => match m.conditions() {
-            Conditions::Irradiance {
-                dni, dew_point_c, ..
-            } => {
-                let w = precipitable_water(dew_point_c);
-                let eff = direct_efficacy(s.bin(), w, sky.sun().zenith(), s.delta());
-                Some(dni * eff.max(0.0))
-            }
-            Conditions::Illuminance { dnv, .. } => Some(dnv),
-            Conditions::Indices { .. } => None,
-        },
-        _ => None,
-    })
 }
 
 pub fn run(args: Args) -> Result<(), CliError> {
@@ -78,8 +59,12 @@ pub fn run(args: Args) -> Result<(), CliError> {
     warn(&log);
     let sun_dnv = match args.sun_dnv {
         Some(v) => Some(v),
-        None => default_dnv(&model, &sky)?,
+        None => sky.direct_normal_illuminance().transpose()?,
     };
+    let ground_reflectance = args
+        .ground_reflectance
+        .or(sky.ground_albedo())
+        .unwrap_or(DEFAULT_GROUND_REFLECTANCE);
     let stem = args
         .output
         .file_stem()
@@ -89,7 +74,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
         stem: stem.clone(),
         spec: model.spec(),
         sun_dnv,
-        ground_reflectance: args.ground_reflectance,
+        ground_reflectance,
         step_deg: (args.resolution, args.resolution),
     };
     let files = scene(&sky, &opts)

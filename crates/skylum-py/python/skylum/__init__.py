@@ -28,6 +28,7 @@ Example::
 from __future__ import annotations
 
 import datetime as _dt
+import json as _json
 import os as _os
 import warnings as _warnings
 from dataclasses import dataclass as _dataclass
@@ -304,12 +305,17 @@ class Sky:
         return Zenith(*self._native.zenith())
 
     def spectrum(self, zenith_deg, azimuth_deg, white: str = "D65", band: str = "visible") -> Spectrum:
-        """Spectral radiance (W m^-2 sr^-1 nm^-1) in each direction through the CIE daylight
-        basis ``S0 + M1 S1 + M2 S2`` (CIE 15:2004 eqs. 3.5-3.7; Preetham et al. 1999, section 3),
-        scaled so that ``683 lm/W * int ybar L dlambda`` is the model's luminance. Models with
-        colour (Preetham, Hosek-Wilkie) use their chromaticity; luminance-only models (CIE,
-        Perez) the chromaticity of ``white`` (``"D65"`` or a daylight CCT such as ``"5500"``).
-        ``band``: ``"visible"`` (380..=780 nm) or ``"full"`` (300..=830 nm), 10 nm steps.
+        """Spectral radiance (W m^-2 sr^-1 nm^-1) in each direction, in 10 nm steps.
+
+        Models with spectra of their own (``spectra`` in :func:`models`: the physical sky's
+        bands, Preetham's daylight-basis spectrum) give exactly what ``skylum eval --spectral``
+        gives; ``band="full"`` is then the model's whole range (physical 360..=830 nm, Preetham
+        300..=830 nm) and ``white`` is not used. The other models get a spectrum through the
+        CIE daylight basis ``S0 + M1 S1 + M2 S2`` (CIE 15:2004 eqs. 3.5-3.7; Preetham et al.
+        1999, section 3) scaled so that ``683 lm/W * int ybar L dlambda`` is the model's
+        luminance: Hosek-Wilkie from its chromaticity, luminance-only models (CIE, Perez) from
+        that of ``white`` (``"D65"`` or a daylight CCT such as ``"5500"``).
+        ``band``: ``"visible"`` (380..=780 nm) or ``"full"`` (300..=830 nm).
 
         Needs a sky with absolute luminance (:class:`ValueError` otherwise).
         """
@@ -325,8 +331,9 @@ def models() -> List[dict]:
     """Every model with its parameters, units, defaults, valid ranges and sources, as
     ``skylum models --format json`` prints it: a list of dicts with ``name``, ``summary``,
     ``source``, ``colour``, ``example``, ``parameters`` (dicts with ``key``, ``unit``,
-    ``default``, ``valid``, ``description``) and ``notes``."""
-    return _skylum._models()
+    ``default``, ``valid``, ``description``), ``notes`` and ``spectra`` (``None``, or a dict
+    with ``first_nm``, ``last_nm`` and ``source`` for models with spectra of their own)."""
+    return _json.loads(_skylum._models())
 
 
 @_dataclass(frozen=True)
@@ -687,7 +694,8 @@ def envmap(
     encoding: str = "srgb",
     metadata: bool = False,
 ):
-    """The sky (and with ``sun=True`` Preetham's spectrally attenuated sun, a 0.533 deg disc) as
+    """The sky (and with ``sun=True`` the sky's own sun, a 0.533 deg disc: Preetham's spectrally
+    attenuated sun, or the physical sky's direct beam through its own atmosphere) as
     a linear HDR environment map, as ``skylum envmap`` writes it: a float32 array of shape
     ``(H, W, 3)``, rows from the top.
 
@@ -697,7 +705,8 @@ def envmap(
     luminance-only models: ``"D65"`` or a daylight CCT in K. ``units``: ``"radiance"``
     (W m^-2 sr^-1, XYZ / 683 lm/W) or ``"luminance"`` (cd/m^2). ``encoding``: ``"srgb"`` (linear
     Rec. 709), ``"aces"`` (ACES2065-1) or ``"grey"``. ``sky=False`` draws the sun alone;
-    ``sun_turbidity`` gives the sun's atmosphere for non-Preetham models.
+    ``sun_turbidity`` gives a Preetham sun of that turbidity to models without a sun of their own
+    (CIE, Perez, Hosek-Wilkie) and is refused for the physical sky, as ``skylum envmap`` does.
     With ``metadata=True`` returns ``(array, dict)`` with the metadata the files carry.
     """
     z, a = _sun_degrees(sun_zenith, sun_azimuth, lat, lon, time, sun_algorithm)

@@ -16,11 +16,14 @@ pub mod physical;
 pub mod preetham;
 
 use crate::angles::{SkyDirection, Sun};
+use crate::colour::{Spectrum, White};
 use crate::diagnostics::{check_sample, Diagnostic};
 use crate::error::Error;
 use crate::perez::PerezForm;
 use crate::sample::SkySample;
 use crate::spec::{Spec, SpecParams};
+use crate::spectrum::{chromaticity_or_white, radiance_from_xy, Band};
+use crate::sunlight::SunDisc;
 
 /// One parameter of a model, for `skylum models` and for error messages.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -54,7 +57,59 @@ pub struct ModelInfo {
     pub params: &'static [ParamInfo],
     /// Further notes: fitted ranges, diagnostics, where sources disagree.
     pub notes: &'static [&'static str],
+    /// The model's spectra, if it has any ([`Sky::spectral_radiance`]).
+    pub spectra: Option<Spectra>,
 }
+
+/// The spectral radiance a model gives: its wavelength range and how it is made.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Spectra {
+    /// First wavelength with a value, nm.
+    pub first_nm: f64,
+    /// Last wavelength with a value, nm.
+    pub last_nm: f64,
+    /// How the spectra are made, in words.
+    pub source: &'static str,
+}
+
+impl Spectra {
+    /// Checks that every wavelength of `nms` lies in `first_nm..=last_nm`; the error names the
+    /// first one outside, the model and its range.
+    ///
+    /// ```
+    /// use skylum::models::Model;
+    /// let m = Model::parse("physical")?;
+    /// let spectra = m.info().spectra.unwrap();
+    /// assert!(spectra.check("physical", &[450.0, 550.0]).is_ok());
+    /// assert!(spectra.check("physical", &[300.0]).unwrap_err().to_string().contains("360"));
+    /// # Ok::<(), skylum::Error>(())
+    /// ```
+    pub fn check(&self, model: &str, nms: &[f64]) -> Result<(), Error> {
+        match nms
+            .iter()
+            .find(|&&v| !(v >= self.first_nm && v <= self.last_nm))
+        {
+            Some(&nm) => Err(Error::Invalid {
+                parameter: "wavelength".into(),
+                value: format!("{} nm", crate::spec::spec_number(nm)),
+                expected: format!(
+                    "{}..={} nm, the spectra of model '{model}'",
+                    self.first_nm, self.last_nm
+                ),
+            }),
+            None => Ok(()),
+        }
+    }
+}
+
+/// Spectra through the CIE daylight basis from the model's chromaticity (Preetham et al. 1999,
+/// section 3; CIE 15:2004 table T.2 spans 300..=830 nm).
+const DAYLIGHT_BASIS_SPECTRA: Spectra = Spectra {
+    first_nm: 300.0,
+    last_nm: 830.0,
+    source: "the CIE daylight basis S0 + M1 S1 + M2 S2 from the model's chromaticity, scaled \
+             to its luminance over 300..830 nm (Preetham et al. 1999, section 3)",
+};
 
 const PREETHAM_PARAMS: &[ParamInfo] = &[
     ParamInfo {
@@ -294,6 +349,7 @@ pub fn catalogue() -> &'static [ModelInfo] {
             example: "preetham:T=2.4",
             params: PREETHAM_PARAMS,
             notes: PREETHAM_NOTES,
+            spectra: Some(DAYLIGHT_BASIS_SPECTRA),
         },
         ModelInfo {
             name: "preetham-cie",
@@ -305,6 +361,7 @@ pub fn catalogue() -> &'static [ModelInfo] {
             example: "preetham-cie:T=2.4",
             params: PREETHAM_PARAMS,
             notes: PREETHAM_NOTES,
+            spectra: Some(DAYLIGHT_BASIS_SPECTRA),
         },
         ModelInfo {
             name: "cie",
@@ -316,6 +373,7 @@ pub fn catalogue() -> &'static [ModelInfo] {
             example: "cie:type=12,Dv=20000",
             params: CIE_PARAMS,
             notes: CIE_NOTES,
+            spectra: None,
         },
         ModelInfo {
             name: "perez",
@@ -329,6 +387,7 @@ pub fn catalogue() -> &'static [ModelInfo] {
             example: "perez:dni=600,dhi=150,doy=172",
             params: PEREZ_PARAMS,
             notes: PEREZ_NOTES,
+            spectra: None,
         },
         #[cfg(feature = "hosek")]
         ModelInfo {
@@ -341,6 +400,7 @@ pub fn catalogue() -> &'static [ModelInfo] {
             example: "hosek:T=3,albedo=0.1",
             params: HOSEK_PARAMS,
             notes: HOSEK_NOTES,
+            spectra: None,
         },
         ModelInfo {
             name: "physical",
@@ -353,6 +413,7 @@ pub fn catalogue() -> &'static [ModelInfo] {
             example: "physical:aod=0.1,alpha=1.3,ssa=0.95,g=0.7,ozone=300,albedo=0.1,altitude=0",
             params: physical::PARAMS,
             notes: physical::NOTES,
+            spectra: Some(physical::SPECTRA),
         },
     ]
 }
@@ -611,4 +672,137 @@ impl Sky {
         let s = self.sample(dir);
         (s, check_sample(self.name(), dir, &s))
     }
+
+    /// The model's description.
+    pub fn info(&self) -> &'static ModelInfo {
+        let name = self.name();
+        catalogue()
+            .iter()
+            .find(|m| m.name == name)
+            .expect("every model is in the catalogue")
+    }
+
+    /// What this sky gives in every direction ([`crate::bulk::Availability`]): the rule by
+    /// which bulk output becomes samples ([`crate::bulk::BulkSample::sample_of`]).
+    pub fn availability(&self) -> crate::bulk::Availability {
+        let z = self.zenith();
+        crate::bulk::Availability {
+            luminance: z.luminance.is_some(),
+            chromaticity: z.chromaticity.is_some(),
+        }
+    }
+
+    /// Spectral radiance (W m^-2 sr^-1 nm^-1) at each wavelength of `nms` (nm) in one
+    /// direction: the model's own spectra ([`ModelInfo::spectra`]). The physical sky's bands
+    /// are interpolated linearly between their centres
+    /// ([`physical::PhysicalSky::spectral_radiance_at`]); Preetham's spectrum is the CIE
+    /// daylight basis of its chromaticity scaled to its luminance over 300..=830 nm
+    /// (Preetham et al. 1999, section 3). This is the one path by which every front end
+    /// (`skylum eval --spectral`, `sunlight`, Python's `Sky.spectrum`) gets a sky's spectra.
+    ///
+    /// An error when the model has no spectra, when a wavelength is outside their range, or
+    /// when the sky has no absolute luminance.
+    ///
+    /// ```
+    /// use skylum::{angles::{SkyDirection, Sun}, models::Model};
+    /// let sky = Model::parse("preetham:T=3")?.sky(Sun::from_degrees(40.0, 0.0)?)?;
+    /// let l = sky.spectral_radiance(&SkyDirection::from_degrees(30.0, 180.0)?, &[450.0, 550.0])?;
+    /// assert!(l[0] > l[1] && l[1] > 0.0); // a blue sky
+    /// assert!(sky.spectral_radiance(&SkyDirection::ZENITH, &[900.0]).is_err());
+    /// # Ok::<(), skylum::Error>(())
+    /// ```
+    pub fn spectral_radiance(&self, dir: &SkyDirection, nms: &[f64]) -> Result<Vec<f64>, Error> {
+        let Some(spectra) = self.info().spectra else {
+            return Err(Error::Invalid {
+                parameter: "model".into(),
+                value: self.name().into(),
+                expected: format!("a model with spectra ({})", spectral_model_names()),
+            });
+        };
+        spectra.check(self.name(), nms)?;
+        match self {
+            Sky::Physical(s) => Ok(s.spectral_radiance_at(dir, nms)),
+            _ => {
+                let spectrum = self
+                    .spectrum_in_white(dir, White::D65, Band::Full)
+                    .ok_or_else(|| Error::Invalid {
+                        parameter: "model".into(),
+                        value: self.name().into(),
+                        expected: "a sky with an absolute luminance".into(),
+                    })?;
+                Ok(nms.iter().map(|&nm| spectrum.at(nm)).collect())
+            }
+        }
+    }
+
+    /// Spectral radiance through the daylight basis in one direction (W m^-2 sr^-1 nm^-1), on
+    /// the grid of `band`: from the model's chromaticity where it has one (Preetham), else from
+    /// the chromaticity of `white` (the CIE and Perez skies give luminance only), scaled to the
+    /// direction's luminance ([`radiance_from_xy`]). `None` when the sky has no absolute
+    /// luminance. For a model's own spectra use [`Sky::spectral_radiance`].
+    pub fn spectrum_in_white(
+        &self,
+        dir: &SkyDirection,
+        white: White,
+        band: Band,
+    ) -> Option<Spectrum> {
+        let s = self.sample(dir);
+        let lum = s.luminance?;
+        let [x, y] = chromaticity_or_white(&s, white);
+        Some(radiance_from_xy(x, y, lum, band))
+    }
+
+    /// The sun of this sky's own atmosphere, as a disc for environment maps: the physical
+    /// sky's direct beam ([`physical::PhysicalSky::sun_disc`]), Preetham's sun attenuated by
+    /// the model's turbidity ([`SunDisc::preetham`], Preetham et al. 1999 appendix A.1).
+    /// `None` for models without a sun of their own (CIE, Perez, Hosek-Wilkie's RGB data):
+    /// give those a turbidity for [`SunDisc::preetham`].
+    pub fn own_sun_disc(&self) -> Option<Result<SunDisc, Error>> {
+        match self {
+            Sky::Physical(s) => Some(s.sun_disc()),
+            Sky::Preetham(s) => Some(SunDisc::preetham(s.sun(), s.model().turbidity())),
+            _ => None,
+        }
+    }
+
+    /// Whether a sun of another turbidity ([`SunDisc::preetham`]) may be put in this sky:
+    /// false where the sun must pass through the model's own atmosphere (the physical sky).
+    pub fn sun_takes_turbidity(&self) -> bool {
+        !matches!(self, Sky::Physical(_))
+    }
+
+    /// The sun's direct normal illuminance (lx) that this sky's inputs give: that of
+    /// [`Sky::own_sun_disc`], or for the Perez all-weather sky from its irradiances
+    /// ([`perez_allweather::PerezAllWeatherSky::direct_normal_illuminance`]). `None` when the
+    /// model does not say.
+    pub fn direct_normal_illuminance(&self) -> Option<Result<f64, Error>> {
+        match self {
+            Sky::PerezAllWeather(s) => s.direct_normal_illuminance().map(Ok),
+            _ => self
+                .own_sun_disc()
+                .map(|d| d.map(|d| d.normal_illuminance())),
+        }
+    }
+
+    /// The ground albedo the sky was computed with, where the model has one (the physical
+    /// sky's `albedo`, Hosek-Wilkie's `albedo`): what a scene's ground under this sky should
+    /// reflect.
+    pub fn ground_albedo(&self) -> Option<f64> {
+        match self {
+            Sky::Physical(s) => Some(s.model().params().albedo),
+            #[cfg(feature = "hosek")]
+            Sky::Hosek(s) => Some(s.model().albedo()),
+            _ => None,
+        }
+    }
+}
+
+/// The names of the models with spectra, for messages.
+pub fn spectral_model_names() -> String {
+    catalogue()
+        .iter()
+        .filter(|m| m.spectra.is_some())
+        .map(|m| m.name)
+        .collect::<Vec<_>>()
+        .join(", ")
 }

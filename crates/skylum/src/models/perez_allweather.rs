@@ -743,6 +743,24 @@ impl PerezAllWeatherSky {
         self.dv
     }
 
+    /// The sun's direct normal illuminance, lx, that the sky's inputs give: `dnv` as given, or
+    /// `dni` times the direct luminous efficacy of Perez et al. 1990 (eq. 8, table 4; a negative
+    /// efficacy, an overcast bin with a low sun, taken as 0 as Radiance's gendaymtx does).
+    /// `None` for a sky given by its indices (epsilon, Delta) alone.
+    pub fn direct_normal_illuminance(&self) -> Option<f64> {
+        match self.model.conditions() {
+            Conditions::Irradiance {
+                dni, dew_point_c, ..
+            } => {
+                let w = precipitable_water(dew_point_c);
+                let eff = direct_efficacy(self.bin, w, self.sun.zenith(), self.delta);
+                Some(dni * eff.max(0.0))
+            }
+            Conditions::Illuminance { dnv, .. } => Some(dnv),
+            Conditions::Indices { .. } => None,
+        }
+    }
+
     /// Zenith luminance, cd/m^2, if absolute: `Dv / int (lv / lv_zenith) cos zeta d omega`.
     pub fn zenith_luminance(&self) -> Option<f64> {
         self.zenith_luminance

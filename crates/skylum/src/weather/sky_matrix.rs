@@ -47,7 +47,7 @@ use super::{day_of_year, Weather};
 use crate::angles::Sun;
 use crate::diagnostics::{Diagnostic, DiagnosticKind, DiagnosticLog};
 use crate::error::Error;
-use crate::field::fastmath;
+use crate::math::fastmath;
 use crate::models::perez_allweather::{
     clearness_bin, coefficients, diffuse_efficacy, direct_efficacy, precipitable_water,
     sky_brightness, sky_clearness, Clamps, DEFAULT_DEW_POINT_C,
@@ -977,12 +977,12 @@ fn flat(set: &NodeSet, out: &mut [f64]) -> bool {
             flat_loop::<fastmath::Fused>(set, out)
         }
         // The bulk path's one detection of the vector level (AVX2 and AVX-512 with FMA).
-        match crate::field::simd::level() {
+        match crate::math::simd::level() {
             // SAFETY: the CPU has AVX-512F and FMA (`simd::level` checked them).
-            crate::field::simd::Level::Avx512 => return unsafe { avx512(set, out) },
+            crate::math::simd::Level::Avx512 => return unsafe { avx512(set, out) },
             // SAFETY: the CPU has AVX2 and FMA (`simd::level` checked them).
-            crate::field::simd::Level::Avx2 => return unsafe { avx2(set, out) },
-            crate::field::simd::Level::Baseline => {}
+            crate::math::simd::Level::Avx2 => return unsafe { avx2(set, out) },
+            crate::math::simd::Level::Baseline => {}
         }
     }
     flat_loop::<fastmath::Plain>(set, out)

@@ -141,6 +141,13 @@ pub const PARAMS: &[crate::models::ParamInfo] = &[
     },
 ];
 
+/// The physical sky's spectra: its own bands, [`atmosphere::BANDS`].
+pub const SPECTRA: crate::models::Spectra = crate::models::Spectra {
+    first_nm: atmosphere::FIRST_BAND_NM,
+    last_nm: atmosphere::FIRST_BAND_NM + (N_BANDS - 1) as f64 * BAND_WIDTH_NM,
+    source: "the model's own 48 bands of 10 nm (360..830 nm), linear between band centres",
+};
+
 /// Notes of `skylum models`.
 pub const NOTES: &[&str] = &[
     "Rayleigh: Bodhaine et al. 1999 eq. 29 (360 ppm CO2), exponential air with an 8 km scale \
@@ -684,8 +691,8 @@ impl PhysicalSky {
     /// azimuths' cosines once per call, rows in parallel with the feature `parallel`.
     pub fn evaluate_rows(
         &self,
-        rows: &crate::field::ZenithRows,
-        out: &mut [crate::field::BulkSample],
+        rows: &crate::bulk::ZenithRows,
+        out: &mut [crate::bulk::BulkSample],
     ) {
         let w = rows.width();
         let cols: Vec<(f64, usize, f64)> = rows
@@ -696,8 +703,8 @@ impl PhysicalSky {
                 ((a - self.sun.azimuth()).cos(), a0, ta)
             })
             .collect();
-        let level = crate::field::simd::level();
-        let run = |(r, chunk): (usize, &mut [crate::field::BulkSample])| {
+        let level = crate::math::simd::level();
+        let run = |(r, chunk): (usize, &mut [crate::bulk::BulkSample])| {
             let th = rows.zeniths()[r];
             let (st, ct) = th.sin_cos();
             let mut row = [[0.0; 9]; MAX_ROW];
@@ -710,13 +717,13 @@ impl PhysicalSky {
             match level {
                 // SAFETY: the CPU has the features these versions are compiled for (checked by
                 // `simd::level`).
-                crate::field::simd::Level::Avx512 => unsafe {
+                crate::math::simd::Level::Avx512 => unsafe {
                     self.row_values_avx512(st, ct, row, &cols, chunk)
                 },
-                crate::field::simd::Level::Avx2 => unsafe {
+                crate::math::simd::Level::Avx2 => unsafe {
                     self.row_values_avx2(st, ct, row, &cols, chunk)
                 },
-                crate::field::simd::Level::Baseline => self.row_values(st, ct, row, &cols, chunk),
+                crate::math::simd::Level::Baseline => self.row_values(st, ct, row, &cols, chunk),
             }
         };
         #[cfg(feature = "parallel")]
@@ -744,7 +751,7 @@ impl PhysicalSky {
         x: &mut [f64],
         y: &mut [f64],
     ) {
-        use crate::field::fastmath::sin_cos;
+        use crate::math::fastmath::sin_cos;
         const M: usize = 128;
         let n = zen.len().min(az.len()).min(relative.len());
         let n = n.min(luminance.len()).min(x.len()).min(y.len());
@@ -818,13 +825,13 @@ impl PhysicalSky {
         ct: f64,
         row: &[[f64; 9]],
         cols: &[(f64, usize, f64)],
-        chunk: &mut [crate::field::BulkSample],
+        chunk: &mut [crate::bulk::BulkSample],
     ) {
         for (o, &(cphi, a0, ta)) in chunk.iter_mut().zip(cols) {
             let cg = (ct * self.sun_vec[2] + st * self.sun_vec[0] * cphi).clamp(-1.0, 1.0);
             let xyz = self.xyz_in_pair(&[row[a0], row[a0 + 1]], ta, cg);
             let sum = xyz[0] + xyz[1] + xyz[2];
-            *o = crate::field::BulkSample {
+            *o = crate::bulk::BulkSample {
                 relative: xyz[1] / self.zenith_luminance,
                 luminance: xyz[1],
                 x: xyz[0] / sum,
@@ -845,7 +852,7 @@ impl PhysicalSky {
         ct: f64,
         row: &[[f64; 9]],
         cols: &[(f64, usize, f64)],
-        chunk: &mut [crate::field::BulkSample],
+        chunk: &mut [crate::bulk::BulkSample],
     ) {
         self.row_values(st, ct, row, cols, chunk)
     }
@@ -862,7 +869,7 @@ impl PhysicalSky {
         ct: f64,
         row: &[[f64; 9]],
         cols: &[(f64, usize, f64)],
-        chunk: &mut [crate::field::BulkSample],
+        chunk: &mut [crate::bulk::BulkSample],
     ) {
         self.row_values(st, ct, row, cols, chunk)
     }
@@ -904,6 +911,22 @@ impl PhysicalSky {
             }
             self.optics.solar[b] * (pr * ss[b][0] + pa * ss[b][1]) + l_ms
         })
+    }
+
+    /// Spectral radiance (W m^-2 sr^-1 nm^-1) at wavelengths `nms` (nm, each within
+    /// [`SPECTRA`]'s range: check them with [`crate::models::Spectra::check`]) in one direction:
+    /// [`Self::spectral_radiance`]'s bands interpolated linearly between their centres.
+    pub fn spectral_radiance_at(&self, dir: &SkyDirection, nms: &[f64]) -> Vec<f64> {
+        let l = self.spectral_radiance(dir);
+        nms.iter()
+            .map(|&nm| {
+                let f = ((nm - atmosphere::FIRST_BAND_NM) / BAND_WIDTH_NM)
+                    .clamp(0.0, (N_BANDS - 1) as f64);
+                let i = (f.floor() as usize).min(N_BANDS - 2);
+                let t = f - i as f64;
+                l[i] + t * (l[i + 1] - l[i])
+            })
+            .collect()
     }
 
     /// XYZ of a spectrum of [`PhysicalSky::spectral_radiance`].
