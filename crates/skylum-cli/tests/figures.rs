@@ -572,36 +572,48 @@ fn fig2_discs_name_their_capture() {
     check_csvs(&out_dir, 10);
 }
 
-/// The README's pictures are `figures` output at the default options, byte for byte (README,
-/// "Figures in this README", says how to regenerate them).
+/// The pictures of the README and the pages under docs/ are `figures` output at the default
+/// options, byte for byte (docs/figures.md, "The figures on these pages", says how to
+/// regenerate them).
 #[test]
 fn readme_images_are_current() {
     let dir = tmpdir("readme");
     let out = skylum(&["figures", "--out", dir.to_str().unwrap()]);
     assert!(out.status.success(), "{}", text(&out.stderr));
-    let docs = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs");
-    let readme =
-        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../README.md"))
-            .unwrap();
-    let mut n = 0;
-    for part in readme.split("](docs/").skip(1) {
-        let name = &part[..part.find(')').unwrap()];
-        if name == "view.png" {
-            // The viewer's screenshot: written by the browser test (tests/browser), not figures.
-            continue;
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let docs = root.join("docs");
+    let readme = std::fs::read_to_string(root.join("README.md")).unwrap();
+    // Each page with the prefix its image links carry ("docs/" from the README, none within).
+    let mut pages = vec![(readme.clone(), "](docs/")];
+    for e in std::fs::read_dir(&docs).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_some_and(|x| x == "md") {
+            pages.push((std::fs::read_to_string(&p).unwrap(), "]("));
         }
-        let fresh = std::fs::read(dir.join(name)).unwrap_or_else(|e| panic!("{name}: {e}"));
-        let in_docs = std::fs::read(docs.join(name)).unwrap_or_else(|e| panic!("{name}: {e}"));
-        assert!(
-            fresh == in_docs,
-            "docs/{name} is stale: regenerate the README images with `cargo run --release -p \
-             skylum-cli -- figures --out target/readme-figures && cp \
-             target/readme-figures/{{fig3-solar-vertical-cut,fig6-preetham-relative}}.png docs/`"
-        );
-        n += 1;
     }
-    assert!(n >= 2, "{n} README images");
-    assert!(!readme.contains("shared/references"));
+    let mut n = 0;
+    for (page, prefix) in &pages {
+        for part in page.split(prefix).skip(1) {
+            let name = &part[..part.find(')').unwrap()];
+            if !name.ends_with(".png") || name == "view.png" {
+                // Links to pages, and the viewer's screenshot (written by the browser test).
+                continue;
+            }
+            let fresh = std::fs::read(dir.join(name)).unwrap_or_else(|e| panic!("{name}: {e}"));
+            let in_docs = std::fs::read(docs.join(name)).unwrap_or_else(|e| panic!("{name}: {e}"));
+            assert!(
+                fresh == in_docs,
+                "docs/{name} is stale: regenerate the images with `cargo run --release -p \
+                 skylum-cli -- figures --out target/readme-figures && cp \
+                 target/readme-figures/{{fig3-solar-vertical-cut,fig6-preetham-relative}}.png docs/`"
+            );
+            n += 1;
+        }
+    }
+    assert!(n >= 3, "{n} images of figures on the pages");
+    for (page, _) in &pages {
+        assert!(!page.contains("shared/references"));
+    }
 }
 
 #[test]

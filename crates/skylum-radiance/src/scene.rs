@@ -27,6 +27,10 @@ pub const WHITE_EFFICACY: f64 = 179.0;
 /// The sun's full angle in degrees, as `gensky` and `gendaymtx` use it.
 pub const SUN_ANGLE_DEG: f64 = 0.533;
 
+/// The ground's reflectance under skies whose model has no ground albedo: 0.2, what
+/// Radiance's gensky and gendaylit assume (the default of their `-g` option).
+pub const DEFAULT_GROUND_REFLECTANCE: f64 = 0.2;
+
 /// What to write.
 #[derive(Debug, Clone)]
 pub struct SceneOptions {

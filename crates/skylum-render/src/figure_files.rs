@@ -1,5 +1,5 @@
 //! What a figure is once written ([`Figure`]: its files, caption and findings) and the CSV
-//! tables behind the figures ([`CsvTable`]): shared by the review's figures
+//! tables behind the figures (`CsvTable`): shared by the review's figures
 //! ([`crate::figures`]) and the measured-sky figures ([`crate::measured_maps`]).
 
 use crate::canvas::RenderError;

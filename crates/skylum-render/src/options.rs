@@ -7,9 +7,13 @@
 
 use crate::output::Precision;
 use skylum::angles::Sun;
+use skylum::models::perez_allweather::Clamps;
 use skylum::models::{AbsoluteScale, Model, Sky};
 use skylum::projection::{Orientation, Projection};
 use skylum::sun::{solar_position, SpaConditions, SunAlgorithm};
+use skylum::weather::sky_matrix::{
+    OutputUnits, SkyMatrixOptions, SkyShape, SolarPosition, SunMode,
+};
 
 /// A bad option value: which option (as the command line names it) and what is wrong with it.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -411,6 +415,151 @@ pub fn wavelengths(option: &'static str, text: &str) -> Result<Vec<f64>, OptionE
         return Err(bad("more than 10000 wavelengths"));
     }
     Ok(out)
+}
+
+/// The sky-matrix options of `skylum daymtx` (and Python's `skylum.daymtx`) as given, before
+/// [`sky_matrix`] parses and checks them.
+#[derive(Debug, Clone, Copy)]
+pub struct SkyMatrixArgs<'a> {
+    /// `--patches`: `tregenza` or `reinhart:N`.
+    pub patches: &'a str,
+    /// `--model`: `perez` (each hour's all-weather sky) or a model spec.
+    pub model: &'a str,
+    /// `--output-units`: `radiance`, `luminance` or `solar`.
+    pub units: &'a str,
+    /// `--clamps`: `radiance` or `none`.
+    pub clamps: &'a str,
+    /// `--solar-position`: `radiance` or `spa`.
+    pub solar_position: &'a str,
+    /// `--ground-reflectance`: one value or `R,G,B`.
+    pub ground_reflectance: &'a str,
+    /// `--sky-colour`: `R,G,B`.
+    pub sky_colour: &'a str,
+    /// `--sky-only`: no sun in the patches.
+    pub sky_only: bool,
+    /// `--sun-only`: no sky, no ground.
+    pub sun_only: bool,
+    /// `--hours`: `N` or `FROM..TO`, 1-based inclusive.
+    pub hours: Option<&'a str>,
+}
+
+/// The patches and options of a sky matrix from the text of `skylum daymtx`'s options, each
+/// checked, the error naming the option as the command line spells it.
+pub fn sky_matrix(
+    a: &SkyMatrixArgs,
+) -> Result<(skylum::patches::SkyPatches, SkyMatrixOptions), OptionError> {
+    let patches = skylum::patches::SkyPatches::parse(a.patches)
+        .map_err(|e| OptionError::new("--patches", format!("--patches: {e}")))?;
+    let shape = if a.model.trim() == "perez" {
+        SkyShape::Perez
+    } else {
+        SkyShape::Model(model("--model", a.model)?)
+    };
+    let units = match a.units {
+        "radiance" => OutputUnits::Radiance,
+        "luminance" => OutputUnits::Luminance,
+        "solar" => OutputUnits::Solar,
+        u => {
+            return Err(OptionError::new(
+                "--output-units",
+                format!("--output-units {u}: expected radiance, luminance or solar"),
+            ))
+        }
+    };
+    let clamps = match a.clamps {
+        "radiance" => Clamps::Radiance,
+        "none" => Clamps::None,
+        c => {
+            return Err(OptionError::new(
+                "--clamps",
+                format!("--clamps {c}: expected radiance or none"),
+            ))
+        }
+    };
+    let solar_position = match a.solar_position {
+        "radiance" => SolarPosition::Radiance,
+        "spa" => SolarPosition::Spa,
+        p => {
+            return Err(OptionError::new(
+                "--solar-position",
+                format!("--solar-position {p}: expected radiance or spa"),
+            ))
+        }
+    };
+    let records = a.hours.map(hours).transpose()?;
+    let opts = SkyMatrixOptions {
+        shape,
+        sky: !a.sun_only,
+        sun: if a.sky_only {
+            SunMode::None
+        } else {
+            SunMode::Patches
+        },
+        units,
+        clamps,
+        solar_position,
+        ground_reflectance: colour("--ground-reflectance", a.ground_reflectance, true)?,
+        sky_colour: colour("--sky-colour", a.sky_colour, false)?,
+        sun_colour: [1.0; 3],
+        records,
+        kernel: Default::default(),
+    };
+    Ok((patches, opts))
+}
+
+/// A colour given to `option`: `R,G,B` (or, with `one_ok`, one value for all three), each
+/// finite and >= 0.
+pub fn colour(option: &'static str, text: &str, one_ok: bool) -> Result<[f64; 3], OptionError> {
+    let bad = || {
+        OptionError::new(
+            option,
+            format!(
+                "{option} {text}: expected {}R,G,B with each value >= 0",
+                if one_ok { "one value or " } else { "" }
+            ),
+        )
+    };
+    let v: Vec<f64> = text
+        .split(',')
+        .map(|s| s.trim().parse::<f64>().map_err(|_| bad()))
+        .collect::<Result<_, _>>()?;
+    if v.iter().any(|x| !(x.is_finite() && *x >= 0.0)) {
+        return Err(bad());
+    }
+    match v.as_slice() {
+        [x] if one_ok => Ok([*x; 3]),
+        [r, g, b] => Ok([*r, *g, *b]),
+        _ => Err(bad()),
+    }
+}
+
+/// `--hours`: `N` or `FROM..TO` (1-based inclusive) into a 0-based half-open range of records.
+///
+/// ```
+/// use skylum_render::options::hours;
+/// assert_eq!(hours("1..24").unwrap(), 0..24);
+/// assert_eq!(hours("5").unwrap(), 4..5);
+/// assert!(hours("0").is_err() && hours("9..3").is_err());
+/// ```
+pub fn hours(text: &str) -> Result<std::ops::Range<usize>, OptionError> {
+    let bad = || {
+        OptionError::new(
+            "--hours",
+            format!("--hours {text}: expected N or FROM..TO, record numbers from 1 (e.g. 1..24)"),
+        )
+    };
+    let num = |s: &str| s.trim().parse::<usize>().ok().filter(|&n| n >= 1);
+    let (a, b) = match text.split_once("..") {
+        Some((a, b)) => (num(a).ok_or_else(bad)?, num(b).ok_or_else(bad)?),
+        None => {
+            let n = num(text).ok_or_else(bad)?;
+            (n, n)
+        }
+    };
+    if b < a {
+        return Err(bad());
+    }
+    Ok(a - 1..b)
 }
 
 #[cfg(test)]

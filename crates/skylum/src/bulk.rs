@@ -191,7 +191,7 @@ impl BulkSample {
 }
 
 /// Bulk output as four columns (structure of arrays): what a caller with one array per
-/// quantity (numpy, a CSV writer) fills through [`evaluate_degrees`]. All four of one length.
+/// quantity (numpy, a CSV writer) fills through [`crate::field::evaluate_degrees`]. All four of one length.
 #[derive(Debug)]
 pub struct Columns<'a> {
     /// Luminance in cd/m^2; `NaN` for a sky without absolute luminance.
@@ -230,7 +230,7 @@ impl<'a> Columns<'a> {
     }
 }
 
-/// The first invalid direction of a degree input to [`evaluate_degrees`]: its index and the
+/// The first invalid direction of a degree input to [`crate::field::evaluate_degrees`]: its index and the
 /// error [`SkyDirection::from_degrees`] gives for it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BadDirection {

@@ -47,6 +47,8 @@
 //! the valid domain) and more than `1e-3` in `T` from the best. CIE ([`fit_cie`]): each of the
 //! 16 types with its optimal `Lz`; the runner-up is the second-best type.
 
+pub mod physical;
+
 use crate::angles::{SkyDirection, Sun};
 use crate::compare::DEFAULT_BANDS;
 use crate::error::Error;

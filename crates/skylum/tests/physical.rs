@@ -393,8 +393,8 @@ fn solar_disc_is_the_attenuated_beam() {
 /// minimum has no runner-up.
 #[test]
 fn fitting_a_physical_sky_recovers_its_aod() {
+    use skylum::fit::physical::{AodSearch, AOD_SCAN};
     use skylum::fit::{Measure, Search, Target};
-    use skylum::models::physical::fit::{AodSearch, AOD_SCAN};
     // A coarse resolution keeps the ~30 solves of the test short; target and fit share it.
     let coarse = Resolution {
         streams: 8,
@@ -467,8 +467,8 @@ fn computed_tables_are_their_own_stored_form() {
 /// unknown parameter name is refused with the list of those that can be freed.
 #[test]
 fn coordinate_descent_recovers_aod_and_ssa() {
+    use skylum::fit::physical::AodSearch;
     use skylum::fit::{Measure, Search, Target};
-    use skylum::models::physical::fit::AodSearch;
     let coarse = Resolution {
         streams: 6,
         layers: 16,

@@ -5,12 +5,9 @@ use crate::cli_error::CliError;
 use crate::commands::warn;
 use crate::direct_io::{DirectWriter, IoMode};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use skylum::models::perez_allweather::Clamps;
-use skylum::patches::SkyPatches;
-use skylum::weather::sky_matrix::{
-    sky_matrix, HourStatus, OutputUnits, SkyMatrixOptions, SkyShape, SolarPosition, SunMode,
-};
+use skylum::weather::sky_matrix::{sky_matrix, HourStatus, OutputUnits};
 use skylum_radiance::matrix::{MatrixFormat, MatrixHeader};
+use skylum_render::options::SkyMatrixArgs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -66,48 +63,6 @@ pub struct Args {
     io: String,
 }
 
-fn colour(flag: &str, text: &str, one_ok: bool) -> Result<[f64; 3], CliError> {
-    let bad = || {
-        CliError::input(format!(
-            "{flag} {text}: expected {}R,G,B with each value >= 0",
-            if one_ok { "one value or " } else { "" }
-        ))
-    };
-    let v: Vec<f64> = text
-        .split(',')
-        .map(|s| s.trim().parse::<f64>().map_err(|_| bad()))
-        .collect::<Result<_, _>>()?;
-    if v.iter().any(|x| !(x.is_finite() && *x >= 0.0)) {
-        return Err(bad());
-    }
-    match v.as_slice() {
-        [x] if one_ok => Ok([*x; 3]),
-        [r, g, b] => Ok([*r, *g, *b]),
-        _ => Err(bad()),
-    }
-}
-
-/// `N` or `FROM..TO` (1-based inclusive) into a 0-based half-open range.
-pub fn parse_hours(text: &str) -> Result<std::ops::Range<usize>, CliError> {
-    let bad = || {
-        CliError::input(format!(
-            "--hours {text}: expected N or FROM..TO, record numbers from 1 (e.g. 1..24)"
-        ))
-    };
-    let num = |s: &str| s.trim().parse::<usize>().ok().filter(|&n| n >= 1);
-    let (a, b) = match text.split_once("..") {
-        Some((a, b)) => (num(a).ok_or_else(bad)?, num(b).ok_or_else(bad)?),
-        None => {
-            let n = num(text).ok_or_else(bad)?;
-            (n, n)
-        }
-    };
-    if b < a {
-        return Err(bad());
-    }
-    Ok(a - 1..b)
-}
-
 // The weather readers bound a line as `eval` bounds its input lines (one limit for both).
 const _: () = assert!(skylum::weather::MAX_LINE_BYTES == crate::directions::MAX_LINE_BYTES);
 
@@ -120,66 +75,26 @@ fn check_output(path: &Path) -> Result<(), CliError> {
 
 pub fn run(args: Args) -> Result<(), CliError> {
     // Every option is checked before the weather file is read or any sky computed.
-    let patches =
-        SkyPatches::parse(&args.patches).map_err(|e| CliError::input(format!("--patches: {e}")))?;
-    let shape = if args.model.trim() == "perez" {
-        SkyShape::Perez
-    } else {
-        SkyShape::Model(crate::commands::parse_model(&args.model)?)
-    };
-    let units = match args.output_units.as_str() {
-        "radiance" => OutputUnits::Radiance,
-        "luminance" => OutputUnits::Luminance,
-        "solar" => OutputUnits::Solar,
-        u => {
-            return Err(CliError::input(format!(
-                "--output-units {u}: expected radiance, luminance or solar"
-            )))
-        }
-    };
+    let (patches, opts) = skylum_render::options::sky_matrix(&SkyMatrixArgs {
+        patches: &args.patches,
+        model: &args.model,
+        units: &args.output_units,
+        clamps: &args.clamps,
+        solar_position: &args.solar_position,
+        ground_reflectance: &args.ground_reflectance,
+        sky_colour: &args.sky_colour,
+        sky_only: args.sky_only,
+        sun_only: args.sun_only,
+        hours: args.hours.as_deref(),
+    })?;
+    let units = opts.units;
     let format = MatrixFormat::parse(&args.format).ok_or_else(|| {
         CliError::input(format!(
             "--format {}: expected ascii, float or double",
             args.format
         ))
     })?;
-    let clamps = match args.clamps.as_str() {
-        "radiance" => Clamps::Radiance,
-        "none" => Clamps::None,
-        c => {
-            return Err(CliError::input(format!(
-                "--clamps {c}: expected radiance or none"
-            )))
-        }
-    };
-    let solar_position = match args.solar_position.as_str() {
-        "radiance" => SolarPosition::Radiance,
-        "spa" => SolarPosition::Spa,
-        a => {
-            return Err(CliError::input(format!(
-                "--solar-position {a}: expected radiance or spa"
-            )))
-        }
-    };
-    let records = args.hours.as_deref().map(parse_hours).transpose()?;
     let io = IoMode::parse(&args.io).map_err(CliError::input)?;
-    let opts = SkyMatrixOptions {
-        shape,
-        sky: !args.sun_only,
-        sun: if args.sky_only {
-            SunMode::None
-        } else {
-            SunMode::Patches
-        },
-        units,
-        clamps,
-        solar_position,
-        ground_reflectance: colour("--ground-reflectance", &args.ground_reflectance, true)?,
-        sky_colour: colour("--sky-colour", &args.sky_colour, false)?,
-        sun_colour: [1.0; 3],
-        records,
-        kernel: Default::default(),
-    };
     check_output(&args.output)?;
     let file = std::fs::File::open(&args.weather).map_err(|e| {
         CliError::input(format!(

@@ -12,8 +12,9 @@ use crate::sun_args::{degrees, SunRangeArgs};
 use clap::ValueEnum;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use skylum::angles::Sun;
+use skylum::fit::physical::AodSearch;
 use skylum::fit::{fit_cie, fit_preetham, Candidate, Fit, Measure, Search, Target};
-use skylum::models::physical::{fit::AodSearch, Physical};
+use skylum::models::physical::Physical;
 use skylum::models::Model;
 use skylum::perez::PerezForm;
 use skylum_render::output::OutputSet;
@@ -339,7 +340,7 @@ fn physical_base(args: &Args) -> Result<Option<Physical>, CliError> {
         return Ok(None);
     }
     for k in &args.physical_fit {
-        if skylum::models::physical::fit::free(k).is_none() {
+        if skylum::fit::physical::free(k).is_none() {
             return Err(CliError::input(format!(
                 "--physical-fit {k}: expected aod, alpha, ssa or albedo (comma-separated)"
             )));
@@ -358,7 +359,7 @@ fn physical_base(args: &Args) -> Result<Option<Physical>, CliError> {
 fn physical_fit_text(args: &Args) -> String {
     let mut keys = vec!["aod at 550 nm over 0..2".to_string()];
     for k in &args.physical_fit {
-        if let Some(f) = skylum::models::physical::fit::free(k) {
+        if let Some(f) = skylum::fit::physical::free(k) {
             if f.key != "aod" {
                 keys.push(format!("{} over {}..{}", f.key, f.search.0, f.search.1));
             }

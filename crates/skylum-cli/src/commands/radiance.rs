@@ -5,12 +5,8 @@ use crate::cli_error::CliError;
 use crate::commands::{parse_model, warn};
 use crate::sun_args::SunArgs;
 use skylum::diagnostics::DiagnosticLog;
-use skylum_radiance::scene::{scene, SceneOptions};
+use skylum_radiance::scene::{scene, SceneOptions, DEFAULT_GROUND_REFLECTANCE};
 use std::path::PathBuf;
-
-/// The ground's reflectance under skies whose model has no ground albedo: 0.2, the value
-/// Radiance's gensky and gendaylit assume (their `-g` option's default).
-const DEFAULT_GROUND_REFLECTANCE: f64 = 0.2;
 
 #[derive(clap::Args, Debug)]
 pub struct Args {

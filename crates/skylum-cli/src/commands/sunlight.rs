@@ -4,7 +4,8 @@
 use crate::cli_error::CliError;
 use crate::commands::{parse_model, print, TextFormat};
 use crate::sun_args::SunArgs;
-use skylum::models::physical::atmosphere::{band_cmf, BANDS, BAND_WIDTH_NM, N_BANDS};
+use skylum::models::physical::atmosphere::{BANDS, N_BANDS};
+use skylum::models::physical::Sunlight;
 use skylum::models::Sky;
 use std::fmt::Write as _;
 
@@ -46,23 +47,8 @@ pub fn run(args: Args) -> Result<(), CliError> {
         )));
     };
     let s = skylum::models::physical::sunlight(ps);
-    let cmf = band_cmf();
-    let lum = |e: &[f64; N_BANDS]| -> f64 {
-        (0..N_BANDS)
-            .map(|b| 683.0 * BAND_WIDTH_NM * cmf[b][1] * e[b])
-            .sum()
-    };
-    let total = |e: &[f64; N_BANDS]| -> f64 { e.iter().sum::<f64>() * BAND_WIDTH_NM };
-    let interp = |e: &[f64; N_BANDS], nm: f64| {
-        let f = ((nm - BANDS[0].0) / 10.0).clamp(0.0, (N_BANDS - 1) as f64);
-        let i = (f.floor() as usize).min(N_BANDS - 2);
-        e[i] + (f - i as f64) * (e[i + 1] - e[i])
-    };
-    let rows = [
-        ("direct_normal", &s.direct_normal),
-        ("diffuse_horizontal", &s.diffuse_horizontal),
-        ("global_horizontal", &s.global_horizontal),
-    ];
+    let (total, lum, interp) = (Sunlight::irradiance, Sunlight::illuminance, Sunlight::at);
+    let rows = s.named();
     let out = match args.format {
         TextFormat::Text => {
             let mut o = format!(

@@ -58,6 +58,15 @@ __all__ = [
     "read_measured",
     "envmap",
     "figures",
+    "Sunlight",
+    "sunlight",
+    "SkyMatrix",
+    "daymtx",
+    "RadianceScene",
+    "radiance_scene",
+    "physical_precompute",
+    "physical_cache_dir",
+    "physical_cache_clear",
 ]
 
 __version__ = _skylum.__version__
@@ -750,3 +759,153 @@ def figures(out_dir: Union[str, "_os.PathLike[str]"], measured: Sequence[Union[s
     measured line of Fig. 3."""
     figs = _skylum._figures(_os.fspath(out_dir), [_os.fspath(m) for m in measured])
     return [Figure(*f) for f in figs]
+
+
+@_dataclass(frozen=True)
+class Sunlight:
+    """The sunlight of a physical sky at the ground, as ``skylum sunlight`` reports it: for
+    each of ``direct_normal``, ``diffuse_horizontal`` and ``global_horizontal`` a dict with
+    ``irradiance`` (W/m^2 over 360-830 nm), ``illuminance`` (lx) and ``spectral`` (W m^-2 nm^-1
+    per band, on ``wavelengths_nm``)."""
+
+    spec: str
+    wavelengths_nm: _np.ndarray
+    direct_normal: dict
+    diffuse_horizontal: dict
+    global_horizontal: dict
+
+
+def sunlight(
+    spec: str,
+    sun_zenith: Optional[float] = None,
+    sun_azimuth: Optional[float] = None,
+    *,
+    lat: Optional[float] = None,
+    lon: Optional[float] = None,
+    time: Union[str, _dt.datetime, None] = None,
+    sun_algorithm: str = "spa",
+) -> Sunlight:
+    """The direct normal, diffuse horizontal and global horizontal light of a physical sky
+    (``physical:...``): the direct beam along the sun's spherical path through the model's own
+    atmosphere, and the sky's radiance integrated over the upper hemisphere, cosine weighted
+    (``skylum sunlight``, by the same functions; its numbers bit for bit)."""
+    z, a = _sun_degrees(sun_zenith, sun_azimuth, lat, lon, time, sun_algorithm)
+    canon, wl, rows = _skylum._sunlight(spec, z, a)
+    parts = {
+        name: {"irradiance": irr, "illuminance": lum, "spectral": _np.asarray(e)}
+        for name, irr, lum, e in rows
+    }
+    return Sunlight(canon, _np.asarray(wl), **parts)
+
+
+@_dataclass(frozen=True)
+class SkyMatrix:
+    """A sky matrix (``skylum daymtx``): ``values`` of shape ``(patches, time steps, 3)``,
+    float32, row 0 the ground, in the units asked for; ``columns`` one dict per time step
+    (``line`` of the weather file, ``month``, ``day``, ``hour``, ``status``: ``sky``,
+    ``night``, ``missing`` or ``irreproducible``, ``dv_lx`` the sky's diffuse horizontal
+    illuminance, ``nv_lx`` the sun's direct normal illuminance)."""
+
+    values: _np.ndarray
+    columns: List[dict]
+
+
+def daymtx(
+    weather: Union[str, "_os.PathLike[str]"],
+    *,
+    patches: str = "tregenza",
+    model: str = "perez",
+    units: str = "radiance",
+    clamps: str = "radiance",
+    solar_position: str = "radiance",
+    ground_reflectance: Union[float, Sequence[float]] = 0.2,
+    sky_colour: Sequence[float] = (1.0, 1.0, 1.0),
+    sky_only: bool = False,
+    sun_only: bool = False,
+    hours: Optional[str] = None,
+) -> SkyMatrix:
+    """The sky matrix of a weather file (EnergyPlus ``.epw``, TMY3 ``.csv`` or Radiance
+    ``.wea``), as ``skylum daymtx`` computes it (Radiance ``gendaymtx``'s patches and Perez
+    sky, each option with the command line's meaning and default): a numpy array of patches x
+    hours x 3, for Python daylighting workflows (multiply by a daylight-coefficient matrix to
+    get a year of illuminance). ``hours``: ``"N"`` or ``"FROM..TO"``, 1-based."""
+    if sky_only and sun_only:
+        raise ValueError("sky_only and sun_only: give one of them")
+    g = ground_reflectance
+    g = str(float(g)) if isinstance(g, (int, float)) else ",".join(str(float(v)) for v in g)
+    c = ",".join(str(float(v)) for v in sky_colour)
+    flat, rows, cols, columns, raw = _skylum._daymtx(
+        _os.fspath(weather), patches, model, units, clamps, solar_position, g, c,
+        bool(sky_only), bool(sun_only), hours,
+    )
+    _warn(_diagnostics(raw))
+    keys = ("line", "month", "day", "hour", "status", "dv_lx", "nv_lx")
+    return SkyMatrix(flat.reshape(rows, cols, 3), [dict(zip(keys, c)) for c in columns])
+
+
+@_dataclass(frozen=True)
+class RadianceScene:
+    """A sky as a Radiance scene (``skylum radiance``): the scene description ``rad`` (a
+    ``brightdata`` glow sky, the sun as a ``source``, a glowing ground), the data file ``dat``
+    and the function file ``cal`` it names (``STEM.dat``, ``STEM.cal``), the sky's horizontal
+    illuminance (lx) and the sun's direct normal illuminance (lx, ``None`` for no sun)."""
+
+    rad: str
+    dat: str
+    cal: str
+    sky_illuminance: float
+    sun_dnv: Optional[float]
+
+    def write(self, path: Union[str, "_os.PathLike[str]"]) -> None:
+        """Writes ``PATH`` (the ``.rad``) with its ``.dat`` and ``.cal`` beside it."""
+        base, _ = _os.path.splitext(_os.fspath(path))
+        for ext, text in (("dat", self.dat), ("cal", self.cal), ("rad", self.rad)):
+            with open(f"{base}.{ext}", "w", encoding="utf-8") as f:
+                f.write(text)
+
+
+def radiance_scene(
+    spec: str,
+    sun_zenith: Optional[float] = None,
+    sun_azimuth: Optional[float] = None,
+    *,
+    lat: Optional[float] = None,
+    lon: Optional[float] = None,
+    time: Union[str, _dt.datetime, None] = None,
+    sun_algorithm: str = "spa",
+    sun_dnv: Optional[float] = None,
+    ground_reflectance: Optional[float] = None,
+    resolution: float = 1.0,
+    stem: str = "sky",
+) -> RadianceScene:
+    """A sky with an absolute level as a Radiance scene, as ``skylum radiance`` writes it: the
+    sun's direct normal illuminance ``sun_dnv`` (lx) and the ground's reflectance default to
+    the model's own (Preetham's attenuated sun, the physical sky's direct beam and albedo, the
+    Perez efficacy of ``perez:dni=...``; else no sun and 0.2); ``resolution`` the data grid's
+    step in degrees; ``stem`` the name of the ``.dat``/``.cal`` files the scene refers to."""
+    z, a = _sun_degrees(sun_zenith, sun_azimuth, lat, lon, time, sun_algorithm)
+    rad, dat, cal, e, dnv = _skylum._radiance_scene(
+        spec, z, a, _float_or_none("sun_dnv", sun_dnv),
+        _float_or_none("ground_reflectance", ground_reflectance), float(resolution), str(stem),
+    )
+    return RadianceScene(rad, dat, cal, e, dnv)
+
+
+def physical_precompute(spec: str = "physical", cache_dir: Union[str, "_os.PathLike[str]", None] = None) -> dict:
+    """Precomputes the physical sky's tables of ``spec`` (every sun angle) into the cache
+    (``skylum physical precompute``): later skies of that atmosphere, in Python, the command
+    line and the viewer alike, take them from there. Returns ``path``, ``seconds``, ``bytes``."""
+    path, secs, n = _skylum._physical_precompute(spec, None if cache_dir is None else _os.fspath(cache_dir))
+    return {"path": path, "seconds": secs, "bytes": n}
+
+
+def physical_cache_dir(cache_dir: Union[str, "_os.PathLike[str]", None] = None) -> Optional[str]:
+    """The physical-table cache directory: ``cache_dir``, else ``$SKYLUM_CACHE_DIR``, else the
+    platform's cache folder (``~/.cache/skylum`` on Linux); ``None`` when none is known."""
+    return _skylum._physical_cache_dir(None if cache_dir is None else _os.fspath(cache_dir))
+
+
+def physical_cache_clear(cache_dir: Union[str, "_os.PathLike[str]", None] = None) -> int:
+    """Removes the physical sky's table files from the cache (``skylum physical cache clear``);
+    returns how many."""
+    return _skylum._physical_cache_clear(None if cache_dir is None else _os.fspath(cache_dir))

@@ -2,7 +2,7 @@
 
 import datetime
 import os
-from typing import Dict, List, Literal, Optional, Sequence, Tuple, Union, overload
+from typing import Any, Dict, List, Literal, Optional, Sequence, Tuple, Union, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -244,3 +244,66 @@ class Figure:
     diagnostics: List[str]
 
 def figures(out_dir: _Path, measured: Sequence[_Path] = ()) -> List[Figure]: ...
+
+class Sunlight:
+    spec: str
+    wavelengths_nm: npt.NDArray[np.float64]
+    direct_normal: Dict[str, Any]
+    diffuse_horizontal: Dict[str, Any]
+    global_horizontal: Dict[str, Any]
+
+def sunlight(
+    spec: str,
+    sun_zenith: Optional[float] = None,
+    sun_azimuth: Optional[float] = None,
+    *,
+    lat: Optional[float] = None,
+    lon: Optional[float] = None,
+    time: Optional[_Time] = None,
+    sun_algorithm: Literal["spa", "preetham"] = "spa",
+) -> Sunlight: ...
+
+class SkyMatrix:
+    values: npt.NDArray[np.float32]
+    columns: List[Dict[str, Any]]
+
+def daymtx(
+    weather: Union[str, "os.PathLike[str]"],
+    *,
+    patches: str = "tregenza",
+    model: str = "perez",
+    units: Literal["radiance", "luminance", "solar"] = "radiance",
+    clamps: Literal["radiance", "none"] = "radiance",
+    solar_position: Literal["radiance", "spa"] = "radiance",
+    ground_reflectance: Union[float, Sequence[float]] = 0.2,
+    sky_colour: Sequence[float] = (1.0, 1.0, 1.0),
+    sky_only: bool = False,
+    sun_only: bool = False,
+    hours: Optional[str] = None,
+) -> SkyMatrix: ...
+
+class RadianceScene:
+    rad: str
+    dat: str
+    cal: str
+    sky_illuminance: float
+    sun_dnv: Optional[float]
+    def write(self, path: Union[str, "os.PathLike[str]"]) -> None: ...
+
+def radiance_scene(
+    spec: str,
+    sun_zenith: Optional[float] = None,
+    sun_azimuth: Optional[float] = None,
+    *,
+    lat: Optional[float] = None,
+    lon: Optional[float] = None,
+    time: Optional[_Time] = None,
+    sun_algorithm: Literal["spa", "preetham"] = "spa",
+    sun_dnv: Optional[float] = None,
+    ground_reflectance: Optional[float] = None,
+    resolution: float = 1.0,
+    stem: str = "sky",
+) -> RadianceScene: ...
+def physical_precompute(spec: str = "physical", cache_dir: Union[str, "os.PathLike[str]", None] = None) -> Dict[str, Any]: ...
+def physical_cache_dir(cache_dir: Union[str, "os.PathLike[str]", None] = None) -> Optional[str]: ...
+def physical_cache_clear(cache_dir: Union[str, "os.PathLike[str]", None] = None) -> int: ...

@@ -22,7 +22,7 @@
 //! negative irradiance or illuminance, or one above the plausible bound
 //! ([`super::MAX_PLAUSIBLE_IRRADIANCE_W_M2`], [`super::MAX_PLAUSIBLE_ILLUMINANCE_LX`]); records
 //! out of time order or repeated, and a year that changes within a month
-//! ([`super::TimeOrder`]). The missing-value markers are read as missing as EnergyPlus reads
+//! (`TimeOrder` in the weather module). The missing-value markers are read as missing as EnergyPlus reads
 //! them: an irradiance `>= 9999`, an illuminance `>= 999900`, a dew point `>= 99.9`.
 
 use super::{

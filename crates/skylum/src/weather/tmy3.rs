@@ -17,7 +17,7 @@
 //! `01:00..24:00` (the manual's hours end on the hour); a number that is not one; a negative
 //! irradiance or illuminance, or one above the plausible bound
 //! ([`super::MAX_PLAUSIBLE_IRRADIANCE_W_M2`], [`super::MAX_PLAUSIBLE_ILLUMINANCE_LX`]); rows out
-//! of time order or repeated, and a year that changes within a month ([`super::TimeOrder`]).
+//! of time order or repeated, and a year that changes within a month (`TimeOrder` in the weather module).
 
 use super::{
     check_date, check_leap_day, field_value, illuminance, irradiance, shown_text, Lines, Problem,

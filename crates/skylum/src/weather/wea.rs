@@ -24,7 +24,7 @@
 //! five fields; a date that is not in the calendar; an hour outside `0..=24`; a number that is
 //! not one; a negative irradiance or illuminance, or one above the plausible bound
 //! ([`super::MAX_PLAUSIBLE_IRRADIANCE_W_M2`], [`super::MAX_PLAUSIBLE_ILLUMINANCE_LX`]; a `.wea`
-//! has no missing-value marker); rows out of time order or repeated ([`super::TimeOrder`]: a
+//! has no missing-value marker); rows out of time order or repeated (`TimeOrder` in the weather module: a
 //! file of several years goes from December 31 back to January 1).
 
 use super::{

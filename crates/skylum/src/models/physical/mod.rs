@@ -30,7 +30,6 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod atmosphere;
-pub mod fit;
 pub mod solver;
 pub mod tables;
 
@@ -1035,6 +1034,40 @@ pub struct Sunlight {
     pub diffuse_horizontal: [f64; N_BANDS],
     /// `direct_normal cos theta_s + diffuse_horizontal`.
     pub global_horizontal: [f64; N_BANDS],
+}
+
+impl Sunlight {
+    /// The three quantities with their names: `direct_normal`, `diffuse_horizontal`,
+    /// `global_horizontal` (what `skylum sunlight` prints, in this order).
+    pub fn named(&self) -> [(&'static str, &[f64; N_BANDS]); 3] {
+        [
+            ("direct_normal", &self.direct_normal),
+            ("diffuse_horizontal", &self.diffuse_horizontal),
+            ("global_horizontal", &self.global_horizontal),
+        ]
+    }
+
+    /// Irradiance over the bands (360-830 nm), W/m^2: `sum E_b x 10 nm`.
+    pub fn irradiance(e: &[f64; N_BANDS]) -> f64 {
+        e.iter().sum::<f64>() * BAND_WIDTH_NM
+    }
+
+    /// Illuminance, lx: `683 lm/W x sum ybar_b E_b x 10 nm`, with the bands' colour-matching
+    /// weights ([`atmosphere::band_cmf`], the sky's own).
+    pub fn illuminance(e: &[f64; N_BANDS]) -> f64 {
+        let cmf = band_cmf();
+        (0..N_BANDS)
+            .map(|b| LUMINOUS_EFFICACY * BAND_WIDTH_NM * cmf[b][1] * e[b])
+            .sum()
+    }
+
+    /// Spectral irradiance at `nm` (W m^-2 nm^-1), linear between band centres (within
+    /// [`SPECTRA`]'s range; check wavelengths with [`crate::models::Spectra::check`]).
+    pub fn at(e: &[f64; N_BANDS], nm: f64) -> f64 {
+        let f = ((nm - atmosphere::FIRST_BAND_NM) / BAND_WIDTH_NM).clamp(0.0, (N_BANDS - 1) as f64);
+        let i = (f.floor() as usize).min(N_BANDS - 2);
+        e[i] + (f - i as f64) * (e[i + 1] - e[i])
+    }
 }
 
 /// The sunlight of a physical sky: the direct beam along the sun's spherical path, and the

@@ -17,9 +17,9 @@
 //! and more absorption can look alike), so such a fit says which atmosphere explains the scan
 //! best, not that each value was measured.
 
-use super::{Physical, PhysicalSky};
 use crate::error::Error;
 use crate::fit::{score, Candidate, Fit, Measure, Search, Target};
+use crate::models::physical::{Physical, PhysicalSky};
 use crate::models::{Model, Sky};
 
 /// The interval searched.
