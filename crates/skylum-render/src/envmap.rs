@@ -1577,7 +1577,7 @@ mod tests {
 
     #[test]
     fn exr_read_back_holds_the_direct_evaluation() {
-        // Issue 6: an EXR written by skylum, read back through the image crate, holds the values
+        // An EXR written by skylum, read back through the image crate, holds the values
         // of a direct evaluation at sampled pixels.
         let sky = sky("preetham:T=2.5", 40.0, 135.0);
         let o = opts(Layout::Equirect, 256, 128);
@@ -1641,7 +1641,7 @@ mod tests {
 
     #[test]
     fn sun_energy_is_radiance_times_solid_angle() {
-        // Issue 6: the disc's energy in the map, sum (pixel - sky) x pixel solid angle, matches its
+        // The disc's energy in the map, sum (pixel - sky) x pixel solid angle, matches its
         // radiance times its solid angle; at a fine and at a coarse resolution, at a high sun.
         for (w, h, sz) in [(2048, 1024, 40.0), (64, 32, 40.0), (512, 256, 0.1)] {
             let s = Sun::from_degrees(sz, 135.0).unwrap();
@@ -1810,7 +1810,6 @@ mod tests {
 
     #[test]
     fn exr_bytes_repeat_and_attributes_are_in_name_order() {
-        // Issue 10 item 14.
         let sky = sky("preetham:T=2.5", 40.0, 135.0);
         let o = opts(Layout::Equirect, 64, 32);
         let map = render(&sky, "preetham:T=2.5", None, &o).unwrap();
@@ -1869,7 +1868,7 @@ mod tests {
 
     #[test]
     fn writers_stream_in_bounded_strips() {
-        // Issue 10 item 9: a 32768 x 32768 map allocated 12.9 GB and aborted. The writers now
+        // A 32768 x 32768 map allocated 12.9 GB and aborted. The writers now
         // ask for at most 32 rows at a time and hold about STRIP_PIXELS pixels: here a 2048 x
         // 2048 source (4 Mpixel, 4 strips) is written in bands and reads back exactly.
         for c in [Compression::None, Compression::Zip, Compression::Piz] {
@@ -1909,7 +1908,6 @@ mod tests {
 
     #[test]
     fn a_non_finite_pixel_is_refused_and_nothing_written() {
-        // Issue 10 item 11.
         let s = sky("preetham:T=2.5", 40.0, 135.0);
         let o = opts(Layout::Equirect, 64, 32);
         let mut map = render(&s, "preetham:T=2.5", None, &o).unwrap();
@@ -1943,7 +1941,7 @@ mod tests {
 
     #[test]
     fn a_failed_write_is_a_write_error() {
-        // Issue 10 items 7/10: a write that fails late is EnvMapError::Write (the CLI's status 1
+        // A write that fails late is EnvMapError::Write (the CLI's status 1
         // through From<RenderError>), not a refusal of the input.
         let s = sky("preetham:T=2.5", 40.0, 135.0);
         let map = render(&s, "p", None, &opts(Layout::Equirect, 16, 8)).unwrap();
@@ -1960,7 +1958,6 @@ mod tests {
 
     #[test]
     fn units_follow_the_sky_scale() {
-        // Issue 10 items 11 and 18.
         let rel = sky("cie:type=12", 40.0, 0.0);
         let mut o = opts(Layout::Equirect, 64, 32);
         o.encoding = Encoding::Grey;
@@ -2006,7 +2003,7 @@ mod tests {
 
     #[test]
     fn a_d65_sky_is_neutral() {
-        // Issue 10 item 18: one D65 for the sky's white and the encoding's.
+        // One D65 for the sky's white and the encoding's.
         let sky = sky("cie:type=12,Lz=5000", 40.0, 0.0);
         let mut o = opts(Layout::Equirect, 64, 32);
         o.units = Units::Luminance;

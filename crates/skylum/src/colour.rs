@@ -621,7 +621,7 @@ mod tests {
 
     #[test]
     fn one_d65_white_encodes_neutral() {
-        // Issue 10 item 18: the sky's D65 and the encoding's are one constant, and the matrix
+        // The sky's D65 and the encoding's are one constant, and the matrix
         // sends it to R = G = B.
         assert_eq!(White::D65.chromaticity(), SRGB_WHITE);
         let [x, y] = D65_XY;
@@ -647,7 +647,7 @@ mod tests {
 
     #[test]
     fn daylight_basis_reproduces_d65() {
-        // The basis weighted for D65's chromaticity gives back that chromaticity (issue 6).
+        // The basis weighted for D65's chromaticity gives back that chromaticity.
         let [x, y] = daylight_relative(0.3127, 0.3290).chromaticity();
         assert!(close(x, 0.3127, 2e-4), "x {x}");
         assert!(close(y, 0.3290, 2e-4), "y {y}");

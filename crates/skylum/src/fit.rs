@@ -903,7 +903,7 @@ mod tests {
     fn zenith_error_against_cie_12_follows_the_review() {
         // Zotti et al. 2007 compare relative maps (each sky divided by its zenith): against CIE
         // type 12 the best Preetham T is then about 3.0 / 2.7 / 2.5 / 2.35 / 2.25 / 2.2 at sun
-        // zenith 20..70 deg (issue 10), where the free-scale error gives 2.57 ... 2.19.
+        // zenith 20..70 deg, where the free-scale error gives 2.57 ... 2.19.
         let expect = [3.0, 2.7, 2.5, 2.35, 2.25, 2.2];
         let mut free = Vec::new();
         for (k, z) in [20.0, 30.0, 40.0, 50.0, 60.0, 70.0].iter().enumerate() {

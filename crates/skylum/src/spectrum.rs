@@ -106,7 +106,7 @@ mod tests {
 
     #[test]
     fn sky_spectra_integrate_back_to_luminance_and_chromaticity() {
-        // Issue 6: the spectrum of a sky direction integrates back to that direction's luminance
+        // The spectrum of a sky direction integrates back to that direction's luminance
         // and chromaticity to 0.5 %.
         for (t, sz) in [(2.0, 30.0), (3.0, 60.0), (6.0, 75.0), (2.4, 10.0)] {
             let sky = Model::parse(&format!("preetham:T={t}"))

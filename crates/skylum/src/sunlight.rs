@@ -394,7 +394,7 @@ mod tests {
 
     #[test]
     fn disc_energy_is_radiance_times_solid_angle() {
-        // Issue 6: integrate the disc's radiance numerically over a patch of sky around the sun
+        // Integrate the disc's radiance numerically over a patch of sky around the sun
         // (midpoint rule in polar coordinates about the sun, well resolved) and compare with
         // L x solid angle.
         let sun = Sun::from_degrees(40.0, 120.0).unwrap();
