@@ -67,6 +67,11 @@ pub fn catalogue_json() -> Value {
                 "parameters": m.params.iter().map(|p| serde_json::json!({
                     "key": p.key, "unit": p.unit, "default": p.default,
                     "valid": p.valid, "description": p.description,
+                    "domain": domain_json(&p.domain),
+                    "slider": p.slider.map(|s| serde_json::json!({
+                        "min": s.min, "max": s.max, "step": s.step, "log": s.log,
+                    })),
+                    "required": p.required,
                 })).collect::<Vec<_>>(),
                 "notes": m.notes,
                 "spectra": m.spectra.map(|s| serde_json::json!({
@@ -76,6 +81,24 @@ pub fn catalogue_json() -> Value {
         })
         .collect::<Vec<_>>()
         .into()
+}
+
+/// A parameter's domain as JSON: `{"kind": "number", "min", "min_open", "max", "max_open",
+/// "integer"}` (`null` for no bound) or `{"kind": "choice", "choices": [...]}`.
+fn domain_json(d: &skylum::models::Domain) -> Value {
+    match *d {
+        skylum::models::Domain::Number {
+            min,
+            min_open,
+            max,
+            max_open,
+            integer,
+        } => serde_json::json!({
+            "kind": "number", "min": min, "min_open": min_open, "max": max,
+            "max_open": max_open, "integer": integer,
+        }),
+        skylum::models::Domain::Choice(c) => serde_json::json!({"kind": "choice", "choices": c}),
+    }
 }
 
 /// A fitted candidate as JSON: `spec`, `error`, `scale` (what `skylum fit --format json` prints).

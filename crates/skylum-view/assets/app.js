@@ -11,34 +11,6 @@
   // A random id per page load: the server drops superseded work per (client, slot).
   const CLIENT = Math.random().toString(36).slice(2, 10) + Date.now().toString(36);
 
-  // Slider ranges where a parameter's valid range is open-ended or too wide for a slider (the
-  // field beside each slider accepts any value; the server validates). `log`: logarithmic slider.
-  const HINTS = {
-    "preetham.T": { min: 1, max: 12, step: 0.01 },
-    "preetham-cie.T": { min: 1, max: 12, step: 0.01 },
-    "cie.Lz": { min: 100, max: 50000, log: true },
-    "cie.Dv": { min: 1000, max: 120000, log: true },
-    "cie.DvEv": { min: 0.01, max: 1, log: true },
-    "cie.Tv": { min: 1.5, max: 10, step: 0.05 },
-    "cie.solar_constant": { min: 120, max: 140, step: 0.1 },
-    "perez.epsilon": { min: 1, max: 12, step: 0.01 },
-    "perez.delta": { min: 0.01, max: 0.6, step: 0.005 },
-    "perez.Dv": { min: 1000, max: 120000, log: true },
-    "perez.dni": { min: 0, max: 1100, step: 1 },
-    "perez.dhi": { min: 1, max: 700, step: 1 },
-    "perez.dnv": { min: 0, max: 120000, step: 100 },
-    "perez.dhv": { min: 100, max: 80000, log: true },
-    "physical.aod": { min: 0, max: 2, step: 0.005 },
-    "physical.T": { min: 1, max: 20, step: 0.05 },
-    "physical.ozone": { min: 0, max: 600, step: 5 },
-    "physical.altitude": { min: 0, max: 5000, step: 10 },
-    "physical.aerosol_height": { min: 100, max: 10000, step: 50 },
-  };
-
-  // Parameters a model cannot do without (no checkbox to leave them out). For a model not listed
-  // here, the parameters its catalogue example gives count as required.
-  const REQUIRED = new Set(["preetham.T", "preetham-cie.T", "cie.type", "hosek.T", "hosek.albedo"]);
-  const KNOWN_MODELS = new Set(["preetham", "preetham-cie", "cie", "perez", "hosek", "physical"]);
 
   const $ = (sel, root = document) => root.querySelector(sel);
   const el = (tag, attrs = {}, ...kids) => {
@@ -110,35 +82,20 @@
     pairs.length ? `${name}:${pairs.map(([k, v]) => `${k}=${v}`).join(",")}` : name;
 
   /**
-   * A parameter's `valid` text from the catalogue, read as a slider range or a set of choices:
-   * "integer 1..=16", "0..=1", "-90..=40", ">= 1 (...)", "> 0, <= 1367 E0", "paper | code".
+   * A parameter's typed domain from the catalogue (`skylum models --format json`): a set of
+   * choices, or a numeric range with its open bounds and whether it takes integers only.
    */
-  function parseValid(valid) {
-    const v = valid.trim();
-    const choice = /^([A-Za-z][\w-]*(?:\s*\|\s*[A-Za-z][\w-]*)+)/.exec(v);
-    if (choice) return { choices: choice[1].split("|").map((s) => s.trim()) };
-    const num = "(-?\\d+(?:\\.\\d+)?(?:e-?\\d+)?)";
-    const out = { integer: /^integer\b/.test(v), min: null, max: null, minOpen: false };
-    let m = new RegExp(`${num}\\s*\\.\\.=?\\s*${num}`).exec(v);
-    if (m) {
-      out.min = Number(m[1]);
-      out.max = Number(m[2]);
-      return out;
-    }
-    m = new RegExp(`(>=|>)\\s*${num}`).exec(v);
-    if (m) {
-      out.min = Number(m[2]);
-      out.minOpen = m[1] === ">";
-    }
-    m = new RegExp(`(<=|<)\\s*${num}`).exec(v);
-    if (m) out.max = Number(m[2]);
-    return out;
+  function domainOf(p) {
+    const d = p.domain;
+    if (d.kind === "choice") return { choices: d.choices };
+    return { integer: d.integer, min: d.min, max: d.max, minOpen: d.min_open };
   }
 
   /** The slider of one numeric parameter: its range, step and scale. */
-  function sliderOf(model, p) {
-    const parsed = parseValid(p.valid);
-    const hint = HINTS[`${model}.${p.key}`] || {};
+  function sliderOf(p) {
+    const parsed = domainOf(p);
+    // The catalogue's slider where the domain is open-ended or too wide for one.
+    const hint = p.slider || {};
     let min = hint.min ?? parsed.min ?? 0;
     let max = hint.max ?? parsed.max ?? (min + 10);
     if (parsed.minOpen && min <= parsed.min) min = parsed.min + (hint.log ? 1e-3 : (max - parsed.min) / 1000);
@@ -586,7 +543,7 @@
     const m = byName.get(name);
     if (!m) return;
     for (const p of m.parameters) {
-      const parsed = parseValid(p.valid);
+      const parsed = domainOf(p);
       const id = `s${i}-${p.key}`;
       const title = `${p.description}\nvalid: ${p.valid}${p.default !== null ? `\ndefault: ${p.default}` : ""}`;
       const pname = el("label", { class: "pname", for: id, title });
@@ -599,9 +556,8 @@
         select.addEventListener("change", () => formChanged(i));
         c.rows.set(p.key, { kind: "choice", root, select, p });
       } else {
-        const sl = sliderOf(name, p);
-        const inExample = parseSpec(m.example).pairs.some(([k]) => k === p.key);
-        const required = REQUIRED.has(`${name}.${p.key}`) || (!KNOWN_MODELS.has(name) && inExample);
+        const sl = sliderOf(p);
+        const required = p.required;
         const optional = p.default === null && !required;
         let use = null;
         if (optional) {

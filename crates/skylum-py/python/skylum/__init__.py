@@ -340,7 +340,10 @@ def models() -> List[dict]:
     """Every model with its parameters, units, defaults, valid ranges and sources, as
     ``skylum models --format json`` prints it: a list of dicts with ``name``, ``summary``,
     ``source``, ``colour``, ``example``, ``parameters`` (dicts with ``key``, ``unit``,
-    ``default``, ``valid``, ``description``), ``notes`` and ``spectra`` (``None``, or a dict
+    ``default``, ``valid``, ``description``, and typed: ``domain``, a dict with ``kind``
+    ``"number"`` (``min``, ``min_open``, ``max``, ``max_open``, ``integer``) or ``"choice"``
+    (``choices``); ``slider``, the range a form's slider should span, or ``None``; ``required``),
+    ``notes`` and ``spectra`` (``None``, or a dict
     with ``first_nm``, ``last_nm`` and ``source`` for models with spectra of their own)."""
     return _json.loads(_skylum._models())
 

@@ -36,8 +36,79 @@ pub struct ParamInfo {
     pub default: Option<&'static str>,
     /// What is valid, in words.
     pub valid: &'static str,
+    /// What is valid, typed: what front ends build their forms from (the spec parser holds
+    /// the same bounds; a test checks the two agree at every bound).
+    pub domain: Domain,
+    /// The part of the domain a slider should span, where the domain is open-ended or too wide
+    /// for one (`None`: the domain itself).
+    pub slider: Option<Slider>,
+    /// Whether every spec of the model must give it (no default, no alternative).
+    pub required: bool,
     /// What the parameter means, and its source.
     pub description: &'static str,
+}
+
+/// The values a parameter takes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Domain {
+    /// A number between `min` and `max` (`None`: unbounded on that side; `*_open`: the bound
+    /// itself excluded), an integer where `integer`. Bounds that depend on other parameters
+    /// (Perez's `1367 E0` of the day of year) are left unbounded here and said in `valid`.
+    Number {
+        /// Lower bound.
+        min: Option<f64>,
+        /// Whether the lower bound is excluded.
+        min_open: bool,
+        /// Upper bound.
+        max: Option<f64>,
+        /// Whether the upper bound is excluded.
+        max_open: bool,
+        /// Whether only integers are valid.
+        integer: bool,
+    },
+    /// One of these words.
+    Choice(&'static [&'static str]),
+}
+
+impl Domain {
+    /// Whether `v` lies in a numeric domain (`false` for a choice).
+    ///
+    /// ```
+    /// use skylum::models::Model;
+    /// let t = Model::parse("preetham:T=3")?.info().params[0].domain;
+    /// assert!(t.contains(1.0) && !t.contains(0.999));
+    /// # Ok::<(), skylum::Error>(())
+    /// ```
+    pub fn contains(&self, v: f64) -> bool {
+        match *self {
+            Domain::Number {
+                min,
+                min_open,
+                max,
+                max_open,
+                integer,
+            } => {
+                v.is_finite()
+                    && min.is_none_or(|m| if min_open { v > m } else { v >= m })
+                    && max.is_none_or(|m| if max_open { v < m } else { v <= m })
+                    && (!integer || v.fract() == 0.0)
+            }
+            Domain::Choice(_) => false,
+        }
+    }
+}
+
+/// Where a front end's slider for a parameter runs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Slider {
+    /// Left end.
+    pub min: f64,
+    /// Right end.
+    pub max: f64,
+    /// Step (`None`: a front end's choice, about 1/400 of the span).
+    pub step: Option<f64>,
+    /// Logarithmic.
+    pub log: bool,
 }
 
 /// A model's description.
@@ -117,6 +188,20 @@ const PREETHAM_PARAMS: &[ParamInfo] = &[
         unit: "",
         default: None,
         valid: ">= 1 (fitted 2..6; diagnostics outside 2..6 and from 10)",
+        domain: Domain::Number {
+            min: Some(1.0),
+            min_open: false,
+            max: None,
+            max_open: false,
+            integer: false,
+        },
+        slider: Some(Slider {
+            min: 1.0,
+            max: 12.0,
+            step: Some(0.01),
+            log: false,
+        }),
+        required: true,
         description: "turbidity T = (tau_m + tau_h) / tau_m (Preetham et al. 1999, section 3)",
     },
     ParamInfo {
@@ -124,6 +209,9 @@ const PREETHAM_PARAMS: &[ParamInfo] = &[
         unit: "",
         default: Some("paper"),
         valid: "paper | code",
+        domain: Domain::Choice(&["paper", "code"]),
+        slider: None,
+        required: false,
         description: "Perez coefficients and zenith chromaticity matrices: the paper's 4-digit \
                       set (appendix A.2) or the original sample code's 5-digit set",
     },
@@ -142,6 +230,15 @@ const CIE_PARAMS: &[ParamInfo] = &[
         unit: "",
         default: None,
         valid: "integer 1..=16",
+        domain: Domain::Number {
+            min: Some(1.0),
+            min_open: false,
+            max: Some(16.0),
+            max_open: false,
+            integer: true,
+        },
+        slider: None,
+        required: true,
         description: "ISO 15469:2004 / CIE S 011/E:2003 sky type (see `skylum cie-types`); \
                       16 is the traditional overcast sky of Moon & Spencer, eq. (6)",
     },
@@ -150,6 +247,20 @@ const CIE_PARAMS: &[ParamInfo] = &[
         unit: "cd/m^2",
         default: None,
         valid: "> 0",
+        domain: Domain::Number {
+            min: Some(0.0),
+            min_open: true,
+            max: None,
+            max_open: false,
+            integer: false,
+        },
+        slider: Some(Slider {
+            min: 100.0,
+            max: 50000.0,
+            step: None,
+            log: true,
+        }),
+        required: false,
         description: "zenith luminance, given directly",
     },
     ParamInfo {
@@ -157,6 +268,20 @@ const CIE_PARAMS: &[ParamInfo] = &[
         unit: "lx",
         default: None,
         valid: "> 0",
+        domain: Domain::Number {
+            min: Some(0.0),
+            min_open: true,
+            max: None,
+            max_open: false,
+            integer: false,
+        },
+        slider: Some(Slider {
+            min: 1000.0,
+            max: 120000.0,
+            step: None,
+            log: true,
+        }),
+        required: false,
         description: "diffuse horizontal illuminance; Lz = Dv / int (L/Lz) cos Z dw (exact \
                       integral, default) or by Kittler-Darula eq. 12 with zenith=kd",
     },
@@ -165,6 +290,9 @@ const CIE_PARAMS: &[ParamInfo] = &[
         unit: "",
         default: Some("integral"),
         valid: "integral | kd (only with Dv)",
+        domain: Domain::Choice(&["integral", "kd"]),
+        slider: None,
+        required: false,
         description: "how Dv becomes Lz: the exact integral of the ISO distribution, or \
                       Kittler & Darula eq. 12 with Ev = solar_constant sin(altitude) (eq. 11)",
     },
@@ -173,6 +301,20 @@ const CIE_PARAMS: &[ParamInfo] = &[
         unit: "",
         default: None,
         valid: "> 0",
+        domain: Domain::Number {
+            min: Some(0.0),
+            min_open: true,
+            max: None,
+            max_open: false,
+            integer: false,
+        },
+        slider: Some(Slider {
+            min: 0.01,
+            max: 1.0,
+            step: None,
+            log: true,
+        }),
+        required: false,
         description: "ratio Dv/Ev of diffuse to extraterrestrial horizontal illuminance; \
                       Lz by Kittler & Darula eq. 12 (types 1..15)",
     },
@@ -181,6 +323,20 @@ const CIE_PARAMS: &[ParamInfo] = &[
         unit: "",
         default: None,
         valid: "> 0; types 11, 12, 13 only",
+        domain: Domain::Number {
+            min: Some(0.0),
+            min_open: true,
+            max: None,
+            max_open: false,
+            integer: false,
+        },
+        slider: Some(Slider {
+            min: 1.5,
+            max: 10.0,
+            step: Some(0.05),
+            log: false,
+        }),
+        required: false,
         description: "luminous turbidity; Lz by Kittler & Darula eq. 13 (A1, A2 published for \
                       types 11-13 only)",
     },
@@ -189,6 +345,20 @@ const CIE_PARAMS: &[ParamInfo] = &[
         unit: "klx",
         default: Some("133.8"),
         valid: "> 0",
+        domain: Domain::Number {
+            min: Some(0.0),
+            min_open: true,
+            max: None,
+            max_open: false,
+            integer: false,
+        },
+        slider: Some(Slider {
+            min: 120.0,
+            max: 140.0,
+            step: Some(0.1),
+            log: false,
+        }),
+        required: false,
         description: "luminous solar constant of eq. 11: 133.8 (CIE 85, used by Kittler & \
                       Darula; default), 133.334 (Darula, Kittler & Gueymard 2005), 127.5 (IES, \
                       Radiance gendaylit)",
@@ -213,6 +383,20 @@ const PEREZ_PARAMS: &[ParamInfo] = &[
         unit: "",
         default: None,
         valid: ">= 1 (with delta; diagnostics above 12.01)",
+        domain: Domain::Number {
+            min: Some(1.0),
+            min_open: false,
+            max: None,
+            max_open: false,
+            integer: false,
+        },
+        slider: Some(Slider {
+            min: 1.0,
+            max: 12.0,
+            step: Some(0.01),
+            log: false,
+        }),
+        required: false,
         description: "sky clearness (Perez et al. 1990 eq. 1); its bin (1.065, 1.23, 1.5, 1.95, \
                       2.8, 4.5, 6.2) selects the coefficient row of Perez et al. 1993 table 1",
     },
@@ -221,6 +405,20 @@ const PEREZ_PARAMS: &[ParamInfo] = &[
         unit: "",
         default: None,
         valid: "> 0 (with epsilon; diagnostics outside 0.01..0.6)",
+        domain: Domain::Number {
+            min: Some(0.0),
+            min_open: true,
+            max: None,
+            max_open: false,
+            integer: false,
+        },
+        slider: Some(Slider {
+            min: 0.01,
+            max: 0.6,
+            step: Some(0.005),
+            log: false,
+        }),
+        required: false,
         description: "sky brightness Delta = Dh m / (1367 W/m^2 E0) (Perez et al. 1990 eq. 2)",
     },
     ParamInfo {
@@ -228,6 +426,20 @@ const PEREZ_PARAMS: &[ParamInfo] = &[
         unit: "lx",
         default: None,
         valid: "> 0 (only with epsilon, delta)",
+        domain: Domain::Number {
+            min: Some(0.0),
+            min_open: true,
+            max: None,
+            max_open: false,
+            integer: false,
+        },
+        slider: Some(Slider {
+            min: 1000.0,
+            max: 120000.0,
+            step: None,
+            log: true,
+        }),
+        required: false,
         description: "diffuse horizontal illuminance the sky integrates to; without it the sky \
                       is relative only",
     },
@@ -236,6 +448,20 @@ const PEREZ_PARAMS: &[ParamInfo] = &[
         unit: "W/m^2",
         default: None,
         valid: "0..=1367 E0 (with dhi, doy)",
+        domain: Domain::Number {
+            min: Some(0.0),
+            min_open: false,
+            max: None,
+            max_open: false,
+            integer: false,
+        },
+        slider: Some(Slider {
+            min: 0.0,
+            max: 1100.0,
+            step: Some(1.0),
+            log: false,
+        }),
+        required: false,
         description: "direct normal irradiance; epsilon and Delta follow for the sun's zenith \
                       angle, Dv = dhi x the diffuse luminous efficacy of Perez et al. 1990 \
                       (eq. 7, table 4; as in Radiance gendaymtx.c DiffuseLumEff)",
@@ -245,6 +471,20 @@ const PEREZ_PARAMS: &[ParamInfo] = &[
         unit: "W/m^2",
         default: None,
         valid: "> 0, <= 1367 E0 (with dni, doy)",
+        domain: Domain::Number {
+            min: Some(0.0),
+            min_open: true,
+            max: None,
+            max_open: false,
+            integer: false,
+        },
+        slider: Some(Slider {
+            min: 1.0,
+            max: 700.0,
+            step: Some(1.0),
+            log: false,
+        }),
+        required: false,
         description: "diffuse horizontal irradiance",
     },
     ParamInfo {
@@ -252,6 +492,20 @@ const PEREZ_PARAMS: &[ParamInfo] = &[
         unit: "lx",
         default: None,
         valid: "0..=133800 E0 (with dhv, doy)",
+        domain: Domain::Number {
+            min: Some(0.0),
+            min_open: false,
+            max: None,
+            max_open: false,
+            integer: false,
+        },
+        slider: Some(Slider {
+            min: 0.0,
+            max: 120000.0,
+            step: Some(100.0),
+            log: false,
+        }),
+        required: false,
         description: "direct normal illuminance; converted to irradiance by inverting the Perez \
                       et al. 1990 efficacies (eqs. 7, 8) by iteration, as Radiance does",
     },
@@ -260,6 +514,20 @@ const PEREZ_PARAMS: &[ParamInfo] = &[
         unit: "lx",
         default: None,
         valid: "> 0, <= 133800 E0 (with dnv, doy)",
+        domain: Domain::Number {
+            min: Some(0.0),
+            min_open: true,
+            max: None,
+            max_open: false,
+            integer: false,
+        },
+        slider: Some(Slider {
+            min: 100.0,
+            max: 80000.0,
+            step: None,
+            log: true,
+        }),
+        required: false,
         description: "diffuse horizontal illuminance (= Dv)",
     },
     ParamInfo {
@@ -267,6 +535,15 @@ const PEREZ_PARAMS: &[ParamInfo] = &[
         unit: "",
         default: None,
         valid: "integer 1..=366 (with dni/dhi or dnv/dhv)",
+        domain: Domain::Number {
+            min: Some(1.0),
+            min_open: false,
+            max: Some(366.0),
+            max_open: false,
+            integer: true,
+        },
+        slider: None,
+        required: false,
         description: "day of the year, for the eccentricity correction E0 = 1.00011 + 0.034221 \
                       cos G + ... (Spencer 1971, as in Radiance) of Delta and of the bounds",
     },
@@ -275,6 +552,15 @@ const PEREZ_PARAMS: &[ParamInfo] = &[
         unit: "deg C",
         default: Some("11"),
         valid: "-90..=40 (with dni/dhi or dnv/dhv)",
+        domain: Domain::Number {
+            min: Some(-90.0),
+            min_open: false,
+            max: Some(40.0),
+            max_open: false,
+            integer: false,
+        },
+        slider: None,
+        required: false,
         description: "surface dew point; precipitable water W = exp(0.07 Td - 0.075) cm \
                       (Perez et al. 1990 eq. 3) for the efficacies; 11 deg C (Radiance \
                       gendaymtx's default) gives W = 2.0 cm, gendaylit's fixed value",
@@ -284,6 +570,9 @@ const PEREZ_PARAMS: &[ParamInfo] = &[
         unit: "",
         default: Some("none"),
         valid: "none | radiance",
+        domain: Domain::Choice(&["none", "radiance"]),
+        slider: None,
+        required: false,
         description: "radiance: Radiance's changes, not part of the paper: Delta raised to 0.2 \
                       for 1.065 < epsilon < 2.8 (gendaylit, gendaymtx) and to at least 0.01, in \
                       the distribution only; each change is reported as a diagnostic",
@@ -313,6 +602,15 @@ const HOSEK_PARAMS: &[ParamInfo] = &[
         unit: "",
         default: None,
         valid: "1..=10",
+        domain: Domain::Number {
+            min: Some(1.0),
+            min_open: false,
+            max: Some(10.0),
+            max_open: false,
+            integer: false,
+        },
+        slider: None,
+        required: true,
         description: "turbidity; the data are fitted at T = 1..10 and interpolated linearly \
                       between integers",
     },
@@ -321,6 +619,15 @@ const HOSEK_PARAMS: &[ParamInfo] = &[
         unit: "",
         default: None,
         valid: "0..=1",
+        domain: Domain::Number {
+            min: Some(0.0),
+            min_open: false,
+            max: Some(1.0),
+            max_open: false,
+            integer: false,
+        },
+        slider: None,
+        required: true,
         description: "ground albedo (all three channels); interpolated linearly between the \
                       albedo 0 and 1 datasets",
     },

@@ -75,6 +75,20 @@ pub const PARAMS: &[crate::models::ParamInfo] = &[
         unit: "",
         default: Some("0.1"),
         valid: "0..=5 (diagnostic above 1); or T= instead",
+        domain: crate::models::Domain::Number {
+            min: Some(0.0),
+            min_open: false,
+            max: Some(5.0),
+            max_open: false,
+            integer: false,
+        },
+        slider: Some(crate::models::Slider {
+            min: 0.0,
+            max: 2.0,
+            step: Some(0.005),
+            log: false,
+        }),
+        required: false,
         description: "aerosol optical depth at 550 nm above the site, tau(l) = aod (l / 550 \
                       nm)^-alpha (Angstrom 1929)",
     },
@@ -83,6 +97,20 @@ pub const PARAMS: &[crate::models::ParamInfo] = &[
         unit: "",
         default: None,
         valid: "1..=20; instead of aod",
+        domain: crate::models::Domain::Number {
+            min: Some(1.0),
+            min_open: false,
+            max: Some(20.0),
+            max_open: false,
+            integer: false,
+        },
+        slider: Some(crate::models::Slider {
+            min: 1.0,
+            max: 20.0,
+            step: Some(0.05),
+            log: false,
+        }),
+        required: false,
         description: "Preetham's turbidity: aod = (T - 1) tau_Rayleigh(550 nm) at the site, so \
                       that Preetham, Hosek-Wilkie and physical compare at the same T",
     },
@@ -91,6 +119,15 @@ pub const PARAMS: &[crate::models::ParamInfo] = &[
         unit: "",
         default: Some("1.3"),
         valid: "-1..=4",
+        domain: crate::models::Domain::Number {
+            min: Some(-1.0),
+            min_open: false,
+            max: Some(4.0),
+            max_open: false,
+            integer: false,
+        },
+        slider: None,
+        required: false,
         description: "Angstrom exponent of the aerosol optical depth",
     },
     crate::models::ParamInfo {
@@ -98,6 +135,15 @@ pub const PARAMS: &[crate::models::ParamInfo] = &[
         unit: "",
         default: Some("0.95"),
         valid: "0..=1",
+        domain: crate::models::Domain::Number {
+            min: Some(0.0),
+            min_open: false,
+            max: Some(1.0),
+            max_open: false,
+            integer: false,
+        },
+        slider: None,
+        required: false,
         description: "aerosol single-scattering albedo (all wavelengths)",
     },
     crate::models::ParamInfo {
@@ -105,6 +151,15 @@ pub const PARAMS: &[crate::models::ParamInfo] = &[
         unit: "",
         default: Some("0.7"),
         valid: "0..=0.9",
+        domain: crate::models::Domain::Number {
+            min: Some(0.0),
+            min_open: false,
+            max: Some(0.9),
+            max_open: false,
+            integer: false,
+        },
+        slider: None,
+        required: false,
         description: "asymmetry of the aerosol's Henyey-Greenstein phase function",
     },
     crate::models::ParamInfo {
@@ -112,6 +167,20 @@ pub const PARAMS: &[crate::models::ParamInfo] = &[
         unit: "DU",
         default: Some("300"),
         valid: "0..=1000",
+        domain: crate::models::Domain::Number {
+            min: Some(0.0),
+            min_open: false,
+            max: Some(1000.0),
+            max_open: false,
+            integer: false,
+        },
+        slider: Some(crate::models::Slider {
+            min: 0.0,
+            max: 600.0,
+            step: Some(5.0),
+            log: false,
+        }),
+        required: false,
         description: "ozone column; cross-sections of Serdyuchenko et al. 2014 / Gorshelev et \
                       al. 2014 at 233 K as tabulated in Bruneton 2017's demo; profile 0 below \
                       10 km and above 40 km, peak at 25 km",
@@ -121,6 +190,15 @@ pub const PARAMS: &[crate::models::ParamInfo] = &[
         unit: "",
         default: Some("0.1"),
         valid: "0..=1",
+        domain: crate::models::Domain::Number {
+            min: Some(0.0),
+            min_open: false,
+            max: Some(1.0),
+            max_open: false,
+            integer: false,
+        },
+        slider: None,
+        required: false,
         description: "Lambertian ground albedo (all wavelengths)",
     },
     crate::models::ParamInfo {
@@ -128,6 +206,20 @@ pub const PARAMS: &[crate::models::ParamInfo] = &[
         unit: "m",
         default: Some("0"),
         valid: "0..=5000",
+        domain: crate::models::Domain::Number {
+            min: Some(0.0),
+            min_open: false,
+            max: Some(5000.0),
+            max_open: false,
+            integer: false,
+        },
+        slider: Some(crate::models::Slider {
+            min: 0.0,
+            max: 5000.0,
+            step: Some(10.0),
+            log: false,
+        }),
+        required: false,
         description: "site altitude above sea level: the atmosphere below is removed (the \
                       Rayleigh column falls with it, the aerosol column is aod above the site)",
     },
@@ -136,6 +228,20 @@ pub const PARAMS: &[crate::models::ParamInfo] = &[
         unit: "m",
         default: Some("1200"),
         valid: "100..=10000",
+        domain: crate::models::Domain::Number {
+            min: Some(100.0),
+            min_open: false,
+            max: Some(10000.0),
+            max_open: false,
+            integer: false,
+        },
+        slider: Some(crate::models::Slider {
+            min: 100.0,
+            max: 10000.0,
+            step: Some(50.0),
+            log: false,
+        }),
+        required: false,
         description: "scale height of the exponential aerosol profile above the site",
     },
 ];
