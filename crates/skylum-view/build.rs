@@ -27,9 +27,10 @@ fn content_type(name: &str) -> &'static str {
 }
 
 fn collect(dir: &Path, prefix: &str, out: &mut Vec<(String, std::path::PathBuf)>) {
-    let Ok(entries) = std::fs::read_dir(dir) else {
-        return;
-    };
+    // A missing or unreadable folder is a broken checkout: fail the build rather than serve a
+    // page without its files.
+    let entries = std::fs::read_dir(dir)
+        .unwrap_or_else(|e| panic!("reading the viewer's assets {}: {e}", dir.display()));
     for e in entries.flatten() {
         let name = e.file_name().to_string_lossy().into_owned();
         if name.starts_with('.') {
@@ -45,11 +46,19 @@ fn collect(dir: &Path, prefix: &str, out: &mut Vec<(String, std::path::PathBuf)>
 }
 
 fn main() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets");
+    // The manifest folder as cargo gives it to this run (not as it was when the script was
+    // compiled: a target folder moved to another checkout reuses the compiled script).
+    let manifest = std::env::var("CARGO_MANIFEST_DIR").expect("cargo sets CARGO_MANIFEST_DIR");
+    let dir = Path::new(&manifest).join("assets");
     println!("cargo:rerun-if-changed={}", dir.display());
     let mut files = Vec::new();
     collect(&dir, "", &mut files);
     files.sort();
+    assert!(
+        files.iter().any(|(n, _)| n == "index.html"),
+        "the viewer's assets {} hold no index.html",
+        dir.display()
+    );
     let mut code = String::from("/// Every embedded asset: (name under /assets/, content type, bytes).\npub static FILES: &[(&str, &str, &[u8])] = &[\n");
     for (name, path) in &files {
         println!("cargo:rerun-if-changed={}", path.display());
