@@ -2,11 +2,13 @@
 //!
 //! - [`write_atomically`]: one file, written under a temporary name that no other run can share
 //!   and renamed over the target, so a reader (or a second run writing the same file) never sees
-//!   a half-written file.
+//!   a half-written file. A run killed before it could remove its temporary file (SIGKILL)
+//!   leaves it; the next run writing into that folder removes it ([`remove_stale_temps`]).
 //! - [`OutputSet`]: several files as one unit. Each is written to its temporary name; only
 //!   [`OutputSet::commit`] renames them into place, in the order they were added (write an index
-//!   last and it appears last). Dropped without a commit (an error, a panic), the set removes
-//!   every temporary file it made: a failed run leaves nothing of itself behind.
+//!   last and it appears last), and a rename that fails puts back the previous versions of those
+//!   already renamed. Dropped without a commit (an error, a panic), the set removes every
+//!   temporary file it made: a failed run leaves nothing of itself behind.
 //! - [`check_output`]: the checks that can be made before any expensive work (the folder exists
 //!   and takes a new file, the name is a file name).
 //! - [`CsvWriter`]: the one CSV writer (RFC 4180 quoting through the `csv` crate, every row the
@@ -25,18 +27,24 @@ const NAME_MAX: usize = 255;
 
 static COUNTER: AtomicU64 = AtomicU64::new(0);
 
-/// A fresh temporary path beside `path`: `.NAME.PID-N-T.skylum-tmp`, with NAME shortened (on a
-/// character boundary) so that the whole name stays within 255 bytes. The file is created empty
-/// with `create_new`, so the name is this process's alone even when several runs share a folder.
+/// The end of every temporary name [`temp_path_for`] makes.
+const TEMP_SUFFIX: &str = ".skylum-tmp";
+
+/// A fresh temporary path beside `path`: `.NAME.PID-N-T.skylum-tmp` (T: 8 hex digits), with NAME
+/// shortened (on a character boundary) so that the whole name stays within 255 bytes. The file
+/// is created empty with `create_new`, so the name is this process's alone even when several
+/// runs share a folder. The first time a process writes into a folder, the temporary files that
+/// killed runs left there are removed ([`remove_stale_temps`]).
 pub fn temp_path_for(path: &Path) -> Result<PathBuf, RenderError> {
     let name = file_name(path)?;
+    remove_stale_temps_once(path.parent().unwrap_or(Path::new("")));
     let nanos = std::time::SystemTime::now()
         .duration_since(std::time::UNIX_EPOCH)
         .map(|d| d.subsec_nanos())
         .unwrap_or(0);
     for _ in 0..64 {
         let n = COUNTER.fetch_add(1, Ordering::Relaxed);
-        let suffix = format!(".{}-{n}-{nanos:08x}.skylum-tmp", std::process::id());
+        let suffix = format!(".{}-{n}-{nanos:08x}{TEMP_SUFFIX}", std::process::id());
         let room = NAME_MAX.saturating_sub(suffix.len() + 1);
         let mut stem = name.as_str();
         while stem.len() > room {
@@ -61,6 +69,69 @@ pub fn temp_path_for(path: &Path) -> Result<PathBuf, RenderError> {
         path,
         "cannot write: no free temporary name beside it",
     ))
+}
+
+/// The process id in a temporary name of skylum's own, `.NAME.PID-N-T.skylum-tmp` with PID and
+/// N decimal and T 8 hex digits (as [`temp_path_for`] makes them); `None` for any other name.
+fn temp_name_pid(name: &str) -> Option<u32> {
+    let body = name.strip_prefix('.')?.strip_suffix(TEMP_SUFFIX)?;
+    let (stem, tag) = body.rsplit_once('.')?;
+    let mut parts = tag.split('-');
+    let (pid, n, t) = (parts.next()?, parts.next()?, parts.next()?);
+    let decimal = |s: &str| !s.is_empty() && s.bytes().all(|b| b.is_ascii_digit());
+    let hex = t.len() == 8 && t.bytes().all(|b| matches!(b, b'0'..=b'9' | b'a'..=b'f'));
+    if stem.is_empty() || parts.next().is_some() || !decimal(pid) || !decimal(n) || !hex {
+        return None;
+    }
+    pid.parse().ok()
+}
+
+/// Removes from `dir` the temporary files of skylum runs that were killed before they could
+/// remove them (SIGKILL, a power cut: `Drop` never ran). Only names of skylum's own pattern
+/// ([`temp_path_for`]) whose process is gone are removed: on Linux, a PID other than this
+/// process's with no `/proc/PID`. Where there is no `/proc` (macOS, Windows, a container without
+/// it) nothing is removed, since whether the writer is alive cannot be known. A process of
+/// another PID namespace sharing the folder looks gone; its temporary file would be removed and
+/// its rename fail with an error (never a truncated output). Returns how many were removed.
+pub fn remove_stale_temps(dir: &Path) -> usize {
+    let proc = Path::new("/proc/self");
+    if !cfg!(target_os = "linux") || !proc.exists() {
+        return 0;
+    }
+    let dir = if dir.as_os_str().is_empty() {
+        Path::new(".")
+    } else {
+        dir
+    };
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return 0;
+    };
+    let me = std::process::id();
+    let mut removed = 0;
+    for e in entries.flatten() {
+        let Some(pid) = e.file_name().to_str().and_then(temp_name_pid) else {
+            continue;
+        };
+        let is_file = e.file_type().is_ok_and(|t| t.is_file());
+        if pid != me && is_file && !Path::new("/proc").join(pid.to_string()).exists() {
+            removed += usize::from(std::fs::remove_file(e.path()).is_ok());
+        }
+    }
+    removed
+}
+
+/// [`remove_stale_temps`], at most once per folder and process (a run writing many files into
+/// one folder reads it once).
+fn remove_stale_temps_once(dir: &Path) {
+    static SWEPT: std::sync::Mutex<Vec<PathBuf>> = std::sync::Mutex::new(Vec::new());
+    {
+        let mut swept = SWEPT.lock().unwrap_or_else(|p| p.into_inner());
+        if swept.iter().any(|d| d == dir) {
+            return;
+        }
+        swept.push(dir.to_path_buf());
+    }
+    remove_stale_temps(dir);
 }
 
 fn file_name(path: &Path) -> Result<String, RenderError> {
@@ -172,21 +243,99 @@ impl OutputSet {
         self.staged.is_empty()
     }
 
-    /// Renames every file into place, in the order added. A rename that fails stops the commit;
-    /// the files not yet renamed are removed, and the error names the file.
+    /// Renames every file into place, in the order added: all of them, or none.
+    ///
+    /// First the previous version of every target that exists is kept under a temporary name
+    /// ([`temp_path_for`]'s pattern) by a hard link, or a copy where the file system has no
+    /// links; a target that cannot be kept fails the commit before anything is replaced. Then
+    /// each new file is renamed over its target (each rename atomic: a target is always either
+    /// its old or its new version, even for a run killed here). A rename that fails stops the
+    /// commit and rolls back: the targets already replaced get their previous version back (or
+    /// are removed when they did not exist before), every temporary file is removed, and the
+    /// error names the file (and any previous version that could not be put back, and where it
+    /// is kept). On success the kept versions are removed.
     pub fn commit(mut self) -> Result<(), RenderError> {
         let staged = std::mem::take(&mut self.staged);
-        let mut rest = staged.into_iter();
-        while let Some((tmp, path)) = rest.next() {
-            if let Err(e) = std::fs::rename(&tmp, &path) {
-                let _ = std::fs::remove_file(&tmp);
-                for (t, _) in rest {
-                    let _ = std::fs::remove_file(t);
+        let remove_all = |files: &mut dyn Iterator<Item = &PathBuf>| {
+            for f in files {
+                let _ = std::fs::remove_file(f);
+            }
+        };
+        let mut kept: Vec<Option<PathBuf>> = Vec::with_capacity(staged.len());
+        for (_, path) in &staged {
+            match keep_previous(path) {
+                Ok(k) => kept.push(k),
+                Err(e) => {
+                    remove_all(&mut kept.iter().flatten());
+                    remove_all(&mut staged.iter().map(|(t, _)| t));
+                    return Err(e);
                 }
-                return Err(RenderError::at(&path, format!("cannot write: {e}")));
             }
         }
+        for (k, (tmp, path)) in staged.iter().enumerate() {
+            let Err(e) = std::fs::rename(tmp, path) else {
+                continue;
+            };
+            // Roll back the targets already replaced, newest first.
+            let mut lost = Vec::new();
+            for ((_, done), previous) in staged[..k].iter().zip(&kept).rev() {
+                let back = match previous {
+                    Some(b) => std::fs::rename(b, done),
+                    None => std::fs::remove_file(done),
+                };
+                if back.is_err() {
+                    lost.push(match previous {
+                        Some(b) => format!(
+                            "the previous {} could not be put back: it is kept at {}",
+                            done.display(),
+                            b.display()
+                        ),
+                        None => format!("the new {} could not be removed", done.display()),
+                    });
+                }
+            }
+            remove_all(&mut staged[k..].iter().map(|(t, _)| t));
+            remove_all(&mut kept[k..].iter().flatten());
+            let mut message = format!("cannot write: {e}");
+            if k > 0 {
+                message.push_str(if lost.is_empty() {
+                    "; the files written before it were rolled back"
+                } else {
+                    "; rolling back the files written before it failed: "
+                });
+                message.push_str(&lost.join("; "));
+            }
+            return Err(RenderError::at(path, message));
+        }
+        remove_all(&mut kept.iter().flatten());
         Ok(())
+    }
+}
+
+/// Keeps the previous version of `path`, when there is one, under a fresh temporary name beside
+/// it: a hard link (no copy of the data), or a copy where links are not supported. `None` when
+/// there is no previous version (nothing, or a folder, which no rename can replace).
+fn keep_previous(path: &Path) -> Result<Option<PathBuf>, RenderError> {
+    match std::fs::symlink_metadata(path) {
+        Ok(m) if !m.is_dir() => {}
+        _ => return Ok(None),
+    }
+    let backup = temp_path_for(path)?;
+    // The name is this process's (PID and counter); the empty file made to claim it goes.
+    let _ = std::fs::remove_file(&backup);
+    let linked = std::fs::hard_link(path, &backup);
+    let kept = linked.or_else(|_| std::fs::copy(path, &backup).map(|_| ()));
+    match kept {
+        Ok(()) => Ok(Some(backup)),
+        Err(e) => {
+            let _ = std::fs::remove_file(&backup);
+            Err(RenderError::at(
+                path,
+                format!(
+                    "cannot keep the previous version to roll back to (nothing was replaced): {e}"
+                ),
+            ))
+        }
     }
 }
 
@@ -553,6 +702,67 @@ mod tests {
     }
 
     #[test]
+    fn temporary_names_read_back_their_pid() {
+        let d = scratch("pid");
+        let t = temp_path_for(&d.join("k.mtx")).unwrap();
+        let name = t.file_name().unwrap().to_str().unwrap();
+        assert_eq!(temp_name_pid(name), Some(std::process::id()), "{name}");
+        let long = temp_path_for(&d.join(format!("{}.mtx", "é".repeat(125)))).unwrap();
+        let name = long.file_name().unwrap().to_str().unwrap();
+        assert_eq!(temp_name_pid(name), Some(std::process::id()), "{name}");
+        for other in [
+            "k.mtx.12-0-0000abcd.skylum-tmp",
+            ".k.mtx.12-0-0000abcd.skylum-tmp.bak",
+            "..12-0-0000abcd.skylum-tmp",
+            ".k.mtx.12-0-abcd.skylum-tmp",
+            ".k.mtx.12-0-0000ABCD.skylum-tmp",
+            ".k.mtx.x12-0-0000abcd.skylum-tmp",
+            ".k.mtx.12-0-0000abcd-1.skylum-tmp",
+            ".k.mtx.skylum-tmp",
+        ] {
+            assert_eq!(temp_name_pid(other), None, "{other}");
+        }
+        std::fs::remove_dir_all(d).unwrap();
+    }
+
+    /// Issue 24, item 8: a killed run's temporary file is removed by the next run writing into
+    /// the same folder; live writers' files and other names are kept.
+    #[cfg(target_os = "linux")]
+    #[test]
+    fn a_killed_runs_temporary_file_is_removed_by_the_next_write() {
+        let d = scratch("stale");
+        // 4294967 is above any Linux pid_max (at most 2^22): that process cannot be alive.
+        let stale = ".k.mtx.4294967-3-0badf00d.skylum-tmp";
+        let stale_other = ".other.png.4294967-0-00000000.skylum-tmp";
+        let alive = ".k.mtx.1-0-0000abcd.skylum-tmp"; // pid 1 is always alive
+        let own = format!(".k.mtx.{}-999-0000abcd.skylum-tmp", std::process::id());
+        let foreign = [
+            ".k.mtx.4294967-3-zz.skylum-tmp",
+            "k.mtx.4294967-3-0badf00d.skylum-tmp",
+        ];
+        for n in [stale, stale_other, alive, own.as_str()]
+            .iter()
+            .chain(foreign.iter())
+        {
+            std::fs::write(d.join(n), "partial").unwrap();
+        }
+        // A folder of that name is not a temporary file of ours: kept.
+        std::fs::create_dir(d.join(".dir.4294967-3-0badf00d.skylum-tmp")).unwrap();
+        save_text(&d.join("k.mtx"), "done").unwrap();
+        let mut want = vec![
+            ".dir.4294967-3-0badf00d.skylum-tmp".to_string(),
+            alive.to_string(),
+            own.clone(),
+            foreign[0].to_string(),
+            foreign[1].to_string(),
+            "k.mtx".to_string(),
+        ];
+        want.sort();
+        assert_eq!(entries(&d), want);
+        std::fs::remove_dir_all(d).unwrap();
+    }
+
+    #[test]
     fn a_name_near_the_255_byte_limit_still_works() {
         let d = scratch("long");
         let name = format!("{}.png", "é".repeat(125)); // 250 + 4 bytes
@@ -585,6 +795,36 @@ mod tests {
         set.commit().unwrap();
         assert_eq!(entries(&d), ["old.txt", "one.txt"]);
         assert_eq!(std::fs::read_to_string(d.join("old.txt")).unwrap(), "new");
+        std::fs::remove_dir_all(d).unwrap();
+    }
+
+    /// Issue 24, item 10: a rename that fails after others succeeded puts the previous
+    /// versions back (and removes the files that did not exist before).
+    #[test]
+    fn a_failing_rename_rolls_back_the_files_already_renamed() {
+        let d = scratch("rollback");
+        std::fs::write(d.join("a.txt"), "old a").unwrap();
+        std::fs::write(d.join("c.txt"), "old c").unwrap();
+        let mut set = OutputSet::new();
+        set.text(&d.join("a.txt"), "new a").unwrap();
+        set.text(&d.join("new.txt"), "new").unwrap();
+        set.text(&d.join("b.txt"), "new b").unwrap();
+        set.text(&d.join("c.txt"), "new c").unwrap();
+        // A folder in the way of the third rename (a file cannot replace a non-empty folder).
+        std::fs::create_dir_all(d.join("b.txt/inside")).unwrap();
+        let e = set.commit().unwrap_err().to_string();
+        assert_eq!(std::fs::read_to_string(d.join("a.txt")).unwrap(), "old a");
+        assert_eq!(std::fs::read_to_string(d.join("c.txt")).unwrap(), "old c");
+        assert_eq!(entries(&d), ["a.txt", "b.txt", "c.txt"]);
+        assert!(e.contains("b.txt") && e.contains("rolled back"), "{e}");
+        // Without the folder the same set commits, and no kept version stays behind.
+        std::fs::remove_dir_all(d.join("b.txt")).unwrap();
+        let mut set = OutputSet::new();
+        set.text(&d.join("a.txt"), "new a").unwrap();
+        set.text(&d.join("b.txt"), "new b").unwrap();
+        set.commit().unwrap();
+        assert_eq!(entries(&d), ["a.txt", "b.txt", "c.txt"]);
+        assert_eq!(std::fs::read_to_string(d.join("a.txt")).unwrap(), "new a");
         std::fs::remove_dir_all(d).unwrap();
     }
 

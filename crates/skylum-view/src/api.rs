@@ -655,8 +655,8 @@ impl App {
             Ok(Model::Physical(p)) => p,
             _ => return Err(ApiError::status(500, "the physical model's defaults")),
         };
-        let mut aod = (name == "physical")
-            .then(|| skylum::models::physical::fit::AodSearch::new(&target, &base));
+        let mut aod =
+            (name == "physical").then(|| skylum::fit::physical::AodSearch::new(&target, &base));
         for measure in measures {
             let f = match (name, aod.as_mut()) {
                 ("preetham", _) => skylum::fit::fit_preetham(
@@ -697,6 +697,17 @@ impl App {
     /// The request's ticket: its place among the requests of its client and slot.
     fn ticket(&self, q: &Query) -> Result<Ticket, ApiError> {
         let (client, slot, seq) = (q.get("client")?, q.get("slot")?, q.get("seq")?);
+        let client = client.unwrap_or("");
+        let slot = slot.unwrap_or("");
+        // Checked with or without `seq` (API.md: at most 64 bytes each).
+        for (k, v) in [("client", client), ("slot", slot)] {
+            if v.len() > MAX_ID {
+                return Err(ApiError::bad(
+                    k,
+                    format!("{k}: {} bytes, at most {MAX_ID}", v.len()),
+                ));
+            }
+        }
         let Some(seq) = seq else {
             return Ok(Ticket::always());
         };
@@ -706,13 +717,6 @@ impl App {
                 format!("seq {seq}: expected a whole number 0..=2^64-1"),
             )
         })?;
-        let client = client.unwrap_or("");
-        let slot = slot.unwrap_or("");
-        for (k, v) in [("client", client), ("slot", slot)] {
-            if v.len() > MAX_ID {
-                return Err(ApiError::bad(k, format!("{k}: at most {MAX_ID} bytes")));
-            }
-        }
         self.slots
             .enter(client, slot, seq)
             .ok_or_else(ApiError::superseded)

@@ -6,7 +6,10 @@
 //! [`MAX_TARGET`]), at most [`MAX_HEADERS`] headers, a body of at most [`MAX_BODY`] bytes (GET
 //! and HEAD need none; more is 413, a chunked body 411 — the viewer takes no uploads). A
 //! connection that sends nothing for [`KEEP_ALIVE`] is closed, and a head must be complete
-//! within [`HEAD_TIMEOUT`] of its first byte (slow clients cannot hold a worker). A handler that
+//! within [`HEAD_TIMEOUT`] of its first byte (slow clients cannot hold a worker).
+//! `Content-Length` is read strictly: digits only, one field (else 400; RFC 9110 section 8.6,
+//! RFC 9112 section 6.3). The connection persists as RFC 9112 section 9.3 says: HTTP/1.1 unless
+//! a `close` option, HTTP/1.0 only with a `keep-alive` option. A handler that
 //! panics is caught ([`std::panic::catch_unwind`]) and answered 500: the worker and the server
 //! go on.
 
@@ -234,7 +237,7 @@ fn serve_connection(mut stream: TcpStream, handler: &dyn Handler, stop: &Shutdow
     loop {
         if filled > 0 {
             match parse_head(&buf[..filled]) {
-                Head::Complete(request, head_len, body_len) => {
+                Head::Complete(request, head_len, body_len, persistent) => {
                     // Read (and drop) the body, which is bounded by MAX_BODY < MAX_HEAD.
                     let total = head_len + body_len;
                     while filled < total {
@@ -249,10 +252,7 @@ fn serve_connection(mut stream: TcpStream, handler: &dyn Handler, stop: &Shutdow
                             Err(_) => return,
                         }
                     }
-                    let keep_alive = !request
-                        .header("connection")
-                        .is_some_and(|c| c.eq_ignore_ascii_case("close"))
-                        && !stop.is_stopping();
+                    let keep_alive = persistent && !stop.is_stopping();
                     let response = answer(handler, &request);
                     // A refused request (another site, a wrong method) gets no second chance on
                     // the same connection.
@@ -315,8 +315,9 @@ fn answer(handler: &dyn Handler, request: &Request) -> Response {
 /// What the bytes so far hold.
 #[derive(Debug)]
 enum Head {
-    /// A whole head: the request, the head's length, the body's length.
-    Complete(Request, usize, usize),
+    /// A whole head: the request, the head's length, the body's length, and whether the
+    /// connection persists after the response ([`persists`]).
+    Complete(Request, usize, usize, bool),
     /// More bytes are needed.
     Partial,
     /// A request that is refused before it is handled: status and message.
@@ -392,20 +393,66 @@ fn parse_head(bytes: &[u8]) -> Head {
             "a request body is not accepted (no chunked transfer); send Content-Length".into(),
         );
     }
-    let body_len = match request.header("content-length") {
-        None => 0,
-        Some(v) => match v.parse::<usize>() {
-            Ok(n) if n <= MAX_BODY && request.header_count("content-length") == 1 => n,
-            Ok(_) => {
-                return Head::Refused(
-                    413,
-                    format!("request body too large: at most {MAX_BODY} bytes"),
-                )
-            }
-            Err(_) => return Head::Refused(400, format!("bad Content-Length: {v}")),
-        },
+    let body_len = match content_length(&request) {
+        Ok(n) => n,
+        Err((status, message)) => return Head::Refused(status, message),
     };
-    Head::Complete(request, head_len, body_len)
+    let persistent = persists(&request, req.version.unwrap_or(1));
+    Head::Complete(request, head_len, body_len, persistent)
+}
+
+/// The body's length from `Content-Length`, or the refusal (status, message).
+///
+/// RFC 9110 section 8.6: `Content-Length = 1*DIGIT`, so a sign (`+5`), a space inside, a
+/// fraction or an empty value is refused with 400 (Rust's `parse` would take `+5`). RFC 9112
+/// section 6.3 (item 5): a repeated field or a list of values is an unrecoverable framing error,
+/// so two fields, even `0` and `0`, are refused with 400 (a recipient MAY accept identical
+/// values; this server, the front of nothing, takes the strict reading). Digits worth more than
+/// [`MAX_BODY`] are 413.
+fn content_length(request: &Request) -> Result<usize, (u16, String)> {
+    let Some(v) = request.header("content-length") else {
+        return Ok(0);
+    };
+    let count = request.header_count("content-length");
+    if count > 1 {
+        return Err((
+            400,
+            format!("{count} Content-Length fields: exactly one is allowed (RFC 9112 section 6.3)"),
+        ));
+    }
+    if v.is_empty() || !v.bytes().all(|b| b.is_ascii_digit()) {
+        return Err((
+            400,
+            format!("bad Content-Length '{v}': expected digits only (RFC 9110 section 8.6)"),
+        ));
+    }
+    // Digits only: a failure here is an overflow, a body far too large.
+    match v.parse::<usize>() {
+        Ok(n) if n <= MAX_BODY => Ok(n),
+        _ => Err((
+            413,
+            format!("request body too large: at most {MAX_BODY} bytes"),
+        )),
+    }
+}
+
+/// Whether the connection stays open after the response (RFC 9112 section 9.3): a `close`
+/// option in any `Connection` field (a comma-separated list of case-insensitive options, RFC
+/// 9110 section 7.6.1) closes it; otherwise HTTP/1.1 persists, and HTTP/1.0 persists only with
+/// a `keep-alive` option (HTTP/1.0 closes by default).
+fn persists(request: &Request, minor_version: u8) -> bool {
+    let has = |option: &str| {
+        request
+            .headers
+            .iter()
+            .filter(|(n, _)| n == "connection")
+            .flat_map(|(_, v)| v.split(','))
+            .any(|o| o.trim().eq_ignore_ascii_case(option))
+    };
+    if has("close") {
+        return false;
+    }
+    minor_version >= 1 || has("keep-alive")
 }
 
 fn write_response(
@@ -457,7 +504,7 @@ mod tests {
 
     #[test]
     fn heads_are_parsed_and_bounded() {
-        let Head::Complete(r, n, 0) =
+        let Head::Complete(r, n, 0, true) =
             parse_head(b"GET /api/sky?spec=a%20b HTTP/1.1\r\nHost: x\r\n\r\nrest")
         else {
             panic!("expected a whole head")
@@ -478,6 +525,64 @@ mod tests {
         assert!(matches!(
             parse_head(b"\x01\x02 / HTTP/1.1\r\n\r\n"),
             Head::Refused(400, _)
+        ));
+    }
+
+    fn status_of(head: &str) -> Option<u16> {
+        match parse_head(head.as_bytes()) {
+            Head::Refused(s, _) => Some(s),
+            Head::Complete(..) => None,
+            Head::Partial => Some(0),
+        }
+    }
+
+    #[test]
+    fn content_length_is_digits_only_and_said_once() {
+        let with = |fields: &str| format!("GET / HTTP/1.1\r\nHost: x\r\n{fields}\r\n");
+        for bad in ["+5", "-0", " 5 5", "5.0", "0x5", "5,5", "0, 0", ""] {
+            assert_eq!(
+                status_of(&with(&format!("Content-Length: {bad}\r\n"))),
+                Some(400),
+                "{bad:?}"
+            );
+        }
+        assert_eq!(
+            status_of(&with("Content-Length: 0\r\nContent-Length: 0\r\n")),
+            Some(400)
+        );
+        assert_eq!(
+            status_of(&with("Content-Length: 3\r\ncontent-length: 5000\r\n")),
+            Some(400)
+        );
+        assert_eq!(
+            status_of(&with("Content-Length: 99999999999999999999999\r\n")),
+            Some(413)
+        );
+        let Head::Complete(_, _, 5, _) = parse_head(with("Content-Length: 5\r\n").as_bytes())
+        else {
+            panic!("Content-Length: 5 is a body of 5")
+        };
+    }
+
+    #[test]
+    fn http_1_0_closes_unless_asked_to_keep_alive() {
+        let persistent = |head: &str| match parse_head(head.as_bytes()) {
+            Head::Complete(_, _, _, p) => p,
+            other => panic!("{other:?}"),
+        };
+        assert!(!persistent("GET / HTTP/1.0\r\nHost: x\r\n\r\n"));
+        assert!(persistent(
+            "GET / HTTP/1.0\r\nHost: x\r\nConnection: Keep-Alive\r\n\r\n"
+        ));
+        assert!(persistent("GET / HTTP/1.1\r\nHost: x\r\n\r\n"));
+        assert!(!persistent(
+            "GET / HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n"
+        ));
+        assert!(!persistent(
+            "GET / HTTP/1.1\r\nHost: x\r\nConnection: keep-alive, Close\r\n\r\n"
+        ));
+        assert!(!persistent(
+            "GET / HTTP/1.0\r\nHost: x\r\nConnection: keep-alive\r\nConnection: close\r\n\r\n"
         ));
     }
 }

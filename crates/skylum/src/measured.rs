@@ -195,7 +195,7 @@ impl MeasuredSky {
                     &s.origin,
                     format!(
                         "luminance = {} is not valid: expected a finite value >= 0 cd/m^2",
-                        s.luminance
+                        crate::error::spec_number(s.luminance)
                     ),
                 ));
             }
@@ -203,7 +203,11 @@ impl MeasuredSky {
                 if !(x.is_finite() && y.is_finite() && x > 0.0 && y > 0.0 && x + y < 1.0) {
                     problems.push(origin_problem(
                         &s.origin,
-                        format!("chromaticity x = {x}, y = {y} is not a colour: expected x > 0, y > 0, x + y < 1"),
+                        format!(
+                            "chromaticity x = {}, y = {} is not a colour: expected x > 0, y > 0, x + y < 1",
+                            crate::error::spec_number(x),
+                            crate::error::spec_number(y)
+                        ),
                     ));
                 }
             }

@@ -31,6 +31,7 @@
 
 use super::{MeasuredSample, MeasuredSky, Problem, ReadError, Site};
 use crate::angles::{SkyDirection, Sun};
+use crate::error::spec_number;
 use crate::sun::{solar_position, SpaConditions, SunAlgorithm};
 use chrono::{DateTime, FixedOffset};
 
@@ -160,6 +161,20 @@ pub fn parse(source: &str, contents: &str, opts: &CsvOptions) -> Result<Measured
     let mut samples = Vec::new();
     for (line, f) in &rows {
         let line = *line;
+        if f.len() > cols.len() {
+            // A field the header does not name: a stray comma, or columns shifted.
+            problems.push(Problem::at(
+                source,
+                line,
+                format!(
+                    "{} fields, more than the {} columns of the header (line {hline}): \
+                     a row holds at most one field per column",
+                    f.len(),
+                    cols.len()
+                ),
+            ));
+            continue;
+        }
         let mut row_problems = Vec::new();
         let mut num = |i: usize, name: &str| -> Option<f64> {
             let text = f.get(i).copied().unwrap_or("");
@@ -201,11 +216,13 @@ pub fn parse(source: &str, contents: &str, opts: &CsvOptions) -> Result<Measured
         if let Some(l) = luminance {
             if l < 0.0 {
                 row_problems.push(format!(
-                    "luminance = {l} is not valid: expected a value >= 0 cd/m^2"
+                    "luminance = {} is not valid: expected a value >= 0 cd/m^2",
+                    spec_number(l)
                 ));
             } else if l > MAX_PLAUSIBLE_LUMINANCE {
                 row_problems.push(format!(
-                    "luminance = {l} cd/m^2 is not plausible: expected at most {MAX_PLAUSIBLE_LUMINANCE:e} cd/m^2 (ten times the solar disc)"
+                    "luminance = {} cd/m^2 is not plausible: expected at most {MAX_PLAUSIBLE_LUMINANCE:e} cd/m^2 (ten times the solar disc)",
+                    spec_number(l)
                 ));
             }
         }
@@ -357,27 +374,46 @@ fn read_comment(
     };
     let key = key.trim().to_ascii_lowercase();
     let value = value.trim();
-    let mut number = |name: &str| -> Option<(usize, f64)> {
-        match value.parse::<f64>() {
-            Ok(v) if v.is_finite() => Some((line, v)),
-            _ => {
-                problems.push(Problem::at(
-                    source,
-                    line,
-                    format!("{name} = '{value}' is not a finite number"),
-                ));
-                None
-            }
-        }
+    // A key given again with the same value is harmless; with another value the file
+    // contradicts itself, and both lines are named (the first value is kept).
+    let mut number = |name: &str, slot: &mut Option<(usize, f64)>| match value.parse::<f64>() {
+        Ok(v) if v.is_finite() => match *slot {
+            Some((first, old)) if old != v => problems.push(Problem::at(
+                source,
+                line,
+                format!(
+                    "{name} = {} conflicts with {name} = {} at line {first}: give one",
+                    spec_number(v),
+                    spec_number(old)
+                ),
+            )),
+            Some(_) => {}
+            None => *slot = Some((line, v)),
+        },
+        _ => problems.push(Problem::at(
+            source,
+            line,
+            format!("{name} = '{value}' is not a finite number"),
+        )),
     };
     match key.as_str() {
-        "latitude" | "lat" => c.latitude = number("latitude"),
-        "longitude" | "lon" => c.longitude = number("longitude"),
-        "elevation" | "elevation_m" => c.elevation = number("elevation"),
-        "sun_zenith" => c.sun_zenith = number("sun_zenith"),
-        "sun_azimuth" => c.sun_azimuth = number("sun_azimuth"),
+        "latitude" | "lat" => number("latitude", &mut c.latitude),
+        "longitude" | "lon" => number("longitude", &mut c.longitude),
+        "elevation" | "elevation_m" => number("elevation", &mut c.elevation),
+        "sun_zenith" => number("sun_zenith", &mut c.sun_zenith),
+        "sun_azimuth" => number("sun_azimuth", &mut c.sun_azimuth),
         "time" => match DateTime::parse_from_rfc3339(value) {
-            Ok(t) => c.time = Some((line, t)),
+            Ok(t) => match c.time {
+                Some((first, old)) if old != t || old.offset() != t.offset() => {
+                    problems.push(Problem::at(
+                        source,
+                        line,
+                        format!("time = {} conflicts with time = {} at line {first}: give one", t.to_rfc3339(), old.to_rfc3339()),
+                    ))
+                }
+                Some(_) => {}
+                None => c.time = Some((line, t)),
+            },
             Err(e) => problems.push(Problem::at(
                 source,
                 line,
@@ -505,5 +541,74 @@ mod edge_tests {
             "{e}"
         );
         assert!(e.contains("scan.csv:5"), "{e}");
+    }
+}
+
+#[cfg(test)]
+mod hostile_tests {
+    use super::*;
+
+    fn refused(text: &str) -> String {
+        parse("scan.csv", text, &CsvOptions::default())
+            .unwrap_err()
+            .to_string()
+    }
+
+    #[test]
+    fn two_conflicting_sun_zeniths_are_refused_with_both_lines() {
+        let e = refused(
+            "# sun_zenith: 40\n# sun_zenith: 60\nzenith_deg,azimuth_deg,luminance\n0,0,5000\n",
+        );
+        assert!(
+            e.contains("scan.csv:2: sun_zenith = 60 conflicts with sun_zenith = 40 at line 1"),
+            "{e}"
+        );
+        let e = refused(
+            "# lat: 42\n# latitude: 43\n# lon: 1\n# time: 2013-05-27T12:00:00-04:00\n\
+             # time: 2013-05-27T13:00:00-04:00\nzenith_deg,azimuth_deg,luminance\n0,0,5000\n",
+        );
+        assert!(e.contains("scan.csv:2: latitude = 43 conflicts"), "{e}");
+        assert!(
+            e.contains("scan.csv:5: time = 2013-05-27T13:00:00-04:00 conflicts"),
+            "{e}"
+        );
+        // The same value twice says nothing new: accepted.
+        let sky = parse(
+            "scan.csv",
+            "# sun_zenith: 40\n# sun_zenith: 40.0\nzenith_deg,azimuth_deg,luminance\n0,0,5000\n",
+            &CsvOptions::default(),
+        )
+        .unwrap();
+        assert!((sky.sun.unwrap().zenith().to_degrees() - 40.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_row_wider_than_the_header_is_refused_with_its_line() {
+        let e = refused(
+            "# sun_zenith: 30\nzenith_deg,azimuth_deg,luminance\n0,0,5000\n60,180,9000,7\n10,0,1,\n",
+        );
+        assert!(
+            e.contains("scan.csv:4: 4 fields, more than the 3 columns of the header (line 2)"),
+            "{e}"
+        );
+        assert!(e.contains("scan.csv:5: 4 fields"), "{e}");
+    }
+
+    #[test]
+    fn a_huge_luminance_is_echoed_as_written() {
+        let e =
+            refused("# sun_zenith: 30\nzenith_deg,azimuth_deg,luminance\n0,0,1e308\n10,0,-1e308\n");
+        assert!(
+            e.contains("luminance = 1e308 cd/m^2 is not plausible"),
+            "{e}"
+        );
+        assert!(e.contains("luminance = -1e308 is not valid"), "{e}");
+        assert!(e.len() < 600, "{e}");
+        let e =
+            refused("# sun_zenith: 30\nzenith_deg,azimuth_deg,luminance,x,y\n0,0,1,1e308,0.3\n");
+        assert!(
+            e.contains("chromaticity x = 1e308, y = 0.3 is not a colour"),
+            "{e}"
+        );
     }
 }

@@ -50,6 +50,7 @@ fn cie1931_xyz_bar(nm: u32) -> Option<[f64; 3]> {
 }
 use super::{MeasuredSample, MeasuredSky, Problem, ReadError, Site, Spectrum};
 use crate::angles::{SkyDirection, Sun};
+use crate::error::spec_number;
 use crate::sun::{solar_position, SpaConditions, SunAlgorithm};
 use chrono::{DateTime, FixedOffset, NaiveDateTime, TimeZone};
 use std::f64::consts::TAU;
@@ -307,13 +308,13 @@ pub fn parse_spectrum(source: &str, contents: &str) -> Result<Spectrum, ReadErro
                     problems.push(Problem::at(
                         source,
                         line,
-                        format!("radiance {r} at {w} nm is negative: expected >= 0 W m^-2 sr^-1 nm^-1 in 380..780 nm"),
+                        format!("radiance {} at {} nm is negative: expected >= 0 W m^-2 sr^-1 nm^-1 in 380..780 nm", spec_number(r), spec_number(w)),
                     ));
                 } else if visible && r > MAX_PLAUSIBLE_RADIANCE {
                     problems.push(Problem::at(
                         source,
                         line,
-                        format!("radiance {r} W m^-2 sr^-1 nm^-1 at {w} nm is not plausible: expected at most {MAX_PLAUSIBLE_RADIANCE:e} (30 times the solar disc)"),
+                        format!("radiance {} W m^-2 sr^-1 nm^-1 at {} nm is not plausible: expected at most {MAX_PLAUSIBLE_RADIANCE:e} (30 times the solar disc)", spec_number(r), spec_number(w)),
                     ));
                 } else {
                     rows.push((line, w, r));
@@ -338,12 +339,32 @@ pub fn parse_spectrum(source: &str, contents: &str) -> Result<Spectrum, ReadErro
     let start = rows[0].1;
     let step = rows[1].1 - rows[0].1;
     for (k, (line, w, _)) in rows.iter().enumerate() {
-        let expect = start + step * k as f64;
-        if step <= 0.0 || (w - expect).abs() > 1e-6 * step.abs().max(1.0) {
+        let nm = spec_number(*w);
+        if k > 0 && *w <= rows[k - 1].1 {
+            // Reversed, repeated or shuffled rows: say so rather than name a grid.
             problems.push(Problem::at(
                 source,
                 *line,
-                format!("wavelength {w} nm breaks the regular grid (expected {expect} nm, step {step} nm)"),
+                format!(
+                    "wavelengths must increase: {nm} nm after {} nm at line {}",
+                    spec_number(rows[k - 1].1),
+                    rows[k - 1].0
+                ),
+            ));
+            break;
+        }
+        let expect = start + step * k as f64;
+        if (w - expect).abs() > 1e-6 * step.abs().max(1.0) {
+            problems.push(Problem::at(
+                source,
+                *line,
+                format!(
+                    "wavelength {nm} nm breaks the regular grid of the first rows \
+                     ({} nm, step {} nm): expected {} nm",
+                    spec_number(start),
+                    spec_number(step),
+                    spec_number(expect)
+                ),
             ));
             break;
         }
@@ -760,6 +781,33 @@ mod tests {
         let neg = f.replace("600\t0.01", "600\t-0.5");
         let e = parse_spectrum("a.txt", &neg).unwrap_err().to_string();
         assert!(e.contains("negative") && e.contains("at 600 nm"), "{e}");
+    }
+
+    #[test]
+    fn reversed_or_off_grid_wavelengths_are_named_plainly() {
+        // Issue 24, item 9: rows from 2500 nm down to 350 nm.
+        let mut f = String::from("Wavelength\tx.asd.rad\n");
+        for nm in (350..=2500).rev() {
+            f.push_str(&format!("{nm}\t0.01\n"));
+        }
+        let e = parse_spectrum("r.txt", &f).unwrap_err().to_string();
+        assert!(
+            e.contains("r.txt:3: wavelengths must increase: 2499 nm after 2500 nm at line 2"),
+            "{e}"
+        );
+        assert!(!e.contains("step -1"), "{e}");
+        let mut g = String::from("Wavelength\tx.asd.rad\n");
+        for nm in [350, 351, 352, 354] {
+            g.push_str(&format!("{nm}\t0.01\n"));
+        }
+        let e = parse_spectrum("g.txt", &g).unwrap_err().to_string();
+        assert!(
+            e.contains("g.txt:5: wavelength 354 nm breaks the regular grid of the first rows (350 nm, step 1 nm): expected 353 nm"),
+            "{e}"
+        );
+        let huge = "Wavelength\tx\n380\t0.01\n550\t1e308\n";
+        let e = parse_spectrum("h.txt", huge).unwrap_err().to_string();
+        assert!(e.contains("radiance 1e308 W m^-2"), "{e}");
     }
 
     /// A capture in the Kider layout (rings of 32, 24, 16, 8 and the zenith) of CIE type 12 at the

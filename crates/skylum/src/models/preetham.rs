@@ -369,6 +369,8 @@ impl PreethamSky {
     pub fn diagnostics(&self) -> Vec<Diagnostic> {
         let name = self.model.name();
         let t = self.model.turbidity;
+        // Echoed as the spec reads it: `1e308`, not 309 digits.
+        let ts = crate::spec::spec_number(t);
         let mut out = Vec::new();
         let mut push = |kind, message: String| {
             out.push(Diagnostic {
@@ -383,7 +385,7 @@ impl PreethamSky {
             push(
                 DiagnosticKind::OutsideFittedRange,
                 format!(
-                    "T = {t} is outside the turbidities {lo}..{hi} the model was fitted to \
+                    "T = {ts} is outside the turbidities {lo}..{hi} the model was fitted to \
                      (Preetham et al. 1999); values are extrapolated"
                 ),
             );
@@ -391,7 +393,7 @@ impl PreethamSky {
         if t >= HAZE_TURBIDITY {
             push(
                 DiagnosticKind::Haze,
-                format!("T = {t} >= {HAZE_TURBIDITY} is haze, not a clear sky (Zotti et al. 2007, section 3)"),
+                format!("T = {ts} >= {HAZE_TURBIDITY} is haze, not a clear sky (Zotti et al. 2007, section 3)"),
             );
         }
         let alt = self.sun.altitude().to_degrees();
@@ -408,7 +410,7 @@ impl PreethamSky {
             push(
                 DiagnosticKind::NonPositiveZenithLuminance,
                 format!(
-                    "zenith luminance Yz = {:.4} cd/m^2 (eq. (1)) at T = {t}, sun zenith {:.4} deg",
+                    "zenith luminance Yz = {:.4} cd/m^2 (eq. (1)) at T = {ts}, sun zenith {:.4} deg",
                     self.zenith_luminance,
                     self.sun.zenith().to_degrees()
                 ),
@@ -419,7 +421,7 @@ impl PreethamSky {
             push(
                 DiagnosticKind::NonFinite,
                 format!(
-                    "luminance gradation B = {b:.5} > 0 at T = {t}: 1 + A e^(B/cos theta) diverges \
+                    "luminance gradation B = {b:.5} > 0 at T = {ts}: 1 + A e^(B/cos theta) diverges \
                      towards the horizon (B > 0 for T < {:.4})",
                     -self.luminance_b_root()
                 ),
@@ -530,6 +532,15 @@ mod tests {
         );
         let horizon = SkyDirection::from_degrees(90.0, 90.0).unwrap();
         assert!(!sky.sample(&horizon).relative.is_finite());
+    }
+
+    #[test]
+    fn a_huge_turbidity_is_echoed_as_the_spec_reads_it() {
+        // Issue 24, item 9: `T = 1e308`, not 309 digits.
+        let sky = paper(1e308).at(Sun::from_degrees(30.0, 0.0).unwrap());
+        let d = sky.diagnostics();
+        assert!(d.iter().any(|d| d.message.contains("T = 1e308 ")), "{d:?}");
+        assert!(d.iter().all(|d| d.message.len() < 300), "{d:?}");
     }
 
     #[test]
