@@ -1,5 +1,14 @@
-//! The HTTP/1.1 layer: a listening socket, a fixed pool of worker threads, and one bounded
-//! buffer per connection that [`httparse`] parses in place.
+//! The HTTP/1.1 layer: a listening socket, a thread per open connection (at most
+//! [`MAX_CONNECTIONS`]), a bound on the requests answered at once, and one bounded buffer per
+//! connection that [`httparse`] parses in place.
+//!
+//! Why a thread per connection: a connection that is idle or sends its head a byte at a time
+//! holds only its own thread (a stack's address space and a 17 KiB buffer, no CPU), never one of
+//! the few that compute answers; a request that has arrived is answered as soon as one of the
+//! `workers` permits is free, however many other connections wait. This is what an event loop
+//! gives, without one: the viewer serves a handful of browser tabs, the thread count stays in
+//! the hundreds at most, and the handlers are blocking computations that would need threads of
+//! their own behind an event loop anyway.
 //!
 //! Every request is bounded before it is read: its head (request line and headers) must fit in
 //! [`MAX_HEAD`] bytes (else 431, or 414 when the request line alone does not fit in
@@ -16,8 +25,8 @@
 use std::io::{ErrorKind, Read, Write};
 use std::net::{SocketAddr, TcpListener, TcpStream};
 use std::panic::AssertUnwindSafe;
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::{mpsc, Arc, Mutex};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::{Arc, Condvar, Mutex};
 use std::time::{Duration, Instant};
 
 /// Most bytes of a request head (request line and headers).
@@ -32,10 +41,13 @@ pub const MAX_BODY: usize = 1024;
 pub const KEEP_ALIVE: Duration = Duration::from_secs(5);
 /// A request head must arrive within this time of its first byte.
 pub const HEAD_TIMEOUT: Duration = Duration::from_secs(10);
-/// How often a waiting worker looks at the stop flag.
+/// How often a waiting connection looks at the stop flag.
 const POLL: Duration = Duration::from_millis(200);
-/// Connections waiting for a free worker before the acceptor waits too.
-const QUEUE: usize = 64;
+/// Most connections open at once; a further one is answered 503 and closed.
+pub const MAX_CONNECTIONS: usize = 512;
+/// The stack of a connection's thread: what a handler needs (rayon's threads do the wide work,
+/// on stacks of their own), far below the platform's default of 2-8 MiB.
+const CONNECTION_STACK: usize = 1 << 20;
 
 /// A parsed request: method, path (still percent-encoded), decoded query pairs in order, and the
 /// headers (names in lower case).
@@ -174,43 +186,46 @@ pub fn shutdown_handle(listener: &TcpListener) -> std::io::Result<ShutdownHandle
     })
 }
 
-/// Serves `listener` with `workers` threads until `stop` is asked for; returns when every worker
-/// has finished.
+/// Serves `listener` until `stop`: each connection on a thread of its own (at most
+/// `max_connections` at once, [`MAX_CONNECTIONS`] by default; a further one is answered 503 and
+/// closed), at most `workers` requests answered at once. Returns when the server stops, after
+/// every connection has ended.
 pub fn serve(
     listener: TcpListener,
     handler: Arc<dyn Handler>,
     workers: usize,
+    max_connections: usize,
     stop: &ShutdownHandle,
 ) -> std::io::Result<()> {
-    let (tx, rx) = mpsc::sync_channel::<TcpStream>(QUEUE);
-    let rx = Arc::new(Mutex::new(rx));
-    let mut threads = Vec::new();
-    for k in 0..workers.max(1) {
-        let rx = Arc::clone(&rx);
-        let handler = Arc::clone(&handler);
-        let stop = stop.clone();
-        threads.push(
-            std::thread::Builder::new()
-                .name(format!("skylum-view-{k}"))
-                .spawn(move || loop {
-                    // A poisoned lock only means another worker panicked while holding it,
-                    // which `recv` cannot do; go on with the receiver.
-                    let next = rx.lock().unwrap_or_else(|p| p.into_inner()).recv();
-                    match next {
-                        Ok(stream) => serve_connection(stream, handler.as_ref(), &stop),
-                        Err(_) => break,
-                    }
-                })?,
-        );
-    }
+    let permits = Arc::new(Permits::new(workers.max(1)));
+    let open = Arc::new(AtomicUsize::new(0));
+    let mut threads: Vec<std::thread::JoinHandle<()>> = Vec::new();
     for conn in listener.incoming() {
         if stop.is_stopping() {
             break;
         }
+        threads.retain(|t| !t.is_finished());
         match conn {
-            Ok(stream) => {
-                if tx.send(stream).is_err() {
-                    break;
+            Ok(mut stream) => {
+                if open.load(Ordering::SeqCst) >= max_connections.max(1) {
+                    refuse_busy(&mut stream, max_connections);
+                    continue;
+                }
+                let slot = OpenSlot::take(&open);
+                let (handler, stop, permits) =
+                    (Arc::clone(&handler), stop.clone(), Arc::clone(&permits));
+                let spawned = std::thread::Builder::new()
+                    .name("skylum-view-conn".into())
+                    .stack_size(CONNECTION_STACK)
+                    .spawn(move || {
+                        let _slot = slot;
+                        serve_connection(stream, handler.as_ref(), &stop, &permits);
+                    });
+                match spawned {
+                    Ok(t) => threads.push(t),
+                    // No thread to be had (the system's limit): the connection is dropped, its
+                    // slot freed with the closure; the server goes on.
+                    Err(_) => std::thread::sleep(Duration::from_millis(10)),
                 }
             }
             // A connection that failed before it was accepted (reset, out of descriptors for a
@@ -218,16 +233,85 @@ pub fn serve(
             Err(_) => std::thread::sleep(Duration::from_millis(10)),
         }
     }
-    drop(tx);
     for t in threads {
         let _ = t.join();
     }
     Ok(())
 }
 
+/// One of the connection places, given back when the connection's thread ends.
+struct OpenSlot(Arc<AtomicUsize>);
+
+impl OpenSlot {
+    fn take(open: &Arc<AtomicUsize>) -> Self {
+        open.fetch_add(1, Ordering::SeqCst);
+        Self(Arc::clone(open))
+    }
+}
+
+impl Drop for OpenSlot {
+    fn drop(&mut self) {
+        self.0.fetch_sub(1, Ordering::SeqCst);
+    }
+}
+
+/// A connection beyond the bound: 503 with `Retry-After`, then closed (RFC 9110
+/// section 15.6.4). The write is tiny and the socket new, so it does not block the acceptor.
+fn refuse_busy(stream: &mut TcpStream, max: usize) {
+    let _ = stream.set_write_timeout(Some(Duration::from_millis(200)));
+    let body = format!("{{\"error\":\"too many connections: at most {max} open at once\"}}");
+    let _ = write!(
+        stream,
+        "HTTP/1.1 503 Service Unavailable\r\nContent-Type: application/json\r\n\
+         Content-Length: {}\r\nRetry-After: 1\r\nConnection: close\r\n\r\n{body}",
+        body.len()
+    );
+}
+
+/// At most `n` requests answered at once (a counting semaphore).
+struct Permits {
+    free: Mutex<usize>,
+    freed: Condvar,
+}
+
+impl Permits {
+    fn new(n: usize) -> Self {
+        Self {
+            free: Mutex::new(n),
+            freed: Condvar::new(),
+        }
+    }
+
+    /// Waits for a free permit; it is given back when the guard drops.
+    fn acquire(&self) -> Permit<'_> {
+        // A poisoned lock means a thread panicked while holding it, which only these few lines
+        // do not: go on with the count.
+        let mut free = self.free.lock().unwrap_or_else(|p| p.into_inner());
+        while *free == 0 {
+            free = self.freed.wait(free).unwrap_or_else(|p| p.into_inner());
+        }
+        *free -= 1;
+        Permit(self)
+    }
+}
+
+struct Permit<'a>(&'a Permits);
+
+impl Drop for Permit<'_> {
+    fn drop(&mut self) {
+        *self.0.free.lock().unwrap_or_else(|p| p.into_inner()) += 1;
+        self.0.freed.notify_one();
+    }
+}
+
 /// Answers the requests of one connection, one after another, until it closes, stays idle for
 /// [`KEEP_ALIVE`], breaks a bound, or the server stops.
-fn serve_connection(mut stream: TcpStream, handler: &dyn Handler, stop: &ShutdownHandle) {
+fn serve_connection(
+    mut stream: TcpStream,
+    handler: &dyn Handler,
+    stop: &ShutdownHandle,
+    permits: &Permits,
+) {
     let _ = stream.set_nodelay(true);
     let _ = stream.set_read_timeout(Some(POLL));
     let _ = stream.set_write_timeout(Some(Duration::from_secs(30)));
@@ -253,7 +337,10 @@ fn serve_connection(mut stream: TcpStream, handler: &dyn Handler, stop: &Shutdow
                         }
                     }
                     let keep_alive = persistent && !stop.is_stopping();
-                    let response = answer(handler, &request);
+                    let response = {
+                        let _permit = permits.acquire();
+                        answer(handler, &request)
+                    };
                     // A refused request (another site, a wrong method) gets no second chance on
                     // the same connection.
                     let keep_alive = keep_alive && !matches!(response.status, 403 | 405);

@@ -42,8 +42,11 @@ pub struct Config {
     pub port: u16,
     /// A measured capture to show (read once, at start).
     pub measured: Option<skylum::measured::MeasuredSky>,
-    /// Worker threads answering requests.
+    /// Requests answered at once (each open connection has a thread of its own, see
+    /// [`http::serve`]; this bounds the work, not the connections).
     pub workers: usize,
+    /// Connections open at once (default [`http::MAX_CONNECTIONS`]); a further one gets 503.
+    pub max_connections: usize,
     /// Responses kept for repeated identical requests (0: none).
     pub cache_entries: usize,
 }
@@ -55,6 +58,7 @@ impl Default for Config {
             port: 0,
             measured: None,
             workers: 12,
+            max_connections: http::MAX_CONNECTIONS,
             cache_entries: 32,
         }
     }
@@ -93,6 +97,7 @@ pub struct Server {
     addr: SocketAddr,
     app: Arc<api::App>,
     workers: usize,
+    max_connections: usize,
     stop: ShutdownHandle,
 }
 
@@ -114,6 +119,7 @@ impl Server {
             addr,
             app,
             workers: config.workers,
+            max_connections: config.max_connections,
             stop,
         })
     }
@@ -142,10 +148,16 @@ impl Server {
         self.stop.clone()
     }
 
-    /// Serves until [`ShutdownHandle::shutdown`]; returns when every worker has finished.
+    /// Serves until [`ShutdownHandle::shutdown`]; returns when every connection has ended.
     pub fn run(self) -> std::io::Result<()> {
         let handler: Arc<dyn http::Handler> = self.app;
-        http::serve(self.listener, handler, self.workers, &self.stop)
+        http::serve(
+            self.listener,
+            handler,
+            self.workers,
+            self.max_connections,
+            &self.stop,
+        )
     }
 
     /// Serves on a thread of its own (for tests and embedding): the handle stops it, the join

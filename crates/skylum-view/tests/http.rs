@@ -857,7 +857,13 @@ fn a_panicking_handler_is_answered_500_and_the_server_goes_on() {
     let handle = stop.clone();
     // One worker: the same thread must answer after the panic.
     let join = std::thread::spawn(move || {
-        skylum_view::http::serve(listener, std::sync::Arc::new(Panicky), 1, &handle)
+        skylum_view::http::serve(
+            listener,
+            std::sync::Arc::new(Panicky),
+            1,
+            skylum_view::http::MAX_CONNECTIONS,
+            &handle,
+        )
     });
     for _ in 0..3 {
         let r = get(port, "/panic");
