@@ -131,6 +131,11 @@ def _time_text(time) -> str:
 def _float_or_none(name: str, v) -> Optional[float]:
     if v is None:
         return None
+    # A string or a bool is not a number of degrees, even where float() would take it: "30"
+    # is most likely a value read from a file and not yet converted, True a flag in the wrong
+    # place.
+    if isinstance(v, (str, bytes, bool, _np.bool_)):
+        raise ValueError(f"{name} = {v!r} is a {type(v).__name__}, not a number: give it as a number")
     try:
         return float(v)
     except (TypeError, ValueError):
@@ -148,8 +153,51 @@ def _sun_degrees(sun_zenith, sun_azimuth, lat, lon, time, sun_algorithm) -> Tupl
     )
 
 
+def _mask_of(*values):
+    """The combined mask of any numpy masked arrays among ``values``, broadcast to their common
+    shape, or ``None`` when none is masked."""
+    masks = [_np.ma.getmaskarray(v) for v in values if isinstance(v, _np.ma.MaskedArray)]
+    if not masks:
+        return None
+    shape = _np.broadcast_shapes(*(_np.shape(v) for v in values))
+    out = _np.zeros(shape, dtype=bool)
+    for m in masks:
+        out = out | _np.broadcast_to(m, shape)
+    return out
+
+
+def _flat_pair_masked(zenith_deg, azimuth_deg):
+    """As :func:`_flat_pair`, honouring numpy masked arrays: the flat mask (``None`` when
+    nothing is masked) and, in the masked places, a valid direction (the first unmasked one, or
+    the zenith) so that nothing masked is evaluated or reported."""
+    mask = _mask_of(zenith_deg, azimuth_deg)
+    if mask is None:
+        return (*_flat_pair(zenith_deg, azimuth_deg), None)
+    zf, af, shape = _flat_pair(_np.ma.getdata(zenith_deg), _np.ma.getdata(azimuth_deg))
+    flat = _np.ascontiguousarray(_np.broadcast_to(mask, shape)).reshape(-1)
+    keep = _np.flatnonzero(~flat)
+    z0, a0 = (zf[keep[0]], af[keep[0]]) if keep.size else (0.0, 0.0)
+    zf = _np.where(flat, z0, zf)
+    af = _np.where(flat, a0, af)
+    return zf, af, shape, flat
+
+
+def _masked(values, flat_mask, shape, extra=()):
+    """``values`` reshaped to ``shape + extra``, as a masked array where ``flat_mask`` is set."""
+    out = values.reshape(shape + extra)
+    if flat_mask is None:
+        return out
+    m = flat_mask.reshape(shape)
+    if extra:
+        m = _np.broadcast_to(m.reshape(shape + (1,) * len(extra)), shape + extra)
+    return _np.ma.masked_array(out, mask=m)
+
+
 def _flat_pair(zenith_deg, azimuth_deg):
     """Broadcasts two inputs, returns them flat, contiguous float64, with the common shape."""
+    for name, v in (("zenith_deg", zenith_deg), ("azimuth_deg", azimuth_deg)):
+        if isinstance(v, _np.ma.MaskedArray):
+            raise ValueError(f"{name}: a masked array is not taken here; fill or compress it first")
     z = _np.asarray(zenith_deg)
     a = _np.asarray(azimuth_deg)
     for name, v in (("zenith_deg", z), ("azimuth_deg", a)):
@@ -293,20 +341,19 @@ class Sky:
         takes, with the same bits for the same float64 directions.
 
         Zenith angles must lie in 0..=90 degrees and azimuths be finite; otherwise
-        :class:`ValueError` names the first bad element by its index. Findings about the
+        :class:`ValueError` names the first bad element by its index. Numpy masked arrays are
+        honoured: masked directions are not evaluated and come back masked. Findings about the
         directions (negative luminance, ...) come as one :class:`SkylumWarning` per kind, with
         the number of directions, and in :attr:`EvalResult.diagnostics`.
         """
-        zf, af, shape = _flat_pair(zenith_deg, azimuth_deg)
+        zf, af, shape, mask = _flat_pair_masked(zenith_deg, azimuth_deg)
         try:
             lum, rel, x, y, raw = self._native.eval(zf, af)
         except ValueError as e:
             raise _bad_direction(e, shape) from None
         diags = _diagnostics(raw)
         _warn(diags)
-        return EvalResult(
-            lum.reshape(shape), rel.reshape(shape), x.reshape(shape), y.reshape(shape), diags
-        )
+        return EvalResult(*(_masked(v, mask, shape) for v in (lum, rel, x, y)), diags)
 
     def zenith(self) -> Zenith:
         """The sky at the zenith (for Preetham the zenith luminance of Preetham et al. 1999, A.2,
@@ -328,12 +375,12 @@ class Sky:
 
         Needs a sky with absolute luminance (:class:`ValueError` otherwise).
         """
-        zf, af, shape = _flat_pair(zenith_deg, azimuth_deg)
+        zf, af, shape, mask = _flat_pair_masked(zenith_deg, azimuth_deg)
         try:
             wl, values = self._native.spectrum(zf, af, str(white), band)
         except ValueError as e:
             raise _bad_direction(e, shape) from None
-        return Spectrum(wl, values.reshape(shape + (wl.shape[0],)))
+        return Spectrum(wl, _masked(values, mask, shape, (wl.shape[0],)))
 
 
 def models() -> List[dict]:
@@ -633,8 +680,15 @@ def fit(
                 "fit to arrays: the sun's position is needed: give sun_zenith=DEG "
                 "[sun_azimuth=DEG], or lat=, lon=, time="
             )
+        # Masked samples (in any of the three arrays) are left out of the fit.
+        mask = _mask_of(zenith_deg, azimuth_deg, luminance)
+        zenith_deg, azimuth_deg, luminance = (_np.ma.getdata(v) for v in (zenith_deg, azimuth_deg, luminance))
         zf, af, shape = _flat_pair(zenith_deg, azimuth_deg)
         lf = _np.ascontiguousarray(_np.broadcast_to(_np.asarray(luminance, dtype=_np.float64), shape)).reshape(-1)
+        if mask is not None:
+            keep = ~_np.ascontiguousarray(_np.broadcast_to(mask, shape)).reshape(-1)
+            zf, af, lf = zf[keep], af[keep], lf[keep]
+            shape = (int(keep.sum()),)
         try:
             target = _skylum.NativeTarget.from_arrays(zf, af, lf, sun[0], sun[1])
         except ValueError as e:
