@@ -401,7 +401,7 @@ fn answer(handler: &dyn Handler, request: &Request) -> Response {
 
 /// What the bytes so far hold.
 #[derive(Debug)]
-enum Head {
+pub enum Head {
     /// A whole head: the request, the head's length, the body's length, and whether the
     /// connection persists after the response ([`persists`]).
     Complete(Request, usize, usize, bool),
@@ -411,8 +411,9 @@ enum Head {
     Refused(u16, String),
 }
 
-/// Parses a request head from the start of `bytes` (all of the buffer read so far).
-fn parse_head(bytes: &[u8]) -> Head {
+/// Parses a request head from the start of `bytes` (all of the buffer read so far). Public for
+/// the fuzz tests (`crates/skylum-cli/tests/fuzz.rs`), which feed it mutated requests.
+pub fn parse_head(bytes: &[u8]) -> Head {
     let mut headers = [httparse::EMPTY_HEADER; MAX_HEADERS];
     let mut req = httparse::Request::new(&mut headers);
     let status = match req.parse(bytes) {
