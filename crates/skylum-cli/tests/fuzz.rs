@@ -19,6 +19,9 @@
 //! A failing input is shrunk by proptest and printed; add it as a regression test next to the
 //! reader it broke.
 
+// The report of how many inputs each target ran goes to the test's standard output.
+#![allow(clippy::disallowed_macros)]
+
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestRunner};
 use std::path::Path;
