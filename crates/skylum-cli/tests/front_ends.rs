@@ -111,3 +111,53 @@ fn models_without_spectra_are_refused_with_the_models_that_have_them() {
     );
     assert_bad(&out, &["300 nm", "360..830"]);
 }
+
+/// `skylum eval` of a physical sky prints the same numbers whatever the cache holds: the
+/// reproduction of the hostile-input campaign (zenith luminance 4993.546782535322 with no
+/// cache, 4994.498537906989 once the atmosphere's tables were cached).
+#[test]
+fn eval_of_a_physical_sky_does_not_depend_on_the_cache() {
+    let d = dir("cache-independence");
+    let run = |cache: &std::path::Path| {
+        use std::io::Write;
+        let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_skylum"))
+            .args([
+                "eval",
+                "--model",
+                "physical:aod=0.2,alpha=1.1",
+                "--sun-zenith",
+                "37",
+                "--precision",
+                "full",
+                "--spectral",
+                "450,550,650",
+            ])
+            .env("SKYLUM_CACHE_DIR", cache)
+            .stdin(std::process::Stdio::piped())
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        child
+            .stdin
+            .take()
+            .unwrap()
+            .write_all(b"zenith_deg,azimuth_deg\n0,0\n30,180\n80,45\n")
+            .unwrap();
+        let out = child.wait_with_output().unwrap();
+        assert!(out.status.success(), "{}", text(&out.stderr));
+        text(&out.stdout)
+    };
+    let cache = d.join("cache");
+    let before = run(&cache);
+    let pre = std::process::Command::new(env!("CARGO_BIN_EXE_skylum"))
+        .args(["physical", "precompute", "--model", "physical:aod=0.2,alpha=1.1"])
+        .env("SKYLUM_CACHE_DIR", &cache)
+        .output()
+        .unwrap();
+    assert!(pre.status.success(), "{}", text(&pre.stderr));
+    assert!(std::fs::read_dir(&cache).unwrap().count() == 1);
+    let after = run(&cache);
+    assert_eq!(before, after);
+    std::fs::remove_dir_all(&d).ok();
+}

@@ -140,7 +140,7 @@ impl<'a> AodSearch<'a> {
         let k = match self.solved.iter().position(|(s, _)| *s == key) {
             Some(k) => k,
             None => {
-                let sky: PhysicalSky = m.at(self.target.sun);
+                let sky: PhysicalSky = m.at_exact(self.target.sun);
                 if let Some(tick) = search.on_evaluation {
                     tick();
                 }

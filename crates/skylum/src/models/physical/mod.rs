@@ -534,13 +534,30 @@ impl Physical {
         self.tables.as_ref()
     }
 
-    /// The sky for one sun.
+    /// The sky for one sun. Its multiple scattering is interpolated linearly in the sun's
+    /// zenith angle between the nodes of [`Tables::compute`] (5 deg apart), stored as `f32`:
+    /// from the tables attached ([`Physical::with_tables`], the on-disk cache), or, without
+    /// them, from the two nodes around this sun solved now ([`Tables::bracketing`]). The numbers
+    /// are the same bits either way: a cache only makes a sky faster. [`Physical::at_exact`]
+    /// solves for the sun itself.
     pub fn at(&self, sun: Sun) -> PhysicalSky {
         let optics = self.optics();
         let ms = match &self.tables {
             Some(t) => t.field_at(sun.zenith()),
-            None => solver::multiple_scattering(&optics, &self.resolution, sun.zenith().cos()),
+            None => Tables::bracketing(self.table_key(), &optics, &self.resolution, sun.zenith())
+                .field_at(sun.zenith()),
         };
+        PhysicalSky::build(self.clone(), optics, sun, ms)
+    }
+
+    /// The sky for one sun with the multiple scattering solved for that very sun (one solve,
+    /// not interpolated between the tables' nodes): what a fit uses, whose every candidate is
+    /// a new atmosphere, and studies of the interpolation. Its values differ from
+    /// [`Physical::at`]'s by the interpolation between nodes 5 deg apart (about 2e-4 relative in
+    /// luminance).
+    pub fn at_exact(&self, sun: Sun) -> PhysicalSky {
+        let optics = self.optics();
+        let ms = solver::multiple_scattering(&optics, &self.resolution, sun.zenith().cos());
         PhysicalSky::build(self.clone(), optics, sun, ms)
     }
 }

@@ -58,9 +58,7 @@ impl Tables {
         progress: &mut dyn FnMut(usize, usize),
     ) -> Self {
         let n = Self::SUN_NODES;
-        let sun_zeniths: Vec<f64> = (0..n)
-            .map(|i| std::f64::consts::FRAC_PI_2 * i as f64 / (n - 1) as f64)
-            .collect();
+        let sun_zeniths: Vec<f64> = (0..n).map(Self::node).collect();
         let mut fields = Vec::with_capacity(n);
         for (i, &z) in sun_zeniths.iter().enumerate() {
             fields.push(multiple_scattering(optics, res, z.cos()));
@@ -70,6 +68,37 @@ impl Tables {
             key,
             sun_zeniths,
             fields,
+        };
+        Self::from_bytes(&solved.to_bytes(), &solved.key).expect("a table's own bytes read back")
+    }
+
+    /// The sun zenith angle of node `i` of [`Tables::compute`] (radians): `pi/2 i / (n - 1)`.
+    fn node(i: usize) -> f64 {
+        std::f64::consts::FRAC_PI_2 * i as f64 / (Self::SUN_NODES - 1) as f64
+    }
+
+    /// The two nodes of [`Tables::compute`] around a sun at zenith angle `theta_s` (radians),
+    /// solved and stored as the full tables store them (values rounded to `f32`), so that
+    /// [`Tables::field_at`] of these two gives the same bits as that of the full tables: what
+    /// a sky of an atmosphere whose tables are not at hand is made from, so that its numbers do
+    /// not depend on what the cache holds. Two solves instead of one (about twice the time of
+    /// a direct solve); the convergence is that of the two nodes (the full tables report that
+    /// of all 19).
+    pub fn bracketing(key: String, optics: &Optics, res: &Resolution, theta_s: f64) -> Self {
+        let n = Self::SUN_NODES;
+        let z: Vec<f64> = (0..n).map(Self::node).collect();
+        // The same choice of interval as `field_at` makes on the full set of nodes.
+        let i = z[1..n - 1].iter().take_while(|&&v| v <= theta_s).count();
+        let (za, zb) = (z[i], z[i + 1]);
+        let (fa, fb) = std::thread::scope(|s| {
+            let b = s.spawn(|| multiple_scattering(optics, res, zb.cos()));
+            let a = multiple_scattering(optics, res, za.cos());
+            (a, b.join().expect("a solve does not panic"))
+        });
+        let solved = Self {
+            key,
+            sun_zeniths: vec![za, zb],
+            fields: vec![fa, fb],
         };
         Self::from_bytes(&solved.to_bytes(), &solved.key).expect("a table's own bytes read back")
     }
