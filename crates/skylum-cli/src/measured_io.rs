@@ -199,7 +199,7 @@ fn apply_day_offsets(skies: &mut [MeasuredSky], m: &MeasuredArgs) -> Result<(), 
             .filter(|&i| day_of(&skies[i]) == Some(day))
             .collect();
         let group: Vec<MeasuredSky> = idx.iter().map(|&i| skies[i].clone()).collect();
-        let est = skylum::measured::kider::estimate_day_offset(&group).ok_or_else(|| {
+        let est = skylum::capture::estimate_day_offset(&group).ok_or_else(|| {
             CliError::input(format!(
                 "--kider-azimuth-offset day: no offset could be fitted for {day}"
             ))

@@ -410,9 +410,8 @@ fn kider_offset_on_the_shared_captures_agrees_with_an_exhaustive_scan() {
     if !root.is_dir() {
         return; // skipped: the shared captures are not on this machine
     }
-    use skylum::measured::kider::{
-        estimate_day_offset, estimate_offset, offset_error, AzimuthOffset, KiderAzimuth,
-    };
+    use skylum::capture::{estimate_day_offset, estimate_offset, offset_error};
+    use skylum::measured::kider::{AzimuthOffset, KiderAzimuth};
     let opts = skylum_render::measured_io::LoadOptions {
         kider_azimuth: KiderAzimuth {
             counter_clockwise: true,

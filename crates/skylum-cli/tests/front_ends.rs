@@ -151,7 +151,12 @@ fn eval_of_a_physical_sky_does_not_depend_on_the_cache() {
     let cache = d.join("cache");
     let before = run(&cache);
     let pre = std::process::Command::new(env!("CARGO_BIN_EXE_skylum"))
-        .args(["physical", "precompute", "--model", "physical:aod=0.2,alpha=1.1"])
+        .args([
+            "physical",
+            "precompute",
+            "--model",
+            "physical:aod=0.2,alpha=1.1",
+        ])
         .env("SKYLUM_CACHE_DIR", &cache)
         .output()
         .unwrap();

@@ -322,9 +322,7 @@ fn fuzz_kider_files() {
                 (mutated_name, contents),
             ];
             let opts = skylum::measured::kider::KiderOptions::default();
-            if let Err(e) =
-                skylum::measured::kider::parse_capture("2013-05-27___12.00.00", &files, &opts)
-            {
+            if let Err(e) = skylum::capture::parse_capture("2013-05-27___12.00.00", &files, &opts) {
                 assert!(!e.to_string().is_empty());
             }
         },

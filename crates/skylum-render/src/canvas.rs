@@ -19,29 +19,7 @@ pub fn ensure_font() {
     });
 }
 
-/// An error writing a picture: the file and what went wrong.
-#[derive(Debug)]
-pub struct RenderError {
-    /// What failed, with the path.
-    pub message: String,
-}
-
-impl std::fmt::Display for RenderError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.message)
-    }
-}
-
-impl std::error::Error for RenderError {}
-
-impl RenderError {
-    /// An error about `path`.
-    pub fn at(path: &Path, what: impl std::fmt::Display) -> Self {
-        Self {
-            message: format!("{}: {what}", path.display()),
-        }
-    }
-}
+pub use crate::error::RenderError;
 
 /// An 8-bit RGB picture, rows from the top.
 #[derive(Debug, Clone, PartialEq)]

@@ -19,6 +19,7 @@
 pub mod cache;
 pub mod canvas;
 pub mod envmap;
+pub mod error;
 pub mod figure_files;
 pub mod figures;
 pub mod json;

@@ -2,7 +2,7 @@
 //! directory of capture directories.
 //!
 //! The `skylum` crate parses text ([`skylum::measured::csv::parse`],
-//! [`skylum::measured::kider::parse_capture`]); this module opens the file, or walks the
+//! [`skylum::capture::parse_capture`]); this module opens the file, or walks the
 //! directory and reads every `.asd.rad.txt` file in it. The command line and the Python package
 //! both read scans through it. Errors are one message naming the file (and line).
 
@@ -71,8 +71,7 @@ pub fn load(path: &Path, opts: &LoadOptions) -> Result<MeasuredSky, String> {
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_else(|| shown.clone());
-        return skylum::measured::kider::parse_capture(&capture, &files, &kopts)
-            .map_err(|e| e.to_string());
+        return skylum::capture::parse_capture(&capture, &files, &kopts).map_err(|e| e.to_string());
     }
     if !opts.bad.is_empty() {
         return Err(

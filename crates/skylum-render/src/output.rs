@@ -16,7 +16,7 @@
 //! - [`format_number`]: how numbers are printed, at a stated [`Precision`], with non-finite
 //!   values spelled out (`NaN`, `inf`, `-inf`) rather than hidden.
 
-use crate::canvas::RenderError;
+use crate::error::RenderError;
 use std::ffi::OsString;
 use std::io::Write;
 use std::path::{Path, PathBuf};

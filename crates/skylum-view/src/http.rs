@@ -403,7 +403,7 @@ fn answer(handler: &dyn Handler, request: &Request) -> Response {
 #[derive(Debug)]
 pub enum Head {
     /// A whole head: the request, the head's length, the body's length, and whether the
-    /// connection persists after the response ([`persists`]).
+    /// connection persists after the response (RFC 9112 section 9.3).
     Complete(Request, usize, usize, bool),
     /// More bytes are needed.
     Partial,

@@ -61,6 +61,7 @@
 
 pub mod angles;
 pub mod bulk;
+pub mod capture;
 pub mod colour;
 pub mod compare;
 pub mod diagnostics;
