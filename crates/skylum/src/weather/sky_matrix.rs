@@ -671,7 +671,8 @@ impl Ctx<'_> {
         let w = precipitable_water(input.dew_point_c);
         let (eps, delta, dv, mut nv) = if photometric {
             counts.add(9, line);
-            let (eps, delta) = indices_from_illuminance(dir, dif, z, input.day_of_year, w);
+            let (eps, delta) =
+                gendaymtx_indices_from_illuminance(dir, dif, z, input.day_of_year, w);
             (eps, delta, dif, dir)
         } else {
             if dif <= 0.0 && !radiance {
@@ -1060,8 +1061,16 @@ const CHUNK: usize = 128;
 /// `gendaymtx` `CalcSkyParamFromIllum` does: irradiances = illuminances x 1367 / 127500, then up
 /// to 5 steps of `Dh = Dv / diffuse efficacy`, `I = Nv / direct efficacy` (the direct efficacy
 /// used only when above 0.1 lm/W) until both change by at most 10 W/m^2, clearness limited to
-/// `1..=12` and brightness to `0.01..=0.6` after each step.
-pub fn indices_from_illuminance(dnv: f64, dhv: f64, z: f64, doy: u32, w: f64) -> (f64, f64) {
+/// `1..=12` and brightness to `0.01..=0.6` after each step. (The Perez model's own conversion,
+/// used by `perez:dnv=...,dhv=...`, iterates as Perez et al. 1990 intend, to convergence and
+/// without the limits; the sky matrix follows Radiance so that its matrices match gendaymtx's.)
+pub fn gendaymtx_indices_from_illuminance(
+    dnv: f64,
+    dhv: f64,
+    z: f64,
+    doy: u32,
+    w: f64,
+) -> (f64, f64) {
     let k = 1367.0 / (RADIANCE_SOLAR_CONSTANT_KLX * 1000.0);
     let (mut dh, mut i) = (dhv * k, dnv * k);
     let doy16 = doy.min(366) as u16;
