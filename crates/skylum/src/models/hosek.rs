@@ -29,6 +29,7 @@
 //! solar elevation 0..=90 deg) and maps any error the crate could still return to a skylum
 //! [`Error`]; the crate never panics on validated input. The model has no solar disc.
 
+use super::{Domain, ModelInfo, ParamInfo};
 use crate::angles::{SkyDirection, Sun};
 use crate::diagnostics::{Diagnostic, DiagnosticKind};
 use crate::error::{Error, Range};
@@ -272,6 +273,69 @@ impl HosekSky {
         }]
     }
 }
+
+// The catalogue entry: parameters with their typed domains, notes, and the description.
+
+const HOSEK_PARAMS: &[ParamInfo] = &[
+    ParamInfo {
+        key: "T",
+        unit: "",
+        default: None,
+        valid: "1..=10",
+        domain: Domain::Number {
+            min: Some(1.0),
+            min_open: false,
+            max: Some(10.0),
+            max_open: false,
+            integer: false,
+        },
+        slider: None,
+        required: true,
+        description: "turbidity; the data are fitted at T = 1..10 and interpolated linearly \
+                      between integers",
+    },
+    ParamInfo {
+        key: "albedo",
+        unit: "",
+        default: None,
+        valid: "0..=1",
+        domain: Domain::Number {
+            min: Some(0.0),
+            min_open: false,
+            max: Some(1.0),
+            max_open: false,
+            integer: false,
+        },
+        slider: None,
+        required: true,
+        description: "ground albedo (all three channels); interpolated linearly between the \
+                      albedo 0 and 1 datasets",
+    },
+];
+
+const HOSEK_NOTES: &[&str] = &[
+    "through the crates.io crate hw-skymodel 0.1.1 (RGB datasets of ArHosekSkyModel.c v1.4a, \
+     f32); skylum's cargo feature `hosek` (on by default)",
+    "luminance = 683 lm/W x (0.2126 R + 0.7152 G + 0.0722 B); chromaticity through the \
+     IEC 61966-2-1 sRGB to XYZ matrix. The RGB fit's Y differs from the reference's XYZ fit by \
+     up to 0.25 % at its test vectors, 3.7 % at T = 10, albedo 1",
+    "sun elevation 0..=90 deg (sun zenith 0..=90); no solar disc; view zenith 0..=90 deg",
+    "diagnostics: non-positive zenith luminance, negative values in a direction",
+];
+
+/// This model in the catalogue ([`crate::models::catalogue`]).
+pub const INFO: ModelInfo = ModelInfo {
+    name: "hosek",
+    summary: "Hosek & Wilkie analytic sky-dome radiance (RGB), as luminance and \
+              chromaticity",
+    source: "L. Hosek, A. Wilkie, An Analytic Model for Full Spectral Sky-Dome \
+             Radiance, ACM TOG 31(4), SIGGRAPH 2012",
+    colour: true,
+    example: "hosek:T=3,albedo=0.1",
+    params: HOSEK_PARAMS,
+    notes: HOSEK_NOTES,
+    spectra: None,
+};
 
 #[cfg(test)]
 mod tests {

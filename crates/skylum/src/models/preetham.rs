@@ -14,6 +14,7 @@
 //! Units: the paper writes zenith luminance in kcd/m^2; skylum converts once, in
 //! [`Preetham::zenith_luminance`], and speaks cd/m^2 everywhere else.
 
+use super::{Domain, ModelInfo, ParamInfo, Slider, Spectra};
 use crate::angles::{SkyDirection, Sun};
 use crate::diagnostics::{Diagnostic, DiagnosticKind};
 use crate::error::{Error, Range};
@@ -457,6 +458,86 @@ impl PreethamSky {
         table[1][1] / table[1][0]
     }
 }
+
+// The catalogue entry: parameters with their typed domains, notes, and the description.
+
+/// Spectra through the CIE daylight basis from the model's chromaticity (Preetham et al. 1999,
+/// section 3; CIE 15:2004 table T.2 spans 300..=830 nm).
+const DAYLIGHT_BASIS_SPECTRA: Spectra = Spectra {
+    first_nm: 300.0,
+    last_nm: 830.0,
+    source: "the CIE daylight basis S0 + M1 S1 + M2 S2 from the model's chromaticity, scaled \
+             to its luminance over 300..830 nm (Preetham et al. 1999, section 3)",
+};
+
+const PREETHAM_PARAMS: &[ParamInfo] = &[
+    ParamInfo {
+        key: "T",
+        unit: "",
+        default: None,
+        valid: ">= 1 (fitted 2..6; diagnostics outside 2..6 and from 10)",
+        domain: Domain::Number {
+            min: Some(1.0),
+            min_open: false,
+            max: None,
+            max_open: false,
+            integer: false,
+        },
+        slider: Some(Slider {
+            min: 1.0,
+            max: 12.0,
+            step: Some(0.01),
+            log: false,
+        }),
+        required: true,
+        description: "turbidity T = (tau_m + tau_h) / tau_m (Preetham et al. 1999, section 3)",
+    },
+    ParamInfo {
+        key: "coefficients",
+        unit: "",
+        default: Some("paper"),
+        valid: "paper | code",
+        domain: Domain::Choice(&["paper", "code"]),
+        slider: None,
+        required: false,
+        description: "Perez coefficients and zenith chromaticity matrices: the paper's 4-digit \
+                      set (appendix A.2) or the original sample code's 5-digit set",
+    },
+];
+
+const PREETHAM_NOTES: &[&str] = &[
+    "zenith luminance by eqs. (1)-(2) of Zotti et al. 2007, converted from kcd/m^2 to cd/m^2",
+    "diagnostics: T outside 2..6, T >= 10 (haze), sun within 5 deg of the horizon, zenith \
+     luminance <= 0, B > 0 (diverging horizon, T < 1.2), negative values in a direction",
+    "sun zenith 0..=90 deg; view zenith 0..=90 deg",
+];
+
+/// This model in the catalogue ([`crate::models::catalogue`]).
+pub const INFO: ModelInfo = ModelInfo {
+    name: "preetham",
+    summary: "Preetham, Shirley & Smits analytic daylight: luminance and chromaticity",
+    source: "A. J. Preetham, P. Shirley, B. Smits, A Practical Analytic Model for \
+             Daylight, SIGGRAPH 1999; Perez function eq. (4) of Zotti et al. 2007",
+    colour: true,
+    example: "preetham:T=2.4",
+    params: PREETHAM_PARAMS,
+    notes: PREETHAM_NOTES,
+    spectra: Some(DAYLIGHT_BASIS_SPECTRA),
+};
+
+/// The review's variant, eq. (5), in the catalogue ([`crate::models::catalogue`]).
+pub const INFO_CIE: ModelInfo = ModelInfo {
+    name: "preetham-cie",
+    summary: "the review's trial variant: Preetham's coefficients in the CIE 2003 \
+              Perez form, eq. (5)",
+    source: "Zotti, Wilkie & Purgathofer, A Critical Review of the Preetham Skylight \
+             Model, WSCG 2007, section 6 and eq. (5)",
+    colour: true,
+    example: "preetham-cie:T=2.4",
+    params: PREETHAM_PARAMS,
+    notes: PREETHAM_NOTES,
+    spectra: Some(DAYLIGHT_BASIS_SPECTRA),
+};
 
 #[cfg(test)]
 mod tests {

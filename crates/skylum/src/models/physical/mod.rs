@@ -246,6 +246,21 @@ pub const PARAMS: &[crate::models::ParamInfo] = &[
     },
 ];
 
+/// This model in the catalogue ([`crate::models::catalogue`]).
+pub const INFO: crate::models::ModelInfo = crate::models::ModelInfo {
+    name: "physical",
+    summary: "skylum's physically based spectral clear sky: Rayleigh, aerosol, ozone, \
+              ground, multiple scattering in a spherical shell, 360-830 nm",
+    source: "Bodhaine et al. 1999 (Rayleigh); Serdyuchenko et al. 2014 / Gorshelev et \
+             al. 2014 via Bruneton 2017 (ozone); ASTM G-173 (sun); successive orders, \
+             pseudo-spherical (Dahlback & Stamnes 1991); see models::physical",
+    colour: true,
+    example: "physical:aod=0.1,alpha=1.3,ssa=0.95,g=0.7,ozone=300,albedo=0.1,altitude=0",
+    params: PARAMS,
+    notes: NOTES,
+    spectra: Some(SPECTRA),
+};
+
 /// The physical sky's spectra: its own bands, [`atmosphere::BANDS`].
 pub const SPECTRA: crate::models::Spectra = crate::models::Spectra {
     first_nm: atmosphere::FIRST_BAND_NM,
