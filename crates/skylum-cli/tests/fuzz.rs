@@ -386,7 +386,29 @@ fn fuzz_queries() {
     fuzz("query strings", line_seeds("query"), |_, input| {
         let q = text(input);
         match skylum_view::query::parse(&q) {
-            Ok(pairs) => assert!(pairs.iter().all(|(k, _)| !k.contains('&'))),
+            // What is accepted reads back the same once written again with every byte but
+            // the unreserved ones escaped (RFC 3986 section 2.3).
+            Ok(pairs) => {
+                let esc = |t: &str| -> String {
+                    t.bytes()
+                        .map(|b| {
+                            if b.is_ascii_alphanumeric() || b"-._~".contains(&b) {
+                                (b as char).to_string()
+                            } else {
+                                format!("%{b:02X}")
+                            }
+                        })
+                        .collect()
+                };
+                let again: Vec<String> = pairs
+                    .iter()
+                    .map(|(k, v)| format!("{}={}", esc(k), esc(v)))
+                    .collect();
+                let back = skylum_view::query::parse(&again.join("&")).unwrap();
+                let kept: Vec<_> = pairs.iter().filter(|(k, _)| !k.is_empty()).collect();
+                let back: Vec<_> = back.iter().filter(|(k, _)| !k.is_empty()).collect();
+                assert_eq!(kept, back, "{q}");
+            }
             Err(e) => assert!(!e.message.is_empty()),
         }
     });

@@ -19,8 +19,11 @@ pub fn decode(text: &str) -> Result<String, String> {
         match bytes[i] {
             b'+' => out.push(b' '),
             b'%' => {
+                // Two hex digits exactly (RFC 3986 section 2.1): `from_str_radix` alone would
+                // also take a sign, `%+1`.
                 let hex = bytes
                     .get(i + 1..i + 3)
+                    .filter(|h| h.iter().all(u8::is_ascii_hexdigit))
                     .and_then(|h| std::str::from_utf8(h).ok())
                     .and_then(|h| u8::from_str_radix(h, 16).ok());
                 match hex {
@@ -58,6 +61,14 @@ pub fn parse(query: &str) -> Result<Vec<(String, String)>, QueryError> {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn a_percent_escape_is_two_hex_digits() {
+        assert_eq!(super::decode("a%2Bb").unwrap(), "a+b");
+        for bad in ["%+1", "%-1", "% 1", "%1", "%g0"] {
+            assert!(super::decode(bad).is_err(), "{bad}");
+        }
+    }
+
     use super::*;
 
     #[test]
