@@ -108,6 +108,14 @@ pub(crate) fn _daymtx<'py>(
             )));
         }
     }
+    // The physical sky's tables for a model at every hour's sun, as `skylum daymtx` takes them.
+    let mut opts = opts;
+    if let skylum::weather::sky_matrix::SkyShape::Model(m) = &opts.shape {
+        let prepared = py
+            .detach(|| skylum_render::cache::prepare(m.clone(), None, &mut |_, _| {}))
+            .map_err(value_error)?;
+        opts.shape = skylum::weather::sky_matrix::SkyShape::Model(prepared);
+    }
     let m = py
         .detach(|| sky_matrix(&w, &patches, &opts, &|_| {}))
         .map_err(value_error)?;

@@ -5,7 +5,7 @@ use crate::cli_error::CliError;
 use crate::commands::warn;
 use crate::direct_io::{DirectWriter, IoMode};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use skylum::weather::sky_matrix::{sky_matrix, HourStatus, OutputUnits};
+use skylum::weather::sky_matrix::{sky_matrix, HourStatus, OutputUnits, SkyShape};
 use skylum_radiance::matrix::{MatrixFormat, MatrixHeader};
 use skylum_render::options::SkyMatrixArgs;
 use std::io::Write;
@@ -132,6 +132,12 @@ pub fn run(args: Args) -> Result<(), CliError> {
                 weather.records.len()
             )));
         }
+    }
+    // A model at the sun of every hour: the physical sky's tables, from the cache or computed
+    // once (19 suns) and cached, instead of two solves per hour (the same numbers either way).
+    let mut opts = opts;
+    if let SkyShape::Model(m) = &opts.shape {
+        opts.shape = SkyShape::Model(crate::cache::prepare(m.clone(), None)?);
     }
     let start = Instant::now();
     let ncols = opts
