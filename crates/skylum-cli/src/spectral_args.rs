@@ -28,10 +28,7 @@ pub fn check(name: &str, nms: &[f64]) -> Result<(), CliError> {
             skylum::models::spectral_model_names()
         )));
     };
-    if let Some(nm) = nms
-        .iter()
-        .find(|&&v| !(v >= spectra.first_nm && v <= spectra.last_nm))
-    {
+    if let Some(nm) = spectra.first_outside(nms) {
         return Err(CliError::input(format!(
             "--spectral: {nm} nm is outside the {}..{} nm of model '{name}'",
             spectra.first_nm, spectra.last_nm

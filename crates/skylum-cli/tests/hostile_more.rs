@@ -6,66 +6,17 @@
 //! `SKYLUM_HOSTILE_BIN=/path/to/skylum` runs the cases against another binary (to see them
 //! fail on an older one); by default they run the one this package builds.
 
-use std::path::{Path, PathBuf};
+mod common;
+use common::*;
+use std::path::Path;
 use std::process::{Command, Output, Stdio};
 
-fn bin() -> String {
-    std::env::var("SKYLUM_HOSTILE_BIN").unwrap_or_else(|_| env!("CARGO_BIN_EXE_skylum").into())
-}
-
 fn run(args: &[&str]) -> Output {
-    Command::new(bin())
+    Command::new(hostile_bin())
         .args(args)
         .stdin(Stdio::null())
         .output()
         .expect("run skylum")
-}
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
-}
-
-/// Exit status 2, no panic, every needle in the message.
-fn assert_refused(out: &Output, needles: &[&str]) {
-    let err = text(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "stderr: {err}");
-    assert!(!err.contains("panicked"), "{err}");
-    for n in needles {
-        assert!(err.contains(n), "missing '{n}' in: {err}");
-    }
-}
-
-struct Dir(PathBuf);
-
-impl Dir {
-    fn new(name: &str) -> Self {
-        let d =
-            std::env::temp_dir().join(format!("skylum-hostile-more-{name}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&d);
-        std::fs::create_dir_all(&d).unwrap();
-        Dir(d)
-    }
-    fn path(&self, name: &str) -> String {
-        self.0.join(name).to_str().unwrap().to_string()
-    }
-    fn file(&self, name: &str, content: &str) -> String {
-        std::fs::write(self.0.join(name), content).unwrap();
-        self.path(name)
-    }
-    fn entries(&self) -> Vec<String> {
-        let mut v: Vec<String> = std::fs::read_dir(&self.0)
-            .unwrap()
-            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-            .collect();
-        v.sort();
-        v
-    }
-}
-
-impl Drop for Dir {
-    fn drop(&mut self) {
-        std::fs::remove_dir_all(&self.0).ok();
-    }
 }
 
 fn fit_cie(to: &str) -> Output {
@@ -77,12 +28,12 @@ const ROWS: &str = "0,0,5000\n30,0,6000\n60,180,9000\n";
 
 #[test]
 fn two_conflicting_sun_zenith_lines_are_refused_with_both_lines() {
-    let d = Dir::new("conflict");
+    let d = TempDir::new("hostile-more", "conflict");
     let f = d.file(
         "conf.csv",
         &format!("# sun_zenith: 40\n# sun_zenith: 60\n{HEADER}{ROWS}"),
     );
-    assert_refused(
+    assert_bad(
         &fit_cie(&f),
         &["conf.csv:2: sun_zenith = 60 conflicts with sun_zenith = 40 at line 1"],
     );
@@ -97,12 +48,12 @@ fn two_conflicting_sun_zenith_lines_are_refused_with_both_lines() {
 
 #[test]
 fn a_row_with_more_fields_than_the_header_is_refused_with_its_line() {
-    let d = Dir::new("wide");
+    let d = TempDir::new("hostile-more", "wide");
     let f = d.file(
         "wide.csv",
         &format!("# sun_zenith: 30\n{HEADER}0,0,5000\n30,0,6000,7\n60,180,9000\n"),
     );
-    assert_refused(
+    assert_bad(
         &fit_cie(&f),
         &["wide.csv:4: 4 fields, more than the 3 columns of the header (line 2)"],
     );
@@ -110,13 +61,13 @@ fn a_row_with_more_fields_than_the_header_is_refused_with_its_line() {
 
 #[test]
 fn a_huge_luminance_is_echoed_as_1e308() {
-    let d = Dir::new("huge");
+    let d = TempDir::new("hostile-more", "huge");
     let f = d.file(
         "huge.csv",
         &format!("# sun_zenith: 30\n{HEADER}0,0,5000\n30,0,1e308\n60,180,9000\n"),
     );
     let out = fit_cie(&f);
-    assert_refused(
+    assert_bad(
         &out,
         &["huge.csv:4: luminance = 1e308 cd/m^2 is not plausible"],
     );
@@ -129,7 +80,7 @@ fn a_huge_luminance_is_echoed_as_1e308() {
 
 #[test]
 fn reversed_kider_wavelengths_are_named_plainly() {
-    let d = Dir::new("kider");
+    let d = TempDir::new("hostile-more", "kider");
     let cap = "2013-05-27___12.00.00";
     let spectrum = |nms: &mut dyn Iterator<Item = u32>| {
         let mut s = String::from("Wavelength\tx.asd.rad\n");
@@ -147,7 +98,7 @@ fn reversed_kider_wavelengths_are_named_plainly() {
         &spectrum(&mut (350..=2500)),
     );
     let out = fit_cie(d.0.to_str().unwrap());
-    assert_refused(
+    assert_bad(
         &out,
         &["_-_0____0___90.asd.rad.txt:3: wavelengths must increase: 2499 nm after 2500 nm at line 2"],
     );
@@ -172,7 +123,7 @@ fn a_gone_pid() -> u32 {
 
 /// Temporary names of killed runs (their process gone) in the folder of `-o`: removed by the
 /// next run; a live process's, other names and other files are kept.
-fn stale_temps_are_removed_by(d: &Dir, output: &str, args: &[&str]) {
+fn stale_temps_are_removed_by(d: &TempDir, output: &str, args: &[&str]) {
     let gone = a_gone_pid();
     let stale = [
         format!(".{output}.{gone}-0-0badf00d.skylum-tmp"),
@@ -201,7 +152,7 @@ fn stale_temps_are_removed_by(d: &Dir, output: &str, args: &[&str]) {
 #[cfg(target_os = "linux")]
 #[test]
 fn a_killed_daymtx_temporary_file_is_removed_by_the_next_run() {
-    let d = Dir::new("stale-daymtx");
+    let d = TempDir::new("hostile-more", "stale-daymtx");
     let w = d.file("year.wea", WEA);
     let o = d.path("k.mtx");
     stale_temps_are_removed_by(&d, "k.mtx", &["daymtx", "--weather", &w, "-o", &o]);
@@ -210,7 +161,7 @@ fn a_killed_daymtx_temporary_file_is_removed_by_the_next_run() {
 #[cfg(target_os = "linux")]
 #[test]
 fn a_killed_map_temporary_file_is_removed_by_the_next_run() {
-    let d = Dir::new("stale-map");
+    let d = TempDir::new("hostile-more", "stale-map");
     let o = d.path("m.png");
     stale_temps_are_removed_by(
         &d,
@@ -235,7 +186,7 @@ fn a_killed_map_temporary_file_is_removed_by_the_next_run() {
 #[cfg(target_os = "linux")]
 #[test]
 fn a_run_killed_with_sigkill_leaves_nothing_after_the_next_run() {
-    let d = Dir::new("sigkill");
+    let d = TempDir::new("hostile-more", "sigkill");
     let mut year = String::from(
         "place Golden_USA\nlatitude 39.74\nlongitude 105.18\ntime_zone 105\n\
          site_elevation 1829\nweather_data_file_units 1\n",
@@ -259,13 +210,13 @@ fn a_run_killed_with_sigkill_leaves_nothing_after_the_next_run() {
         "-o",
         &o,
     ];
-    let mut child = Command::new(bin())
+    let mut child = Command::new(hostile_bin())
         .args(args)
         .stdout(Stdio::null())
         .stderr(Stdio::null())
         .spawn()
         .unwrap();
-    let temp = |d: &Dir| d.entries().into_iter().any(|e| e.ends_with(".skylum-tmp"));
+    let temp = |d: &TempDir| d.entries().into_iter().any(|e| e.ends_with(".skylum-tmp"));
     let t = std::time::Instant::now();
     while !temp(&d) && t.elapsed().as_secs() < 20 {
         if child.try_wait().unwrap().is_some() {

@@ -7,8 +7,10 @@
 //! `SKYLUM_HOSTILE_BIN=/path/to/skylum` runs the cases against another binary (to see them
 //! fail on an older one); by default they run the one this package builds.
 
+mod common;
+use common::*;
 use std::io::Read;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
@@ -16,13 +18,9 @@ use std::time::{Duration, Instant};
 /// `/dev/zero` for ever.
 const PATIENCE: Duration = Duration::from_secs(20);
 
-fn bin() -> String {
-    std::env::var("SKYLUM_HOSTILE_BIN").unwrap_or_else(|_| env!("CARGO_BIN_EXE_skylum").into())
-}
-
 /// Runs skylum with `args`, killing it after [`PATIENCE`] (then the test fails).
 fn run(args: &[&str]) -> Output {
-    let mut child = Command::new(bin())
+    let mut child = Command::new(hostile_bin())
         .args(args)
         .stdin(Stdio::null())
         .stdout(Stdio::piped())
@@ -58,47 +56,6 @@ fn run(args: &[&str]) -> Output {
         status,
         stdout: out_t.join().unwrap(),
         stderr: err_t.join().unwrap(),
-    }
-}
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
-}
-
-/// Exit status 2, no panic, every needle in the message.
-fn assert_refused(out: &Output, needles: &[&str]) {
-    let err = text(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "stderr: {err}");
-    assert!(!err.contains("panicked"), "{err}");
-    for n in needles {
-        assert!(err.contains(n), "missing '{n}' in: {err}");
-    }
-}
-
-struct Dir(PathBuf);
-
-impl Dir {
-    fn new(name: &str) -> Self {
-        let d = std::env::temp_dir().join(format!(
-            "skylum-weather-hostile-{name}-{}",
-            std::process::id()
-        ));
-        std::fs::create_dir_all(&d).unwrap();
-        Dir(d)
-    }
-    fn file(&self, name: &str, content: &str) -> String {
-        let p = self.0.join(name);
-        std::fs::write(&p, content).unwrap();
-        p.to_str().unwrap().to_string()
-    }
-    fn out(&self) -> String {
-        self.0.join("x.mtx").to_str().unwrap().to_string()
-    }
-}
-
-impl Drop for Dir {
-    fn drop(&mut self) {
-        std::fs::remove_dir_all(&self.0).ok();
     }
 }
 
@@ -151,37 +108,37 @@ fn epw_row(y: i32, mo: u32, d: u32, h: u32, dni: u32, dhi: u32) -> String {
 
 #[test]
 fn dev_zero_is_refused_at_line_one() {
-    let d = Dir::new("zero");
+    let d = TempDir::new("weather-hostile", "zero");
     let t = Instant::now();
-    let out = daymtx("/dev/zero", &d.out());
-    assert_refused(&out, &["/dev/zero:1:", "longer than 65536 bytes"]);
+    let out = daymtx("/dev/zero", &d.path("x.mtx"));
+    assert_bad(&out, &["/dev/zero:1:", "longer than 65536 bytes"]);
     assert!(t.elapsed() < Duration::from_secs(5), "{:?}", t.elapsed());
-    assert!(!Path::new(&d.out()).exists());
+    assert!(!Path::new(&d.path("x.mtx")).exists());
 }
 
 #[test]
 fn dev_urandom_is_refused_at_line_one() {
-    let d = Dir::new("urandom");
-    let out = daymtx("/dev/urandom", &d.out());
+    let d = TempDir::new("weather-hostile", "urandom");
+    let out = daymtx("/dev/urandom", &d.path("x.mtx"));
     // A random first line is almost surely not UTF-8; if it happens to be, it is no header.
-    assert_refused(&out, &["/dev/urandom:1:"]);
+    assert_bad(&out, &["/dev/urandom:1:"]);
 }
 
 #[test]
 fn a_sparse_file_of_nul_bytes_is_refused_at_line_one() {
-    let d = Dir::new("sparse");
+    let d = TempDir::new("weather-hostile", "sparse");
     let p = d.0.join("sparse.epw");
     // 2 GiB of NUL bytes without a block on disk (where the file system makes holes).
     std::fs::File::create(&p).unwrap().set_len(2 << 30).unwrap();
     let t = Instant::now();
-    let out = daymtx(p.to_str().unwrap(), &d.out());
-    assert_refused(&out, &["sparse.epw:1:", "longer than 65536 bytes"]);
+    let out = daymtx(p.to_str().unwrap(), &d.path("x.mtx"));
+    assert_bad(&out, &["sparse.epw:1:", "longer than 65536 bytes"]);
     assert!(t.elapsed() < Duration::from_secs(5), "{:?}", t.elapsed());
 }
 
 #[test]
 fn more_lines_than_the_memory_limit_holds_are_refused() {
-    let d = Dir::new("lines");
+    let d = TempDir::new("weather-hostile", "lines");
     let mut t = WEA.to_string();
     for h in 0..24 {
         t.push_str(&format!("6 21 {h}.5 0 0\n"));
@@ -194,19 +151,19 @@ fn more_lines_than_the_memory_limit_holds_are_refused() {
         "--weather",
         &w,
         "-o",
-        &d.out(),
+        &d.path("x.mtx"),
     ]);
-    assert_refused(&out, &["day.wea: more than", "lines", "--memory-limit"]);
+    assert_bad(&out, &["day.wea: more than", "lines", "--memory-limit"]);
 }
 
 // Item 3: no implausible irradiance reaches the matrix.
 
 #[test]
 fn a_huge_wea_irradiance_is_refused_not_written_as_inf() {
-    let d = Dir::new("wea-huge");
+    let d = TempDir::new("weather-hostile", "wea-huge");
     let w = d.file("huge.wea", &format!("{WEA}1 1 8.5 0 0\n1 1 9.5 1e308 80\n"));
     let out = daymtx(&w, "-");
-    assert_refused(
+    assert_bad(
         &out,
         &[
             "huge.wea:8: direct = 1e308 W/m^2 is not plausible",
@@ -218,7 +175,7 @@ fn a_huge_wea_irradiance_is_refused_not_written_as_inf() {
 
 #[test]
 fn a_huge_tmy3_dni_or_dhi_is_refused_not_written_as_inf() {
-    let d = Dir::new("tmy3-huge");
+    let d = TempDir::new("weather-hostile", "tmy3-huge");
     for (row, needle) in [
         (
             "06/21/2001,12:00,0,1e40,120,5.0\n",
@@ -231,7 +188,7 @@ fn a_huge_tmy3_dni_or_dhi_is_refused_not_written_as_inf() {
     ] {
         let w = d.file("t.csv", &tmy3(TMY3_NAMES, row));
         let out = daymtx(&w, "-");
-        assert_refused(&out, &[needle, "not plausible"]);
+        assert_bad(&out, &[needle, "not plausible"]);
         assert!(!text(&out.stdout).contains("inf"));
     }
     // Up to the bound the matrix is finite.
@@ -249,14 +206,14 @@ fn a_huge_tmy3_dni_or_dhi_is_refused_not_written_as_inf() {
 
 #[test]
 fn many_bad_rows_are_problems_of_the_weather_file() {
-    let d = Dir::new("many");
+    let d = TempDir::new("weather-hostile", "many");
     let mut t = WEA.to_string();
     for h in 0..24 {
         t.push_str(&format!("6 21 {h}.5 x 0\n"));
     }
     let w = d.file("bad.wea", &t);
-    let out = daymtx(&w, &d.out());
-    assert_refused(
+    let out = daymtx(&w, &d.path("x.mtx"));
+    assert_bad(
         &out,
         &[
             &format!("24 problems in the weather file {w}:"),
@@ -270,57 +227,57 @@ fn many_bad_rows_are_problems_of_the_weather_file() {
 
 #[test]
 fn repeated_and_unsorted_hours_are_refused_in_every_format() {
-    let d = Dir::new("order");
+    let d = TempDir::new("weather-hostile", "order");
     let w = d.file(
         "d.wea",
         &format!("{WEA}6 21 11.5 1 1\n6 21 12.5 1 1\n6 21 12.5 1 1\n"),
     );
-    assert_refused(
-        &daymtx(&w, &d.out()),
+    assert_bad(
+        &daymtx(&w, &d.path("x.mtx")),
         &["d.wea:9: hour 6 21 12.5 repeats line 8"],
     );
     let w = d.file("u.wea", &format!("{WEA}6 21 12.5 1 1\n6 21 11.5 1 1\n"));
-    assert_refused(
-        &daymtx(&w, &d.out()),
+    assert_bad(
+        &daymtx(&w, &d.path("x.mtx")),
         &["u.wea:8: hour 6 21 11.5 precedes line 7"],
     );
     let w = d.file(
         "d.csv",
         &tmy3(TMY3_NAMES, "06/21/2001,11:00,0,600,120,5.0\n"),
     );
-    assert_refused(
-        &daymtx(&w, &d.out()),
+    assert_bad(
+        &daymtx(&w, &d.path("x.mtx")),
         &["d.csv:14: hour 06/21/2001 11:00 repeats line 13"],
     );
     let w = d.file("u.csv", &tmy3(TMY3_NAMES, "06/21/2001,03:00,0,0,0,5.0\n"));
-    assert_refused(
-        &daymtx(&w, &d.out()),
+    assert_bad(
+        &daymtx(&w, &d.path("x.mtx")),
         &["u.csv:14: hour 06/21/2001 03:00 precedes line 13"],
     );
     let mut e = epw_header();
     e += &epw_row(2001, 6, 21, 12, 600, 120);
     e += &epw_row(2001, 6, 21, 12, 600, 120);
     let w = d.file("d.epw", &e);
-    assert_refused(
-        &daymtx(&w, &d.out()),
+    assert_bad(
+        &daymtx(&w, &d.path("x.mtx")),
         &["d.epw:10: hour 12 of 6/21 repeats line 9"],
     );
     let mut e = epw_header();
     e += &epw_row(2001, 6, 21, 12, 600, 120);
     e += &epw_row(2001, 6, 20, 13, 600, 120);
     let w = d.file("u.epw", &e);
-    assert_refused(
-        &daymtx(&w, &d.out()),
+    assert_bad(
+        &daymtx(&w, &d.path("x.mtx")),
         &["u.epw:10: hour 13 of 6/20 precedes line 9"],
     );
-    assert!(!Path::new(&d.out()).exists());
+    assert!(!Path::new(&d.path("x.mtx")).exists());
 }
 
 // Item 9: TMY3 and EPW files that used to be accepted.
 
 #[test]
 fn a_tmy3_header_without_dni_or_dhi_is_refused_at_line_two() {
-    let d = Dir::new("tmy3-head");
+    let d = TempDir::new("weather-hostile", "tmy3-head");
     for (names, needle) in [
         (
             "Date (MM/DD/YYYY),Time (HH:MM),GHI (W/m^2),ETR (W/m^2),DHI (W/m^2),Dew-point (C)\n",
@@ -340,22 +297,25 @@ fn a_tmy3_header_without_dni_or_dhi_is_refused_at_line_two() {
         ),
     ] {
         let w = d.file("h.csv", &tmy3(names, ""));
-        assert_refused(&daymtx(&w, &d.out()), &["h.csv:2: ", needle]);
+        assert_bad(&daymtx(&w, &d.path("x.mtx")), &["h.csv:2: ", needle]);
     }
 }
 
 #[test]
 fn a_cut_tmy3_row_and_off_hour_times_are_refused() {
-    let d = Dir::new("tmy3-rows");
+    let d = TempDir::new("weather-hostile", "tmy3-rows");
     let w = d.file("c.csv", &tmy3(TMY3_NAMES, "06/21/2001,12:00,0,600,120\n"));
-    assert_refused(&daymtx(&w, &d.out()), &["c.csv:14: 5 fields: expected 6"]);
+    assert_bad(
+        &daymtx(&w, &d.path("x.mtx")),
+        &["c.csv:14: 5 fields: expected 6"],
+    );
     for time in ["24:30", "12:30"] {
         let w = d.file(
             "t.csv",
             &tmy3(TMY3_NAMES, &format!("06/21/2001,{time},0,600,120,5.0\n")),
         );
-        assert_refused(
-            &daymtx(&w, &d.out()),
+        assert_bad(
+            &daymtx(&w, &d.path("x.mtx")),
             &[
                 &format!("t.csv:14: time = '{time}'"),
                 "01:00..24:00, on the hour",
@@ -366,13 +326,13 @@ fn a_cut_tmy3_row_and_off_hour_times_are_refused() {
 
 #[test]
 fn epw_years_mixed_within_a_month_and_feb_29_of_2001_are_refused() {
-    let d = Dir::new("epw-years");
+    let d = TempDir::new("weather-hostile", "epw-years");
     let mut e = epw_header();
     e += &epw_row(2001, 6, 21, 12, 600, 120);
     e += &epw_row(1995, 6, 21, 13, 600, 120);
     let w = d.file("m.epw", &e);
-    assert_refused(
-        &daymtx(&w, &d.out()),
+    assert_bad(
+        &daymtx(&w, &d.path("x.mtx")),
         &[
             "m.epw:10: hour 13 of 6/21: year 1995 differs from year 2001",
             "same month",
@@ -382,8 +342,8 @@ fn epw_years_mixed_within_a_month_and_feb_29_of_2001_are_refused() {
     e += &epw_row(2001, 2, 28, 24, 0, 0);
     e += &epw_row(2001, 2, 29, 1, 0, 0);
     let w = d.file("l.epw", &e);
-    assert_refused(
-        &daymtx(&w, &d.out()),
+    assert_bad(
+        &daymtx(&w, &d.path("x.mtx")),
         &["l.epw:10: date 2/29/2001 is not valid", "not a leap year"],
     );
     // A typical year's months from different years are fine, and so is 2/29 of a leap year.
@@ -391,6 +351,6 @@ fn epw_years_mixed_within_a_month_and_feb_29_of_2001_are_refused() {
     e += &epw_row(2004, 2, 29, 12, 600, 120);
     e += &epw_row(1998, 3, 1, 12, 600, 120);
     let w = d.file("ok.epw", &e);
-    let out = daymtx(&w, &d.out());
+    let out = daymtx(&w, &d.path("x.mtx"));
     assert!(out.status.success(), "{}", text(&out.stderr));
 }

@@ -26,7 +26,6 @@ use skylum::models::{Model, Sky};
 use skylum::perez::PerezForm;
 use skylum::spectrum::Band;
 use skylum::sun::{solar_position, SpaConditions, SunAlgorithm};
-use skylum::sunlight::SunDisc;
 use skylum_render::envmap::{self, Encoding, EnvMapOptions, Ground, Layout, Units};
 use std::path::Path;
 
@@ -506,23 +505,20 @@ fn _envmap<'py>(
     let sk = model.sky(s).map_err(value_error)?;
     let disc = if sun {
         let spec = model.spec();
-        Some(match (sun_turbidity, sk.own_sun_disc()) {
-            (Some(_), _) if !sk.sun_takes_turbidity() => {
-                return Err(value_error(format!(
+        use skylum::models::SunDiscRefusal as R;
+        Some(sk.sun_disc_for(sun_turbidity).map_err(|r| {
+            value_error(match r {
+                R::TurbidityNotTaken => format!(
                     "sun_turbidity with {spec}: the sun of this sky passes through the model's \
                      own atmosphere; leave sun_turbidity out"
-                )))
-            }
-            (Some(t), _) => {
-                SunDisc::preetham(s, t).map_err(|e| value_error(format!("sun_turbidity: {e}")))?
-            }
-            (None, Some(d)) => d.map_err(|e| value_error(format!("sun: {e}")))?,
-            (None, None) => {
-                return Err(value_error(format!(
+                ),
+                R::BadTurbidity(e) => format!("sun_turbidity: {e}"),
+                R::OwnSun(e) => format!("sun: {e}"),
+                R::TurbidityNeeded => format!(
                     "sun=True with {spec}: give sun_turbidity=T (>= 1) for the sun's atmosphere"
-                )))
-            }
-        })
+                ),
+            })
+        })?)
     } else {
         None
     };

@@ -173,7 +173,7 @@ pub(crate) fn _radiance_scene(
     resolution: f64,
     stem: &str,
 ) -> PyResult<(String, String, String, f64, Option<f64>)> {
-    use skylum_radiance::scene::{scene, SceneOptions, DEFAULT_GROUND_REFLECTANCE};
+    use skylum_radiance::scene::{scene, SceneOptions};
     if let Some(v) = sun_dnv {
         if !(v.is_finite() && v >= 0.0) {
             return Err(value_error(format!(
@@ -185,25 +185,18 @@ pub(crate) fn _radiance_scene(
     let s = Sun::from_degrees(sun_zenith, sun_azimuth)
         .map_err(|e| value_error(format!("sun_zenith/sun_azimuth: {e}")))?;
     let sky = model.sky(s).map_err(value_error)?;
-    let sun_dnv = match sun_dnv {
-        Some(v) => Some(v),
-        None => sky
-            .direct_normal_illuminance()
-            .transpose()
-            .map_err(value_error)?,
-    };
-    let opts = SceneOptions {
-        stem: stem.to_string(),
-        spec: model.spec(),
+    let opts = SceneOptions::for_sky(
+        &sky,
+        model.spec(),
+        stem.to_string(),
         sun_dnv,
-        ground_reflectance: ground_reflectance
-            .or(sky.ground_albedo())
-            .unwrap_or(DEFAULT_GROUND_REFLECTANCE),
-        step_deg: (resolution, resolution),
-    };
+        ground_reflectance,
+        resolution,
+    )
+    .map_err(value_error)?;
     let f = scene(&sky, &opts)
         .map_err(|e| value_error(format!("spec/resolution/ground_reflectance: {e}")))?;
-    Ok((f.rad, f.dat, f.cal, f.sky_illuminance, sun_dnv))
+    Ok((f.rad, f.dat, f.cal, f.sky_illuminance, opts.sun_dnv))
 }
 
 /// The physical sky's tables of `spec` precomputed into the cache (`skylum physical

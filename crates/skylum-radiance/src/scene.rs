@@ -47,6 +47,36 @@ pub struct SceneOptions {
     pub step_deg: (f64, f64),
 }
 
+impl SceneOptions {
+    /// The options of a scene of `sky` (whose canonical spec is `spec`) on a grid of
+    /// `step_deg` in zenith angle and azimuth: the sun's direct normal illuminance and the
+    /// ground's reflectance as given, else the model's own ([`Sky::direct_normal_illuminance`],
+    /// [`Sky::ground_albedo`]), else no sun and [`DEFAULT_GROUND_REFLECTANCE`]. What
+    /// `skylum radiance` and Python's `radiance_scene` both write.
+    pub fn for_sky(
+        sky: &Sky,
+        spec: String,
+        stem: String,
+        sun_dnv: Option<f64>,
+        ground_reflectance: Option<f64>,
+        step_deg: f64,
+    ) -> Result<Self, skylum::Error> {
+        let sun_dnv = match sun_dnv {
+            Some(v) => Some(v),
+            None => sky.direct_normal_illuminance().transpose()?,
+        };
+        Ok(Self {
+            stem,
+            spec,
+            sun_dnv,
+            ground_reflectance: ground_reflectance
+                .or(sky.ground_albedo())
+                .unwrap_or(DEFAULT_GROUND_REFLECTANCE),
+            step_deg: (step_deg, step_deg),
+        })
+    }
+}
+
 /// The three files of a scene.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SceneFiles {

@@ -262,16 +262,18 @@ fn sun_disc(
     spec: &str,
     turbidity: Option<f64>,
 ) -> Result<SunDisc, CliError> {
-    match (turbidity, sky.own_sun_disc()) {
-        (Some(_), _) if !sky.sun_takes_turbidity() => Err(CliError::input(format!(
-            "--sun-turbidity with --model {spec}: the sun of this sky passes through the \
-             model's own atmosphere; leave --sun-turbidity out"
-        ))),
-        (Some(t), _) => SunDisc::preetham(sky.sun(), t)
-            .map_err(|e| CliError::input(format!("--sun-turbidity: {e}"))),
-        (None, Some(disc)) => disc.map_err(|e| CliError::input(format!("--sun: {e}"))),
-        (None, None) => Err(CliError::input(format!(
-            "--sun with --model {spec}: give --sun-turbidity T (>= 1) for the sun's atmosphere"
-        ))),
-    }
+    use skylum::models::SunDiscRefusal as R;
+    sky.sun_disc_for(turbidity).map_err(|r| {
+        CliError::input(match r {
+            R::TurbidityNotTaken => format!(
+                "--sun-turbidity with --model {spec}: the sun of this sky passes through the \
+                 model's own atmosphere; leave --sun-turbidity out"
+            ),
+            R::BadTurbidity(e) => format!("--sun-turbidity: {e}"),
+            R::OwnSun(e) => format!("--sun: {e}"),
+            R::TurbidityNeeded => format!(
+                "--sun with --model {spec}: give --sun-turbidity T (>= 1) for the sun's atmosphere"
+            ),
+        })
+    })
 }

@@ -5,7 +5,7 @@ use crate::cli_error::CliError;
 use crate::commands::{parse_model, warn};
 use crate::sun_args::SunArgs;
 use skylum::diagnostics::DiagnosticLog;
-use skylum_radiance::scene::{scene, SceneOptions, DEFAULT_GROUND_REFLECTANCE};
+use skylum_radiance::scene::{scene, SceneOptions};
 use std::path::PathBuf;
 
 #[derive(clap::Args, Debug)]
@@ -53,26 +53,20 @@ pub fn run(args: Args) -> Result<(), CliError> {
     let mut log = DiagnosticLog::new();
     log.extend(sky.diagnostics());
     warn(&log);
-    let sun_dnv = match args.sun_dnv {
-        Some(v) => Some(v),
-        None => sky.direct_normal_illuminance().transpose()?,
-    };
-    let ground_reflectance = args
-        .ground_reflectance
-        .or(sky.ground_albedo())
-        .unwrap_or(DEFAULT_GROUND_REFLECTANCE);
     let stem = args
         .output
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_else(|| "sky".into());
-    let opts = SceneOptions {
-        stem: stem.clone(),
-        spec: model.spec(),
-        sun_dnv,
-        ground_reflectance,
-        step_deg: (args.resolution, args.resolution),
-    };
+    let opts = SceneOptions::for_sky(
+        &sky,
+        model.spec(),
+        stem.clone(),
+        args.sun_dnv,
+        args.ground_reflectance,
+        args.resolution,
+    )?;
+    let sun_dnv = opts.sun_dnv;
     let files = scene(&sky, &opts)
         .map_err(|e| CliError::input(format!("--model/--resolution/--ground-reflectance: {e}")))?;
     // The three files as one unit, the scene last.

@@ -2,6 +2,7 @@
 #![allow(dead_code)] // each test file uses its own subset
 
 use std::io::Write;
+use std::path::PathBuf;
 use std::process::{Command, Output, Stdio};
 
 /// Runs `skylum` with `args`, feeding `stdin` (or nothing) to its standard input.
@@ -50,4 +51,50 @@ pub fn assert_bad_one_line(out: &Output, needles: &[&str]) {
     assert_bad(out, needles);
     let err = text(&out.stderr);
     assert_eq!(err.lines().count(), 1, "{err}");
+}
+
+/// The binary the hostile-input cases run: `$SKYLUM_HOSTILE_BIN` when set (to see a case fail
+/// on an older build), else the one this package builds.
+pub fn hostile_bin() -> String {
+    std::env::var("SKYLUM_HOSTILE_BIN").unwrap_or_else(|_| env!("CARGO_BIN_EXE_skylum").into())
+}
+
+/// A scratch folder of the test (made empty, removed when dropped).
+pub struct TempDir(pub PathBuf);
+
+impl TempDir {
+    /// `$TMPDIR/skylum-PREFIX-NAME-PID`, emptied.
+    pub fn new(prefix: &str, name: &str) -> Self {
+        let d = std::env::temp_dir().join(format!("skylum-{prefix}-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(&d).unwrap();
+        TempDir(d)
+    }
+
+    /// The path of `name` inside, as text.
+    pub fn path(&self, name: &str) -> String {
+        self.0.join(name).to_str().unwrap().to_string()
+    }
+
+    /// Writes `content` to `name` inside; its path.
+    pub fn file(&self, name: &str, content: &str) -> String {
+        std::fs::write(self.0.join(name), content).unwrap();
+        self.path(name)
+    }
+
+    /// The names inside, sorted.
+    pub fn entries(&self) -> Vec<String> {
+        let mut v: Vec<String> = std::fs::read_dir(&self.0)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        v.sort();
+        v
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        std::fs::remove_dir_all(&self.0).ok();
+    }
 }

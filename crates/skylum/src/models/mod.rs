@@ -144,6 +144,13 @@ pub struct Spectra {
 }
 
 impl Spectra {
+    /// The first wavelength of `nms` outside `first_nm..=last_nm` (a NaN counts as outside).
+    pub fn first_outside(&self, nms: &[f64]) -> Option<f64> {
+        nms.iter()
+            .copied()
+            .find(|&v| !(v >= self.first_nm && v <= self.last_nm))
+    }
+
     /// Checks that every wavelength of `nms` lies in `first_nm..=last_nm`; the error names the
     /// first one outside, the model and its range.
     ///
@@ -156,11 +163,8 @@ impl Spectra {
     /// # Ok::<(), skylum::Error>(())
     /// ```
     pub fn check(&self, model: &str, nms: &[f64]) -> Result<(), Error> {
-        match nms
-            .iter()
-            .find(|&&v| !(v >= self.first_nm && v <= self.last_nm))
-        {
-            Some(&nm) => Err(Error::Invalid {
+        match self.first_outside(nms) {
+            Some(nm) => Err(Error::Invalid {
                 parameter: "wavelength".into(),
                 value: format!("{} nm", crate::spec::spec_number(nm)),
                 expected: format!(
@@ -185,6 +189,14 @@ pub fn catalogue() -> &'static [ModelInfo] {
         hosek::INFO,
         physical::INFO,
     ]
+}
+
+/// The catalogue entry of a model built into skylum (a name `Model::name` gives).
+fn info_named(name: &str) -> &'static ModelInfo {
+    catalogue()
+        .iter()
+        .find(|m| m.name == name)
+        .expect("every model is in the catalogue")
 }
 
 /// The names of all models.
@@ -287,11 +299,7 @@ impl Model {
 
     /// The model's description.
     pub fn info(&self) -> &'static ModelInfo {
-        let name = self.name();
-        catalogue()
-            .iter()
-            .find(|m| m.name == name)
-            .expect("every model is in the catalogue")
+        info_named(self.name())
     }
 
     /// The sky for one sun position.
@@ -444,11 +452,7 @@ impl Sky {
 
     /// The model's description.
     pub fn info(&self) -> &'static ModelInfo {
-        let name = self.name();
-        catalogue()
-            .iter()
-            .find(|m| m.name == name)
-            .expect("every model is in the catalogue")
+        info_named(self.name())
     }
 
     /// What this sky gives in every direction ([`crate::bulk::Availability`]): the rule by
@@ -534,6 +538,21 @@ impl Sky {
         }
     }
 
+    /// The sun disc an environment map of this sky draws: a Preetham sun of `turbidity` where
+    /// one is given and the sky takes one ([`Sky::sun_takes_turbidity`]), else the sky's own
+    /// ([`Sky::own_sun_disc`]). The one rule of `skylum envmap --sun [--sun-turbidity T]` and
+    /// Python's `envmap(sun=True[, sun_turbidity=T])`; each front end words the refusal.
+    pub fn sun_disc_for(&self, turbidity: Option<f64>) -> Result<SunDisc, SunDiscRefusal> {
+        match turbidity {
+            Some(_) if !self.sun_takes_turbidity() => Err(SunDiscRefusal::TurbidityNotTaken),
+            Some(t) => SunDisc::preetham(self.sun(), t).map_err(SunDiscRefusal::BadTurbidity),
+            None => match self.own_sun_disc() {
+                Some(disc) => disc.map_err(SunDiscRefusal::OwnSun),
+                None => Err(SunDiscRefusal::TurbidityNeeded),
+            },
+        }
+    }
+
     /// Whether a sun of another turbidity ([`SunDisc::preetham`]) may be put in this sky:
     /// false where the sun must pass through the model's own atmosphere (the physical sky).
     pub fn sun_takes_turbidity(&self) -> bool {
@@ -564,6 +583,19 @@ impl Sky {
             _ => None,
         }
     }
+}
+
+/// Why [`Sky::sun_disc_for`] gives no sun disc.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SunDiscRefusal {
+    /// A turbidity was given for a sky whose sun passes through its own atmosphere.
+    TurbidityNotTaken,
+    /// The sky has no sun of its own and no turbidity was given.
+    TurbidityNeeded,
+    /// The turbidity given is not valid (the error names its range).
+    BadTurbidity(Error),
+    /// The sky's own sun could not be made.
+    OwnSun(Error),
 }
 
 /// The names of the models with spectra, for messages.

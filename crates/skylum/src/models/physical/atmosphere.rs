@@ -377,6 +377,17 @@ pub fn ozone_column(h1: f64, h2: f64) -> f64 {
         .sum()
 }
 
+/// A per-band quantity (one value per band of [`BANDS`]) at `nm`, linear between the band
+/// centres, in the quantity's own unit per nm. Wavelengths outside the centres' span
+/// ([`FIRST_BAND_NM`] to the last centre) take the end value: check them first with
+/// [`crate::models::Spectra::check`].
+pub fn at_wavelength(values: &[f64; N_BANDS], nm: f64) -> f64 {
+    let f = ((nm - FIRST_BAND_NM) / BAND_WIDTH_NM).clamp(0.0, (N_BANDS - 1) as f64);
+    let i = (f.floor() as usize).min(N_BANDS - 2);
+    let t = f - i as f64;
+    values[i] + t * (values[i + 1] - values[i])
+}
+
 /// CIE 1931 colour matching functions averaged over each band `[lambda - 5, lambda + 5]` nm
 /// (trapezoid on the 1 nm table of [`crate::colour::cmf_table`]; zero outside 360-830 nm).
 pub fn band_cmf() -> [[f64; 3]; N_BANDS] {

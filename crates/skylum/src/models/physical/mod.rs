@@ -657,13 +657,7 @@ impl PhysicalSky {
     pub fn spectral_radiance_at(&self, dir: &SkyDirection, nms: &[f64]) -> Vec<f64> {
         let l = self.spectral_radiance(dir);
         nms.iter()
-            .map(|&nm| {
-                let f = ((nm - atmosphere::FIRST_BAND_NM) / BAND_WIDTH_NM)
-                    .clamp(0.0, (N_BANDS - 1) as f64);
-                let i = (f.floor() as usize).min(N_BANDS - 2);
-                let t = f - i as f64;
-                l[i] + t * (l[i + 1] - l[i])
-            })
+            .map(|&nm| atmosphere::at_wavelength(&l, nm))
             .collect()
     }
 

@@ -43,9 +43,7 @@ impl Sunlight {
     /// Spectral irradiance at `nm` (W m^-2 nm^-1), linear between band centres (within
     /// [`SPECTRA`]'s range; check wavelengths with [`crate::models::Spectra::check`]).
     pub fn at(e: &[f64; N_BANDS], nm: f64) -> f64 {
-        let f = ((nm - atmosphere::FIRST_BAND_NM) / BAND_WIDTH_NM).clamp(0.0, (N_BANDS - 1) as f64);
-        let i = (f.floor() as usize).min(N_BANDS - 2);
-        e[i] + (f - i as f64) * (e[i + 1] - e[i])
+        atmosphere::at_wavelength(e, nm)
     }
 }
 

@@ -42,6 +42,15 @@ pub fn fnv1a64(bytes: &[u8]) -> u64 {
     h
 }
 
+/// The interval `[z[i], z[i + 1]]` of the increasing nodes `z` (at least two) that a sun at
+/// zenith angle `theta_s` is interpolated in: the first or last one beyond the ends.
+fn interval(z: &[f64], theta_s: f64) -> usize {
+    z[1..z.len() - 1]
+        .iter()
+        .take_while(|&&v| v <= theta_s)
+        .count()
+}
+
 impl Tables {
     /// Sun zenith nodes of [`Tables::compute`].
     pub const SUN_NODES: usize = 19;
@@ -87,8 +96,7 @@ impl Tables {
     pub fn bracketing(key: String, optics: &Optics, res: &Resolution, theta_s: f64) -> Self {
         let n = Self::SUN_NODES;
         let z: Vec<f64> = (0..n).map(Self::node).collect();
-        // The same choice of interval as `field_at` makes on the full set of nodes.
-        let i = z[1..n - 1].iter().take_while(|&&v| v <= theta_s).count();
+        let i = interval(&z, theta_s);
         let (za, zb) = (z[i], z[i + 1]);
         let (fa, fb) = std::thread::scope(|s| {
             let b = s.spawn(|| multiple_scattering(optics, res, zb.cos()));
@@ -135,8 +143,7 @@ impl Tables {
     /// The field for a sun at zenith angle `theta_s` (radians), linear between the nodes.
     pub fn field_at(&self, theta_s: f64) -> GroundField {
         let z = &self.sun_zeniths;
-        let n = z.len();
-        let i = z[1..n - 1].iter().take_while(|&&v| v <= theta_s).count();
+        let i = interval(z, theta_s);
         let t = ((theta_s - z[i]) / (z[i + 1] - z[i])).clamp(0.0, 1.0);
         let (a, b) = (&self.fields[i], &self.fields[i + 1]);
         GroundField {
