@@ -5,7 +5,7 @@ use crate::{diagnostics_tuples, parse_model, value_error, DiagTuple};
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use skylum::angles::Sun;
-use skylum::models::{Model, Sky};
+use skylum::models::Model;
 
 /// The sunlight of a physical sky (`skylum sunlight`): `(spec, wavelengths_nm, rows)` with a
 /// row `(name, irradiance W/m^2, illuminance lx, spectral W m^-2 nm^-1 per band)` for the
@@ -18,21 +18,17 @@ pub(crate) fn _sunlight(
     sun_zenith: f64,
     sun_azimuth: f64,
 ) -> PyResult<(String, Vec<f64>, Vec<(String, f64, f64, Vec<f64>)>)> {
-    use skylum::models::physical::{sunlight, Sunlight, SPECTRA};
+    use skylum::models::physical::{Sunlight, SPECTRA};
     let model = parse_model("spec", spec)?;
-    let Some(_) = model.info().spectra.filter(|_| model.name() == "physical") else {
+    let s = Sun::from_degrees(sun_zenith, sun_azimuth)
+        .map_err(|e| value_error(format!("sun_zenith/sun_azimuth: {e}")))?;
+    let sky = model.sky(s).map_err(value_error)?;
+    let Some(light) = py.detach(|| sky.sunlight()) else {
         return Err(value_error(format!(
             "spec {}: sunlight needs a model with a spectral sun and sky (physical)",
             model.spec()
         )));
     };
-    let s = Sun::from_degrees(sun_zenith, sun_azimuth)
-        .map_err(|e| value_error(format!("sun_zenith/sun_azimuth: {e}")))?;
-    let sky = model.sky(s).map_err(value_error)?;
-    let Sky::Physical(ps) = &sky else {
-        unreachable!("a physical model gives a physical sky")
-    };
-    let light = py.detach(|| sunlight(ps));
     let n = ((SPECTRA.last_nm - SPECTRA.first_nm) / 10.0).round() as usize + 1;
     let wl: Vec<f64> = (0..n).map(|k| SPECTRA.first_nm + 10.0 * k as f64).collect();
     let rows = light

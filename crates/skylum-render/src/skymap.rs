@@ -172,8 +172,7 @@ pub fn evaluate_fast_while(
 
 /// Whether [`evaluate_fast_while`] may mirror the upper half of `grid` (see there).
 fn is_mirror_symmetric(sky: &Sky, grid: &PixelGrid) -> bool {
-    let analytic = !matches!(sky, Sky::Physical(_));
-    analytic
+    sky.mirror_symmetric()
         && grid.projection.is_disc()
         && grid.orientation.azimuth_right == sky.sun().azimuth()
         && grid.width == grid.height

@@ -5,6 +5,7 @@
 
 use crate::angles::SkyDirection;
 use crate::diagnostics::{check_sample, DiagnosticLog};
+use crate::kernel::{self, gamma_between, BulkVisitor, Kernel, OwnBulk};
 use crate::math::fastmath;
 use crate::models::Sky;
 use crate::sample::SkySample;
@@ -97,18 +98,7 @@ pub fn evaluate_rows(sky: &Sky, rows: &ZenithRows, out: &mut [BulkSample]) {
         out.len(),
         rows.len()
     );
-    match sky {
-        Sky::Preetham(s) => run_rows(&kernel::Preetham::new(s), rows, out),
-        Sky::Cie(s) => match kernel::CiePerez::new(s) {
-            Some(k) => run_rows(&k, rows, out),
-            None => run_rows(&kernel::CieOvercast::new(s), rows, out),
-        },
-        Sky::PerezAllWeather(s) => run_rows(&kernel::CiePerez::all_weather(s), rows, out),
-        // Hosek-Wilkie: the hw-skymodel crate's own f32 code per direction, still matched once.
-        #[cfg(feature = "hosek")]
-        Sky::Hosek(s) => run_rows_each(rows, out, |d| s.sample(d)),
-        Sky::Physical(s) => s.evaluate_rows(rows, out),
-    }
+    sky.bulk(Rows { sky, rows, out });
 }
 
 /// Evaluates `sky` in every direction of `dirs` into `out`, at full speed, with the model
@@ -278,55 +268,28 @@ fn diagnostics_where(
     log
 }
 
-/// What a model does per row and per direction, for the monomorphic loops.
-trait Kernel: Sync {
-    /// Per-row state: what depends only on `cos theta`.
-    type Row: Copy;
-    /// The sun's unit vector.
-    fn sun_vector(&self) -> [f64; 3];
-    /// The per-row state for a view zenith angle's cosine.
-    fn row(&self, cos_theta: f64) -> Self::Row;
-    /// [`Kernel::row`] in plain arithmetic ([`fastmath::exp_upper`] for the gradation) with the
-    /// multiply-adds of `M`, for the per-direction loop, where it must vectorise.
-    fn row_fast<M: fastmath::Madd>(&self, cos_theta: f64) -> Self::Row;
-    /// The value for a row state and the angle to the sun, with the multiply-adds of `M`
-    /// ([`fastmath::Plain`] in the row loop of maps).
-    fn eval<M: fastmath::Madd>(&self, row: &Self::Row, gamma: f64, cos_gamma: f64) -> BulkSample;
-    /// Whether [`Kernel::row_fast`] gives the plain values (to rounding): false where a
-    /// gradation's `A` is too large for [`fastmath::exp_upper`]'s lower end (no model's
-    /// valid parameters come near), and the bulk path takes the plain one instead.
-    fn row_fast_holds(&self) -> bool {
-        true
+/// The row loop of one sky, given its kernel by the sky ([`Sky::bulk`]).
+struct Rows<'r, 's> {
+    sky: &'s Sky,
+    rows: &'r ZenithRows,
+    out: &'r mut [BulkSample],
+}
+
+impl<'a> BulkVisitor<'a> for Rows<'_, 'a> {
+    type Out = ();
+
+    fn perez<K: Kernel + 'a>(self, k: K) {
+        run_rows(&k, self.rows, self.out)
     }
-}
 
-/// `gamma` and `cos gamma` between unit vectors `v` and `s`, branch-free and exact to a few
-/// units in the last place everywhere (near the sun and opposite it too):
-/// `gamma = 2 atan(|v - s| / |v + s|)` (the half-angle form; W. Kahan, "Mathematics written in
-/// sand", 1983), `cos gamma = (|v + s|^2 - |v - s|^2) / 4`, with [`fastmath::atan_ratio`].
-#[inline(always)]
-fn gamma_between(v: &[f64; 3], s: &[f64; 3]) -> (f64, f64) {
-    let (d0, d1, d2) = (v[0] - s[0], v[1] - s[1], v[2] - s[2]);
-    let (e0, e1, e2) = (v[0] + s[0], v[1] + s[1], v[2] + s[2]);
-    let dd = d0 * d0 + d1 * d1 + d2 * d2;
-    let ee = e0 * e0 + e1 * e1 + e2 * e2;
-    let g = 2.0 * fastmath::atan_ratio(dd.sqrt(), ee.sqrt());
-    (g, 0.25 * (ee - dd))
-}
+    fn own<E: OwnBulk + 'a>(self, e: E) {
+        e.evaluate_rows(self.rows, self.out)
+    }
 
-/// [`gamma_between`] with one square root: `tan(gamma / 2) = |v - s| / |v + s|
-/// = sqrt(|v - s|^2 |v + s|^2) / |v + s|^2` (the same half-angle form, the ratio written so that
-/// a single `sqrt` remains; `|v + s|^2 > 0` for any two directions of the upper hemisphere,
-/// whose `z` are never both `-0`). What the per-direction loop uses; the row loop keeps
-/// [`gamma_between`], so that maps keep their bits.
-#[inline(always)]
-fn gamma_between_1sqrt<M: fastmath::Madd>(v: &[f64; 3], s: &[f64; 3]) -> (f64, f64) {
-    let (d0, d1, d2) = (v[0] - s[0], v[1] - s[1], v[2] - s[2]);
-    let (e0, e1, e2) = (v[0] + s[0], v[1] + s[1], v[2] + s[2]);
-    let dd = M::madd(d2, d2, M::madd(d1, d1, d0 * d0));
-    let ee = M::madd(e2, e2, M::madd(e1, e1, e0 * e0));
-    let g = 2.0 * fastmath::atan_ratio_in::<M>((dd * ee).sqrt(), ee);
-    (g, 0.25 * (ee - dd))
+    fn plain(self) {
+        let sky = self.sky;
+        kernel::rows_each(self.rows, self.out, |d| sky.sample(d))
+    }
 }
 
 fn run_rows<K: Kernel>(k: &K, rows: &ZenithRows, out: &mut [BulkSample]) {
@@ -346,30 +309,6 @@ fn run_rows<K: Kernel>(k: &K, rows: &ZenithRows, out: &mut [BulkSample]) {
             simd::Level::Avx512 => unsafe { simd::row_avx512(k, &state, st, ct, &s, &cols, line) },
             simd::Level::Avx2 => unsafe { simd::row_avx2(k, &state, st, ct, &s, &cols, line) },
             simd::Level::Baseline => row_loop(k, &state, st, ct, &s, &cols, line),
-        }
-    };
-    #[cfg(feature = "parallel")]
-    {
-        use rayon::prelude::*;
-        out.par_chunks_mut(w).enumerate().for_each(body);
-    }
-    #[cfg(not(feature = "parallel"))]
-    out.chunks_mut(w).enumerate().for_each(body);
-}
-
-/// Rows of a model without a row kernel: its own `sample` per direction, rows in parallel.
-#[cfg(feature = "hosek")]
-fn run_rows_each<F>(rows: &ZenithRows, out: &mut [BulkSample], f: F)
-where
-    F: Fn(&SkyDirection) -> SkySample + Sync,
-{
-    let w = rows.width();
-    if w == 0 || rows.height() == 0 {
-        return;
-    }
-    let body = |(r, line): (usize, &mut [BulkSample])| {
-        for (c, o) in line.iter_mut().enumerate() {
-            *o = BulkSample::from_sample(&f(&rows.direction(r, c)));
         }
     };
     #[cfg(feature = "parallel")]
@@ -432,8 +371,6 @@ pub(crate) mod simd {
     wide!(row_avx2, "avx2");
     wide!(row_avx512, "avx512f");
 }
-
-mod kernel;
 
 #[cfg(test)]
 mod bulk_tests;

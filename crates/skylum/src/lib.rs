@@ -70,6 +70,7 @@ pub mod field;
 pub mod fit;
 pub mod grid;
 pub mod integrate;
+pub(crate) mod kernel;
 pub(crate) mod math;
 pub mod measured;
 pub mod models;

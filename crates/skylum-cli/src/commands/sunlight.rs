@@ -6,7 +6,6 @@ use crate::commands::{parse_model, print, TextFormat};
 use crate::sun_args::SunArgs;
 use skylum::models::physical::atmosphere::{BANDS, N_BANDS};
 use skylum::models::physical::Sunlight;
-use skylum::models::Sky;
 use std::fmt::Write as _;
 
 #[derive(clap::Args, Debug)]
@@ -32,21 +31,18 @@ pub fn run(args: Args) -> Result<(), CliError> {
         None => Vec::new(),
     };
     let sun = args.sun.sun()?;
-    if model.name() != "physical" {
-        return Err(CliError::input(format!(
-            "--model {}: sunlight needs a model with a spectral sun and sky (physical)",
-            args.model
-        )));
+    // Wavelengths before any work (a model without spectra has no sunlight either: refused
+    // below, by the sky).
+    if model.info().spectra.is_some() {
+        crate::spectral_args::check(model.name(), &nms)?;
     }
-    crate::spectral_args::check(model.name(), &nms)?;
     let sky = model.sky(sun)?;
-    let Sky::Physical(ps) = &sky else {
+    let Some(s) = sky.sunlight() else {
         return Err(CliError::input(format!(
             "--model {}: sunlight needs a model with a spectral sun and sky (physical)",
             args.model
         )));
     };
-    let s = skylum::models::physical::sunlight(ps);
     let (total, lum, interp) = (Sunlight::irradiance, Sunlight::illuminance, Sunlight::at);
     let rows = s.named();
     let out = match args.format {

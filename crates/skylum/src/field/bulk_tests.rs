@@ -288,28 +288,38 @@ fn every_vector_width_gives_the_same_bits() {
         .unwrap()
         .sky(Sun::from_degrees(33.0, 77.0).unwrap())
         .unwrap();
-    let Sky::Preetham(p) = &sky else {
-        unreachable!()
-    };
-    let k = kernel::Preetham::new(p);
-    let s = k.sun_vector();
-    let cols: Vec<(f64, f64)> = (0..1001).map(|i| (i as f64 * 0.0063).sin_cos()).collect();
-    let (st, ct) = 0.9f64.sin_cos();
-    let state = k.row(ct);
-    let mut base = vec![BulkSample::default(); cols.len()];
-    row_loop(&k, &state, st, ct, &s, &cols, &mut base);
-    let level = simd::level();
-    let mut wide = vec![BulkSample::default(); cols.len()];
-    if matches!(level, simd::Level::Avx2 | simd::Level::Avx512) {
-        // SAFETY: the CPU has AVX2 (every AVX-512 CPU has it too).
-        unsafe { simd::row_avx2(&k, &state, st, ct, &s, &cols, &mut wide) };
-        assert_eq!(base, wide);
+    /// The row loop at every vector width the CPU has, for the sky's own kernel.
+    struct Widths;
+    impl<'a> BulkVisitor<'a> for Widths {
+        type Out = ();
+        fn perez<K: Kernel + 'a>(self, k: K) {
+            let s = k.sun_vector();
+            let cols: Vec<(f64, f64)> = (0..1001).map(|i| (i as f64 * 0.0063).sin_cos()).collect();
+            let (st, ct) = 0.9f64.sin_cos();
+            let state = k.row(ct);
+            let mut base = vec![BulkSample::default(); cols.len()];
+            row_loop(&k, &state, st, ct, &s, &cols, &mut base);
+            let level = simd::level();
+            let mut wide = vec![BulkSample::default(); cols.len()];
+            if matches!(level, simd::Level::Avx2 | simd::Level::Avx512) {
+                // SAFETY: the CPU has AVX2 (every AVX-512 CPU has it too).
+                unsafe { simd::row_avx2(&k, &state, st, ct, &s, &cols, &mut wide) };
+                assert_eq!(base, wide);
+            }
+            if level == simd::Level::Avx512 {
+                // SAFETY: the CPU has AVX-512F.
+                unsafe { simd::row_avx512(&k, &state, st, ct, &s, &cols, &mut wide) };
+                assert_eq!(base, wide);
+            }
+        }
+        fn own<E: OwnBulk + 'a>(self, _: E) {
+            unreachable!("a Perez-type sky")
+        }
+        fn plain(self) {
+            unreachable!("a Perez-type sky")
+        }
     }
-    if level == simd::Level::Avx512 {
-        // SAFETY: the CPU has AVX-512F.
-        unsafe { simd::row_avx512(&k, &state, st, ct, &s, &cols, &mut wide) };
-        assert_eq!(base, wide);
-    }
+    sky.bulk(Widths);
 }
 
 #[test]

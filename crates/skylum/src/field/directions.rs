@@ -17,14 +17,13 @@
 //! 12-15 % in the kernel zeroing fresh pages for those copies.
 
 use super::fastmath::{self, Fused, Madd, Plain};
-use super::{gamma_between_1sqrt, kernel, simd, BulkSample, Columns, Kernel};
+use super::{simd, BulkSample, Columns};
 use crate::angles::SkyDirection;
+use crate::kernel::{gamma_between_1sqrt, BlockEval, BulkVisitor, Kernel, OwnBulk};
 use crate::models::Sky;
 use std::f64::consts::TAU;
 
-/// Directions per block: the working set of a block (six arrays of this many `f64`) stays in
-/// the L1 cache.
-pub(super) const BLOCK: usize = 128;
+pub(super) use crate::kernel::BLOCK;
 
 /// Directions per parallel task.
 pub(super) const TASK: usize = 16 * 1024;
@@ -57,13 +56,6 @@ impl Values {
             y: &mut self.y[..n],
         }
     }
-}
-
-/// A model's arithmetic over one block: `zen` and `az` (radians, as [`SkyDirection`] holds
-/// them) into `out`, all of one length `<= BLOCK`, with the multiply-adds of `M`. Inlined into
-/// [`task`], which is compiled for each vector width.
-pub(crate) trait BlockEval: Sync {
-    fn eval_block<M: Madd>(&self, zen: &[f64], az: &[f64], out: Columns<'_>);
 }
 
 /// A Perez-type kernel ([`Kernel`]) over a block.
@@ -114,50 +106,6 @@ impl<K: Kernel> BlockEval for PerezBlocks<K> {
             xs[i] = b.x;
             ys[i] = b.y;
         }
-    }
-}
-
-/// Hosek-Wilkie over a block: the view vector from the fast `sin_cos`, `gamma` by the
-/// half-angle form, the model's three channels in one pass of the crate's own `f32` arithmetic
-/// (`HosekSky::bulk_angles`, libm's `f32` functions: the same bits as its `sample` for the same
-/// `gamma` in `f32`).
-#[cfg(feature = "hosek")]
-struct HosekBlocks<'a> {
-    sky: &'a crate::models::hosek::HosekSky,
-    sun: [f64; 3],
-}
-
-#[cfg(feature = "hosek")]
-impl BlockEval for HosekBlocks<'_> {
-    #[inline(always)]
-    fn eval_block<M: Madd>(&self, zen: &[f64], az: &[f64], out: Columns<'_>) {
-        let n = zen.len().min(az.len()).min(out.len()).min(BLOCK);
-        // The geometry in a pass of its own (it vectorises; the crate's libm calls below do
-        // not), then the model per direction.
-        let mut gamma = [0.0; BLOCK];
-        for i in 0..n {
-            let (st, ct) = fastmath::sin_cos_in::<M>(zen[i]);
-            let (sa, ca) = fastmath::sin_cos_in::<M>(az[i]);
-            gamma[i] = gamma_between_1sqrt::<M>(&[st * sa, st * ca, ct], &self.sun).0;
-        }
-        for i in 0..n {
-            let [r, l, x, y] = self.sky.bulk_angles(zen[i], gamma[i]);
-            out.relative[i] = r;
-            out.luminance[i] = l;
-            out.x[i] = x;
-            out.y[i] = y;
-        }
-    }
-}
-
-/// The physical sky's block function (its own arithmetic, [`Plain`] whatever `M`).
-struct PhysicalBlocks<'a>(&'a crate::models::physical::PhysicalSky);
-
-impl BlockEval for PhysicalBlocks<'_> {
-    #[inline(always)]
-    fn eval_block<M: Madd>(&self, zen: &[f64], az: &[f64], out: Columns<'_>) {
-        self.0
-            .eval_block(zen, az, out.relative, out.luminance, out.x, out.y);
     }
 }
 
@@ -236,34 +184,38 @@ fn tasks(sky: &Sky) -> Box<dyn Tasks + '_> {
 
 /// The tasks of `sky` at vector width `level` (which the CPU must have).
 fn tasks_at(sky: &Sky, level: simd::Level) -> Box<dyn Tasks + '_> {
-    fn wide<'a, E: BlockEval + 'a>(ev: E, level: simd::Level) -> Box<dyn Tasks + 'a> {
-        Box::new(Wide { ev, level })
-    }
+    sky.bulk(TasksOf { sky, level })
+}
+
+/// The per-direction tasks of one sky, given its kernel by the sky ([`Sky::bulk`]).
+struct TasksOf<'a> {
+    sky: &'a Sky,
+    level: simd::Level,
+}
+
+impl<'a> BulkVisitor<'a> for TasksOf<'a> {
+    type Out = Box<dyn Tasks + 'a>;
+
     /// A Perez-type kernel's blocks, or the plain path where its fast rows do not hold.
-    fn perez<'a, K: Kernel + 'a>(k: K, sky: &'a Sky, level: simd::Level) -> Box<dyn Tasks + 'a> {
+    fn perez<K: Kernel + 'a>(self, k: K) -> Self::Out {
         if k.row_fast_holds() {
-            wide(PerezBlocks::new(k), level)
+            wide(PerezBlocks::new(k), self.level)
         } else {
-            wide(PlainBlocks(sky), level)
+            wide(PlainBlocks(self.sky), self.level)
         }
     }
-    match sky {
-        Sky::Preetham(s) => perez(kernel::Preetham::new(s), sky, level),
-        Sky::Cie(s) => match kernel::CiePerez::new(s) {
-            Some(k) => perez(k, sky, level),
-            None => perez(kernel::CieOvercast::new(s), sky, level),
-        },
-        Sky::PerezAllWeather(s) => perez(kernel::CiePerez::all_weather(s), sky, level),
-        #[cfg(feature = "hosek")]
-        Sky::Hosek(s) => wide(
-            HosekBlocks {
-                sky: s,
-                sun: s.sun().direction().unit_vector(),
-            },
-            level,
-        ),
-        Sky::Physical(s) => wide(PhysicalBlocks(s), level),
+
+    fn own<E: OwnBulk + 'a>(self, e: E) -> Self::Out {
+        wide(e, self.level)
     }
+
+    fn plain(self) -> Self::Out {
+        wide(PlainBlocks(self.sky), self.level)
+    }
+}
+
+fn wide<'a, E: BlockEval + 'a>(ev: E, level: simd::Level) -> Box<dyn Tasks + 'a> {
+    Box::new(Wide { ev, level })
 }
 
 /// Where the directions come from.
@@ -619,10 +571,21 @@ mod tests {
                 .sky(Sun::from_degrees(33.0, 77.0).unwrap())
                 .unwrap()
         };
-        let holds = |sky: &Sky| match sky {
-            Sky::Preetham(s) => kernel::Preetham::new(s).row_fast_holds(),
-            _ => unreachable!(),
-        };
+        /// Whether the sky's Perez-type kernel holds in the fast rows.
+        struct Holds;
+        impl<'a> BulkVisitor<'a> for Holds {
+            type Out = bool;
+            fn perez<K: Kernel + 'a>(self, k: K) -> bool {
+                k.row_fast_holds()
+            }
+            fn own<E: OwnBulk + 'a>(self, _: E) -> bool {
+                unreachable!("a Perez-type sky")
+            }
+            fn plain(self) -> bool {
+                unreachable!("a Perez-type sky")
+            }
+        }
+        let holds = |sky: &Sky| sky.bulk(Holds);
         assert!(holds(&preetham("2.7")));
         let sky = preetham("1e308");
         assert!(!holds(&sky));
@@ -699,17 +662,22 @@ mod tests {
             let want = column_bits(&z, &a, |i, o| {
                 tasks_at(&sky, simd::level()).task(i, 0, o, true)
             });
-            let got = match &sky {
-                Sky::Preetham(s) => {
-                    let ev = PerezBlocks::new(kernel::Preetham::new(s));
-                    column_bits(&z, &a, |i, o| task::<_, Fused>(&ev, i, 0, o, true))
+            /// The sky's Perez-type kernel's blocks by the FMA task, whatever the CPU.
+            struct Fma<'t>(&'t [f64], &'t [f64]);
+            impl<'a> BulkVisitor<'a> for Fma<'_> {
+                type Out = [Vec<u64>; 4];
+                fn perez<K: Kernel + 'a>(self, k: K) -> [Vec<u64>; 4] {
+                    let ev = PerezBlocks::new(k);
+                    column_bits(self.0, self.1, |i, o| task::<_, Fused>(&ev, i, 0, o, true))
                 }
-                Sky::Cie(s) => {
-                    let ev = PerezBlocks::new(kernel::CiePerez::new(s).unwrap());
-                    column_bits(&z, &a, |i, o| task::<_, Fused>(&ev, i, 0, o, true))
+                fn own<E: OwnBulk + 'a>(self, _: E) -> [Vec<u64>; 4] {
+                    unreachable!("a Perez-type sky")
                 }
-                _ => unreachable!(),
-            };
+                fn plain(self) -> [Vec<u64>; 4] {
+                    unreachable!("a Perez-type sky")
+                }
+            }
+            let got = sky.bulk(Fma(&z, &a));
             assert!(got == want, "{spec}");
         }
     }

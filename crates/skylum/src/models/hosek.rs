@@ -337,6 +337,108 @@ pub const INFO: ModelInfo = ModelInfo {
     spectra: None,
 };
 
+impl super::ModelKind for Hosek {
+    type Sky = HosekSky;
+    const INFOS: &'static [ModelInfo] = &[INFO];
+
+    fn from_params(_name: &'static str, p: &mut SpecParams) -> Result<Self, Error> {
+        Hosek::from_params(p)
+    }
+
+    fn name(&self) -> &'static str {
+        NAME
+    }
+
+    fn spec(&self) -> String {
+        Hosek::spec(self)
+    }
+
+    fn at(&self, sun: Sun) -> Result<HosekSky, Error> {
+        Hosek::at(self, sun)
+    }
+}
+
+impl super::SkyKind for HosekSky {
+    /// A function of the view zenith angle and the angle to the sun only.
+    fn mirror_symmetric(&self) -> bool {
+        true
+    }
+
+    fn name(&self) -> &'static str {
+        NAME
+    }
+
+    fn sun(&self) -> Sun {
+        HosekSky::sun(self)
+    }
+
+    #[inline]
+    fn sample(&self, dir: &SkyDirection) -> SkySample {
+        HosekSky::sample(self, dir)
+    }
+
+    fn diagnostics(&self) -> Vec<Diagnostic> {
+        HosekSky::diagnostics(self)
+    }
+
+    fn ground_albedo(&self) -> Option<f64> {
+        Some(self.model().albedo())
+    }
+
+    /// Rows by [`HosekSky::sample`] per direction, blocks by [`HosekBlocks`].
+    fn bulk<'a, V: crate::kernel::BulkVisitor<'a>>(&'a self, v: V) -> V::Out {
+        v.own(HosekBlocks {
+            sky: self,
+            sun: self.sun().direction().unit_vector(),
+        })
+    }
+}
+
+/// Hosek-Wilkie over a block: the view vector from the fast `sin_cos`, `gamma` by the
+/// half-angle form, the model's three channels in one pass of the crate's own `f32` arithmetic
+/// ([`HosekSky::bulk_angles`], libm's `f32` functions: the same bits as its `sample` for the
+/// same `gamma` in `f32`).
+struct HosekBlocks<'a> {
+    sky: &'a HosekSky,
+    sun: [f64; 3],
+}
+
+impl crate::kernel::BlockEval for HosekBlocks<'_> {
+    #[inline(always)]
+    fn eval_block<M: crate::math::fastmath::Madd>(
+        &self,
+        zen: &[f64],
+        az: &[f64],
+        out: crate::bulk::Columns<'_>,
+    ) {
+        use crate::kernel::{gamma_between_1sqrt, BLOCK};
+        use crate::math::fastmath;
+        let n = zen.len().min(az.len()).min(out.len()).min(BLOCK);
+        // The geometry in a pass of its own (it vectorises; the crate's libm calls below do
+        // not), then the model per direction.
+        let mut gamma = [0.0; BLOCK];
+        for i in 0..n {
+            let (st, ct) = fastmath::sin_cos_in::<M>(zen[i]);
+            let (sa, ca) = fastmath::sin_cos_in::<M>(az[i]);
+            gamma[i] = gamma_between_1sqrt::<M>(&[st * sa, st * ca, ct], &self.sun).0;
+        }
+        for i in 0..n {
+            let [r, l, x, y] = self.sky.bulk_angles(zen[i], gamma[i]);
+            out.relative[i] = r;
+            out.luminance[i] = l;
+            out.x[i] = x;
+            out.y[i] = y;
+        }
+    }
+}
+
+impl crate::kernel::OwnBulk for HosekBlocks<'_> {
+    /// The crate's own `f32` code per direction ([`HosekSky::sample`]), rows in parallel.
+    fn evaluate_rows(&self, rows: &crate::bulk::ZenithRows, out: &mut [crate::bulk::BulkSample]) {
+        crate::kernel::rows_each(rows, out, |d| self.sky.sample(d))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

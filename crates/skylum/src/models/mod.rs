@@ -1,194 +1,196 @@
-//! The sky models, one file each, behind one interface.
+//! The sky models, one file (or folder) each, behind one interface.
 //!
 //! A [`Model`] is built from a spec (`NAME[:key=value,...]`, see [`crate::spec`]) with every
 //! parameter validated; [`Model::sky`] fixes the sun and does the work that depends only on the
 //! sun once, giving a [`Sky`] that is evaluated per direction. [`catalogue`] describes every model
 //! with its parameters, units, defaults and valid ranges (what `skylum models` prints).
 //!
-//! Dispatch over models is an `enum`, matched once per call; bulk evaluation
-//! ([`crate::field`]) matches once per batch so that inner loops see one concrete model.
+//! A model's file implements two traits: [`ModelKind`] (its catalogue entries, spec parsing,
+//! canonical spec, and its sky for a sun) and [`SkyKind`] (evaluation, diagnostics, and the
+//! capabilities it has: its own spectra, its own sun, a ground albedo, an absolute-scale check,
+//! its bulk kernel). The list in [`models!`](self) below is the one place that names every
+//! model: it declares each model's module and makes the [`Model`] and [`Sky`] enums and their
+//! dispatch, so that adding a model is its file plus one line there. Dispatch is an `enum`,
+//! matched once per call; bulk evaluation ([`crate::field`]) matches once per batch, through
+//! [`Sky::bulk`], so that the inner loops see one concrete model.
 
-pub mod cie;
-#[cfg(feature = "hosek")]
-pub mod hosek;
-pub mod perez_allweather;
-pub mod physical;
-pub mod preetham;
+mod info;
+
+pub use info::{Domain, ModelInfo, ParamInfo, Slider, Spectra};
 
 use crate::angles::{SkyDirection, Sun};
 use crate::colour::{Spectrum, White};
 use crate::diagnostics::{check_sample, Diagnostic};
 use crate::error::Error;
-use crate::perez::PerezForm;
+use crate::kernel::BulkVisitor;
 use crate::sample::SkySample;
 use crate::spec::{Spec, SpecParams};
 use crate::spectrum::{chromaticity_or_white, radiance_from_xy, Band};
 use crate::sunlight::SunDisc;
+use std::sync::LazyLock;
 
-/// One parameter of a model, for `skylum models` and for error messages.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ParamInfo {
-    /// The key in a spec.
-    pub key: &'static str,
-    /// The unit (`""` for none).
-    pub unit: &'static str,
-    /// The default, if the parameter may be left out.
-    pub default: Option<&'static str>,
-    /// What is valid, in words.
-    pub valid: &'static str,
-    /// What is valid, typed: what front ends build their forms from (the spec parser holds
-    /// the same bounds; a test checks the two agree at every bound).
-    pub domain: Domain,
-    /// The part of the domain a slider should span, where the domain is open-ended or too wide
-    /// for one (`None`: the domain itself).
-    pub slider: Option<Slider>,
-    /// Whether every spec of the model must give it (no default, no alternative).
-    pub required: bool,
-    /// What the parameter means, and its source.
-    pub description: &'static str,
+/// What a model's file implements for its model with validated parameters.
+pub(crate) trait ModelKind: Sized {
+    /// Its sky for one sun.
+    type Sky: SkyKind;
+    /// Its catalogue entries: one per name it answers to in specs (Preetham's two Perez forms
+    /// are two names of one model).
+    const INFOS: &'static [ModelInfo];
+    /// The model from a spec's parameters; `name` is one of [`ModelKind::INFOS`]' names.
+    fn from_params(name: &'static str, p: &mut SpecParams) -> Result<Self, Error>;
+    /// Its name in specs.
+    fn name(&self) -> &'static str;
+    /// The canonical spec, which [`Model::parse`] reads back to the same model.
+    fn spec(&self) -> String;
+    /// Its sky for `sun`.
+    fn at(&self, sun: Sun) -> Result<Self::Sky, Error>;
 }
 
-/// The values a parameter takes.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Domain {
-    /// A number between `min` and `max` (`None`: unbounded on that side; `*_open`: the bound
-    /// itself excluded), an integer where `integer`. Bounds that depend on other parameters
-    /// (Perez's `1367 E0` of the day of year) are left unbounded here and said in `valid`.
-    Number {
-        /// Lower bound.
-        min: Option<f64>,
-        /// Whether the lower bound is excluded.
-        min_open: bool,
-        /// Upper bound.
-        max: Option<f64>,
-        /// Whether the upper bound is excluded.
-        max_open: bool,
-        /// Whether only integers are valid.
-        integer: bool,
-    },
-    /// One of these words.
-    Choice(&'static [&'static str]),
+/// What a model's file implements for its sky (the sun fixed). The defaults are the answers of
+/// a model without the capability.
+pub(crate) trait SkyKind: Sync {
+    /// The model's name.
+    fn name(&self) -> &'static str;
+    /// The sun.
+    fn sun(&self) -> Sun;
+    /// The sky in one direction.
+    fn sample(&self, dir: &SkyDirection) -> SkySample;
+    /// Findings that do not depend on the view direction.
+    fn diagnostics(&self) -> Vec<Diagnostic>;
+    /// Why an absolute scale the spec asks for is not valid for this sun, if it is not
+    /// ([`Sky::absolute_scale`]).
+    fn absolute_scale_problem(&self) -> Option<String> {
+        None
+    }
+    /// The model's own spectral radiance at `nms` (already checked against
+    /// [`ModelInfo::spectra`]); `None`: made from the daylight basis of its chromaticity
+    /// ([`Sky::spectrum_in_white`]).
+    fn own_spectral_radiance(&self, _dir: &SkyDirection, _nms: &[f64]) -> Option<Vec<f64>> {
+        None
+    }
+    /// The sun of the model's own atmosphere ([`Sky::own_sun_disc`]).
+    fn own_sun_disc(&self) -> Option<Result<SunDisc, Error>> {
+        None
+    }
+    /// Whether a Preetham sun of another turbidity may be put in this sky
+    /// ([`Sky::sun_takes_turbidity`]).
+    fn sun_takes_turbidity(&self) -> bool {
+        true
+    }
+    /// The sun's direct normal illuminance, lx ([`Sky::direct_normal_illuminance`]).
+    fn direct_normal_illuminance(&self) -> Option<Result<f64, Error>> {
+        self.own_sun_disc()
+            .map(|d| d.map(|d| d.normal_illuminance()))
+    }
+    /// The ground albedo the sky was computed with ([`Sky::ground_albedo`]).
+    fn ground_albedo(&self) -> Option<f64> {
+        None
+    }
+    /// The sunlight at the ground in the physical sky's bands (direct beam, diffuse and global
+    /// horizontal), for models with a spectral sun and sky ([`Sky::sunlight`]).
+    fn sunlight(&self) -> Option<physical::Sunlight> {
+        None
+    }
+    /// Whether the sky's values are the same, bit for bit, at azimuths mirrored about the
+    /// solar vertical (true of the closed-form skies of the angle to the sun; a map may then
+    /// compute one half and mirror it). False unless a model says so.
+    fn mirror_symmetric(&self) -> bool {
+        false
+    }
+    /// How the sky is evaluated in bulk: one call of `v`'s methods with the model's kernel
+    /// ([`crate::kernel`]); by default its plain `sample` per direction.
+    fn bulk<'a, V: BulkVisitor<'a>>(&'a self, v: V) -> V::Out {
+        v.plain()
+    }
 }
 
-impl Domain {
-    /// Whether `v` lies in a numeric domain (`false` for a choice).
-    ///
-    /// ```
-    /// use skylum::models::Model;
-    /// let t = Model::parse("preetham:T=3")?.info().params[0].domain;
-    /// assert!(t.contains(1.0) && !t.contains(0.999));
-    /// # Ok::<(), skylum::Error>(())
-    /// ```
-    pub fn contains(&self, v: f64) -> bool {
-        match *self {
-            Domain::Number {
-                min,
-                min_open,
-                max,
-                max_open,
-                integer,
-            } => {
-                v.is_finite()
-                    && min.is_none_or(|m| if min_open { v > m } else { v >= m })
-                    && max.is_none_or(|m| if max_open { v < m } else { v <= m })
-                    && (!integer || v.fract() == 0.0)
+/// The list of models: each line names a model's module (`models/NAME.rs` or
+/// `models/NAME/mod.rs`), its model type and its sky type, with the doc line of its variant.
+/// It declares the modules and makes [`Model`], [`Sky`], their dispatch and the [`catalogue`].
+macro_rules! models {
+    // `$d` is a `$` token, passed in so that the macros made here can have variables of
+    // their own.
+    ($d:tt $( $(#[cfg($cfg:meta)])? #[doc = $doc:literal] $module:ident :: { $model:ident, $sky:ident } ),* $(,)?) => {
+        $( $(#[cfg($cfg)])? pub mod $module; )*
+
+        /// A model with validated parameters.
+        #[derive(Debug, Clone, PartialEq)]
+        pub enum Model {
+            $( $(#[cfg($cfg)])? #[doc = $doc] $model($module::$model), )*
+        }
+
+        /// A model with the sun fixed: ready to evaluate in any direction.
+        ///
+        /// Built once per sun and evaluated millions of times, so its variants are stored
+        /// inline (no boxing) even where their sizes differ.
+        #[derive(Debug, Clone, PartialEq)]
+        #[allow(clippy::large_enum_variant)]
+        pub enum Sky {
+            $( $(#[cfg($cfg)])? #[doc = $doc] $model($module::$sky), )*
+        }
+
+        /// Every model's catalogue entries, in the list's order.
+        static CATALOGUE: LazyLock<Vec<ModelInfo>> = LazyLock::new(|| {
+            let mut all = Vec::new();
+            $( $(#[cfg($cfg)])? all.extend_from_slice(<$module::$model as ModelKind>::INFOS); )*
+            all
+        });
+
+        /// The model of catalogue entry `name` from a spec's parameters.
+        fn from_params(name: &'static str, p: &mut SpecParams) -> Result<Model, Error> {
+            $(
+                $(#[cfg($cfg)])?
+                if <$module::$model as ModelKind>::INFOS.iter().any(|i| i.name == name) {
+                    return Ok(Model::$model(<$module::$model as ModelKind>::from_params(name, p)?));
+                }
+            )*
+            unreachable!("catalogue lists '{name}' without a model")
+        }
+
+        /// `body` with `x` bound to the model of any variant.
+        macro_rules! each_model {
+            ($d m:expr, $d x:ident => $d body:expr) => {
+                match $d m { $( $(#[cfg($cfg)])? Model::$model($d x) => $d body, )* }
+            };
+        }
+
+        impl Model {
+            /// The sky for one sun.
+            pub fn sky(&self, sun: Sun) -> Result<Sky, Error> {
+                match self {
+                    $( $(#[cfg($cfg)])? Model::$model(m) => Ok(Sky::$model(ModelKind::at(m, sun)?)), )*
+                }
             }
-            Domain::Choice(_) => false,
         }
-    }
-}
 
-/// Where a front end's slider for a parameter runs.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Slider {
-    /// Left end.
-    pub min: f64,
-    /// Right end.
-    pub max: f64,
-    /// Step (`None`: a front end's choice, about 1/400 of the span).
-    pub step: Option<f64>,
-    /// Logarithmic.
-    pub log: bool,
-}
-
-/// A model's description.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ModelInfo {
-    /// The name in specs.
-    pub name: &'static str,
-    /// One line on what it is.
-    pub summary: &'static str,
-    /// The paper it comes from.
-    pub source: &'static str,
-    /// Whether it has colour (chromaticity).
-    pub colour: bool,
-    /// An example spec.
-    pub example: &'static str,
-    /// The parameters.
-    pub params: &'static [ParamInfo],
-    /// Further notes: fitted ranges, diagnostics, where sources disagree.
-    pub notes: &'static [&'static str],
-    /// The model's spectra, if it has any ([`Sky::spectral_radiance`]).
-    pub spectra: Option<Spectra>,
-}
-
-/// The spectral radiance a model gives: its wavelength range and how it is made.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Spectra {
-    /// First wavelength with a value, nm.
-    pub first_nm: f64,
-    /// Last wavelength with a value, nm.
-    pub last_nm: f64,
-    /// How the spectra are made, in words.
-    pub source: &'static str,
-}
-
-impl Spectra {
-    /// The first wavelength of `nms` outside `first_nm..=last_nm` (a NaN counts as outside).
-    pub fn first_outside(&self, nms: &[f64]) -> Option<f64> {
-        nms.iter()
-            .copied()
-            .find(|&v| !(v >= self.first_nm && v <= self.last_nm))
-    }
-
-    /// Checks that every wavelength of `nms` lies in `first_nm..=last_nm`; the error names the
-    /// first one outside, the model and its range.
-    ///
-    /// ```
-    /// use skylum::models::Model;
-    /// let m = Model::parse("physical")?;
-    /// let spectra = m.info().spectra.unwrap();
-    /// assert!(spectra.check("physical", &[450.0, 550.0]).is_ok());
-    /// assert!(spectra.check("physical", &[300.0]).unwrap_err().to_string().contains("360"));
-    /// # Ok::<(), skylum::Error>(())
-    /// ```
-    pub fn check(&self, model: &str, nms: &[f64]) -> Result<(), Error> {
-        match self.first_outside(nms) {
-            Some(nm) => Err(Error::Invalid {
-                parameter: "wavelength".into(),
-                value: format!("{} nm", crate::spec::spec_number(nm)),
-                expected: format!(
-                    "{}..={} nm, the spectra of model '{model}'",
-                    self.first_nm, self.last_nm
-                ),
-            }),
-            None => Ok(()),
+        /// `body` with `x` bound to the sky of any variant.
+        macro_rules! each_sky {
+            ($d s:expr, $d x:ident => $d body:expr) => {
+                match $d s { $( $(#[cfg($cfg)])? Sky::$model($d x) => $d body, )* }
+            };
         }
-    }
+    };
 }
 
-/// Every model skylum knows: each model's file describes it ([`ModelInfo`]), and this list is
-/// where a model is added.
+models! {
+    $
+    /// Preetham et al. 1999, in either Perez form.
+    preetham::{Preetham, PreethamSky},
+    /// A CIE 2003 standard general sky.
+    cie::{Cie, CieSky},
+    /// The Perez et al. 1993 all-weather sky.
+    perez_allweather::{PerezAllWeather, PerezAllWeatherSky},
+    #[cfg(feature = "hosek")]
+    /// Hosek & Wilkie 2012.
+    hosek::{Hosek, HosekSky},
+    /// skylum's physically based sky.
+    physical::{Physical, PhysicalSky},
+}
+
+/// Every model skylum knows: each model's file describes it ([`ModelInfo`]); the list of
+/// [`models!`](self) in this file is where a model is added.
 pub fn catalogue() -> &'static [ModelInfo] {
-    &[
-        preetham::INFO,
-        preetham::INFO_CIE,
-        cie::INFO,
-        perez_allweather::INFO,
-        #[cfg(feature = "hosek")]
-        hosek::INFO,
-        physical::INFO,
-    ]
+    &CATALOGUE
 }
 
 /// The catalogue entry of a model built into skylum (a name `Model::name` gives).
@@ -202,22 +204,6 @@ fn info_named(name: &str) -> &'static ModelInfo {
 /// The names of all models.
 pub fn names() -> Vec<&'static str> {
     catalogue().iter().map(|m| m.name).collect()
-}
-
-/// A model with validated parameters.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Model {
-    /// Preetham et al. 1999, in either Perez form.
-    Preetham(preetham::Preetham),
-    /// A CIE 2003 standard general sky.
-    Cie(cie::Cie),
-    /// The Perez et al. 1993 all-weather sky.
-    PerezAllWeather(perez_allweather::PerezAllWeather),
-    /// Hosek & Wilkie 2012.
-    #[cfg(feature = "hosek")]
-    Hosek(hosek::Hosek),
-    /// skylum's physically based sky.
-    Physical(physical::Physical),
 }
 
 impl Model {
@@ -252,66 +238,24 @@ impl Model {
             })?;
         let keys: Vec<&'static str> = info.params.iter().map(|p| p.key).collect();
         let mut p = SpecParams::new(info.name, &keys, &spec);
-        let model = match info.name {
-            "preetham" => Model::Preetham(preetham::Preetham::from_params(
-                &mut p,
-                PerezForm::Original,
-            )?),
-            "preetham-cie" => {
-                Model::Preetham(preetham::Preetham::from_params(&mut p, PerezForm::Cie2003)?)
-            }
-            "cie" => Model::Cie(cie::Cie::from_params(&mut p)?),
-            "perez" => {
-                Model::PerezAllWeather(perez_allweather::PerezAllWeather::from_params(&mut p)?)
-            }
-            #[cfg(feature = "hosek")]
-            "hosek" => Model::Hosek(hosek::Hosek::from_params(&mut p)?),
-            "physical" => Model::Physical(physical::Physical::from_params(&mut p)?),
-            other => unreachable!("catalogue lists '{other}' without a constructor"),
-        };
+        let model = from_params(info.name, &mut p)?;
         p.finish()?;
         Ok(model)
     }
 
     /// The model's name in specs.
     pub fn name(&self) -> &'static str {
-        match self {
-            Model::Preetham(m) => m.name(),
-            Model::Cie(_) => "cie",
-            Model::PerezAllWeather(_) => "perez",
-            #[cfg(feature = "hosek")]
-            Model::Hosek(_) => "hosek",
-            Model::Physical(_) => "physical",
-        }
+        each_model!(self, m => ModelKind::name(m))
     }
 
     /// The canonical spec, which [`Model::parse`] reads back to the same model.
     pub fn spec(&self) -> String {
-        match self {
-            Model::Preetham(m) => m.spec(),
-            Model::Cie(m) => m.spec(),
-            Model::PerezAllWeather(m) => m.spec(),
-            #[cfg(feature = "hosek")]
-            Model::Hosek(m) => m.spec(),
-            Model::Physical(m) => m.spec(),
-        }
+        each_model!(self, m => ModelKind::spec(m))
     }
 
     /// The model's description.
     pub fn info(&self) -> &'static ModelInfo {
         info_named(self.name())
-    }
-
-    /// The sky for one sun position.
-    pub fn sky(&self, sun: Sun) -> Result<Sky, Error> {
-        Ok(match self {
-            Model::Preetham(m) => Sky::Preetham(m.at(sun)),
-            Model::Cie(m) => Sky::Cie(m.at(sun)),
-            Model::PerezAllWeather(m) => Sky::PerezAllWeather(m.at(sun)),
-            #[cfg(feature = "hosek")]
-            Model::Hosek(m) => Sky::Hosek(m.at(sun)?),
-            Model::Physical(m) => Sky::Physical(m.at(sun)),
-        })
     }
 }
 
@@ -331,117 +275,62 @@ pub enum AbsoluteScale {
     },
 }
 
-/// A model with the sun fixed: ready to evaluate in any direction.
-///
-/// Built once per sun and evaluated millions of times, so its variants are stored inline
-/// (no boxing) even where their sizes differ.
-#[derive(Debug, Clone, PartialEq)]
-#[allow(clippy::large_enum_variant)]
-pub enum Sky {
-    /// A Preetham sky.
-    Preetham(preetham::PreethamSky),
-    /// A CIE sky.
-    Cie(cie::CieSky),
-    /// A Perez all-weather sky.
-    PerezAllWeather(perez_allweather::PerezAllWeatherSky),
-    /// A Hosek-Wilkie sky.
-    #[cfg(feature = "hosek")]
-    Hosek(hosek::HosekSky),
-    /// A physical sky.
-    Physical(physical::PhysicalSky),
-}
-
 impl Sky {
     /// The model's name.
     pub fn name(&self) -> &'static str {
-        match self {
-            Sky::Preetham(s) => s.model().name(),
-            Sky::Cie(_) => "cie",
-            Sky::PerezAllWeather(_) => "perez",
-            #[cfg(feature = "hosek")]
-            Sky::Hosek(_) => "hosek",
-            Sky::Physical(_) => "physical",
-        }
+        each_sky!(self, s => SkyKind::name(s))
     }
 
     /// The sun.
     pub fn sun(&self) -> Sun {
-        match self {
-            Sky::Preetham(s) => s.sun(),
-            Sky::Cie(s) => s.sun(),
-            Sky::PerezAllWeather(s) => s.sun(),
-            #[cfg(feature = "hosek")]
-            Sky::Hosek(s) => s.sun(),
-            Sky::Physical(s) => s.sun(),
-        }
+        each_sky!(self, s => SkyKind::sun(s))
     }
 
     /// The sky in one direction.
     #[inline]
     pub fn sample(&self, dir: &SkyDirection) -> SkySample {
-        match self {
-            Sky::Preetham(s) => s.sample(dir),
-            Sky::Cie(s) => s.sample(dir),
-            Sky::PerezAllWeather(s) => s.sample(dir),
-            #[cfg(feature = "hosek")]
-            Sky::Hosek(s) => s.sample(dir),
-            Sky::Physical(s) => s.sample(dir),
-        }
+        each_sky!(self, s => SkyKind::sample(s, dir))
+    }
+
+    /// Findings that do not depend on the view direction (parameters, sun, zenith values).
+    pub fn diagnostics(&self) -> Vec<Diagnostic> {
+        each_sky!(self, s => SkyKind::diagnostics(s))
+    }
+
+    /// How this sky is evaluated in bulk: `v`'s loop with the model's kernel (the field's
+    /// driver, [`crate::field`]).
+    #[inline]
+    pub(crate) fn bulk<'a, V: BulkVisitor<'a>>(&'a self, v: V) -> V::Out {
+        each_sky!(self, s => SkyKind::bulk(s, v))
+    }
+
+    /// Why the absolute scale the spec asks for is not valid for this sun (the CIE skies'
+    /// Kittler-Darula zenith formula outside its stated range), if it is not.
+    fn absolute_scale_problem(&self) -> Option<String> {
+        each_sky!(self, s => SkyKind::absolute_scale_problem(s))
+    }
+
+    /// The sunlight at the ground (W m^-2 nm^-1 in the physical sky's bands: the direct normal,
+    /// diffuse horizontal and global horizontal irradiance), for models with a spectral sun and
+    /// sky (the physical sky, [`physical::sunlight`]); `None` for the others.
+    pub fn sunlight(&self) -> Option<physical::Sunlight> {
+        each_sky!(self, s => SkyKind::sunlight(s))
+    }
+
+    /// Whether the sky's values are the same, bit for bit, at azimuths mirrored about the
+    /// solar vertical, so that a map may compute one half and mirror it.
+    pub fn mirror_symmetric(&self) -> bool {
+        each_sky!(self, s => SkyKind::mirror_symmetric(s))
+    }
+
+    /// The model's own spectra, where it has them (not through the daylight basis).
+    fn own_spectral_radiance(&self, dir: &SkyDirection, nms: &[f64]) -> Option<Vec<f64>> {
+        each_sky!(self, s => SkyKind::own_spectral_radiance(s, dir, nms))
     }
 
     /// The sky at the zenith: `relative` is 1, `luminance` the zenith luminance.
     pub fn zenith(&self) -> SkySample {
         self.sample(&SkyDirection::ZENITH)
-    }
-
-    /// Whether this sky's luminance is absolute (cd/m^2), relative to the zenith only, or asked
-    /// for as absolute but not valid for this sun (a zenith formula outside its stated range, or
-    /// a zenith luminance that is not a positive finite number). Consumers that label values as
-    /// absolute (environment maps in radiance units, absolute comparisons) read this first.
-    ///
-    /// ```
-    /// use skylum::{angles::Sun, models::{AbsoluteScale, Model}};
-    /// let sun = Sun::from_degrees(90.0, 0.0).unwrap();
-    /// let sky = Model::parse("cie:type=12,Dv=20000,zenith=kd").unwrap().sky(sun).unwrap();
-    /// assert!(matches!(sky.absolute_scale(), AbsoluteScale::Invalid { zenith_luminance: None, .. }));
-    /// let sky = Model::parse("cie:type=12,Dv=20000").unwrap().sky(sun).unwrap();
-    /// assert!(matches!(sky.absolute_scale(), AbsoluteScale::Absolute(_)));
-    /// let sky = Model::parse("cie:type=12").unwrap().sky(sun).unwrap();
-    /// assert_eq!(sky.absolute_scale(), AbsoluteScale::RelativeOnly);
-    /// ```
-    pub fn absolute_scale(&self) -> AbsoluteScale {
-        let lz = self.zenith().luminance;
-        if let Sky::Cie(s) = self {
-            if let Some(reason) = s.absolute_scale_problem() {
-                return AbsoluteScale::Invalid {
-                    zenith_luminance: lz,
-                    reason,
-                };
-            }
-        }
-        match lz {
-            None => AbsoluteScale::RelativeOnly,
-            Some(l) if l.is_finite() && l > 0.0 => AbsoluteScale::Absolute(l),
-            Some(l) => AbsoluteScale::Invalid {
-                zenith_luminance: Some(l),
-                reason: format!(
-                    "the zenith luminance is {} cd/m^2, not a positive finite number",
-                    crate::spec::spec_number(l)
-                ),
-            },
-        }
-    }
-
-    /// Findings that do not depend on the view direction (parameters, sun, zenith values).
-    pub fn diagnostics(&self) -> Vec<Diagnostic> {
-        match self {
-            Sky::Preetham(s) => s.diagnostics(),
-            Sky::Cie(s) => s.diagnostics(),
-            Sky::PerezAllWeather(s) => s.diagnostics(),
-            #[cfg(feature = "hosek")]
-            Sky::Hosek(s) => s.diagnostics(),
-            Sky::Physical(s) => s.diagnostics(),
-        }
     }
 
     /// The sky in one direction with the findings about that direction.
@@ -462,6 +351,74 @@ impl Sky {
         crate::bulk::Availability {
             luminance: z.luminance.is_some(),
             chromaticity: z.chromaticity.is_some(),
+        }
+    }
+
+    /// Spectral radiance through the daylight basis in one direction (W m^-2 sr^-1 nm^-1), on
+    /// the grid of `band`: from the model's chromaticity where it has one (Preetham), else from
+    /// the chromaticity of `white` (the CIE and Perez skies give luminance only), scaled to the
+    /// direction's luminance ([`radiance_from_xy`]). `None` when the sky has no absolute
+    /// luminance. For a model's own spectra use [`Sky::spectral_radiance`].
+    pub fn spectrum_in_white(
+        &self,
+        dir: &SkyDirection,
+        white: White,
+        band: Band,
+    ) -> Option<Spectrum> {
+        let s = self.sample(dir);
+        let lum = s.luminance?;
+        let [x, y] = chromaticity_or_white(&s, white);
+        Some(radiance_from_xy(x, y, lum, band))
+    }
+
+    /// The sun disc an environment map of this sky draws: a Preetham sun of `turbidity` where
+    /// one is given and the sky takes one ([`Sky::sun_takes_turbidity`]), else the sky's own
+    /// ([`Sky::own_sun_disc`]). The one rule of `skylum envmap --sun [--sun-turbidity T]` and
+    /// Python's `envmap(sun=True[, sun_turbidity=T])`; each front end words the refusal.
+    pub fn sun_disc_for(&self, turbidity: Option<f64>) -> Result<SunDisc, SunDiscRefusal> {
+        match turbidity {
+            Some(_) if !self.sun_takes_turbidity() => Err(SunDiscRefusal::TurbidityNotTaken),
+            Some(t) => SunDisc::preetham(self.sun(), t).map_err(SunDiscRefusal::BadTurbidity),
+            None => match self.own_sun_disc() {
+                Some(disc) => disc.map_err(SunDiscRefusal::OwnSun),
+                None => Err(SunDiscRefusal::TurbidityNeeded),
+            },
+        }
+    }
+
+    /// Whether this sky's luminance is absolute (cd/m^2), relative to the zenith only, or asked
+    /// for as absolute but not valid for this sun (a zenith formula outside its stated range, or
+    /// a zenith luminance that is not a positive finite number). Consumers that label values as
+    /// absolute (environment maps in radiance units, absolute comparisons) read this first.
+    ///
+    /// ```
+    /// use skylum::{angles::Sun, models::{AbsoluteScale, Model}};
+    /// let sun = Sun::from_degrees(90.0, 0.0).unwrap();
+    /// let sky = Model::parse("cie:type=12,Dv=20000,zenith=kd").unwrap().sky(sun).unwrap();
+    /// assert!(matches!(sky.absolute_scale(), AbsoluteScale::Invalid { zenith_luminance: None, .. }));
+    /// let sky = Model::parse("cie:type=12,Dv=20000").unwrap().sky(sun).unwrap();
+    /// assert!(matches!(sky.absolute_scale(), AbsoluteScale::Absolute(_)));
+    /// let sky = Model::parse("cie:type=12").unwrap().sky(sun).unwrap();
+    /// assert_eq!(sky.absolute_scale(), AbsoluteScale::RelativeOnly);
+    /// ```
+    pub fn absolute_scale(&self) -> AbsoluteScale {
+        let lz = self.zenith().luminance;
+        if let Some(reason) = self.absolute_scale_problem() {
+            return AbsoluteScale::Invalid {
+                zenith_luminance: lz,
+                reason,
+            };
+        }
+        match lz {
+            None => AbsoluteScale::RelativeOnly,
+            Some(l) if l.is_finite() && l > 0.0 => AbsoluteScale::Absolute(l),
+            Some(l) => AbsoluteScale::Invalid {
+                zenith_luminance: Some(l),
+                reason: format!(
+                    "the zenith luminance is {} cd/m^2, not a positive finite number",
+                    crate::spec::spec_number(l)
+                ),
+            },
         }
     }
 
@@ -493,36 +450,17 @@ impl Sky {
             });
         };
         spectra.check(self.name(), nms)?;
-        match self {
-            Sky::Physical(s) => Ok(s.spectral_radiance_at(dir, nms)),
-            _ => {
-                let spectrum = self
-                    .spectrum_in_white(dir, White::D65, Band::Full)
-                    .ok_or_else(|| Error::Invalid {
-                        parameter: "model".into(),
-                        value: self.name().into(),
-                        expected: "a sky with an absolute luminance".into(),
-                    })?;
-                Ok(nms.iter().map(|&nm| spectrum.at(nm)).collect())
-            }
+        if let Some(own) = self.own_spectral_radiance(dir, nms) {
+            return Ok(own);
         }
-    }
-
-    /// Spectral radiance through the daylight basis in one direction (W m^-2 sr^-1 nm^-1), on
-    /// the grid of `band`: from the model's chromaticity where it has one (Preetham), else from
-    /// the chromaticity of `white` (the CIE and Perez skies give luminance only), scaled to the
-    /// direction's luminance ([`radiance_from_xy`]). `None` when the sky has no absolute
-    /// luminance. For a model's own spectra use [`Sky::spectral_radiance`].
-    pub fn spectrum_in_white(
-        &self,
-        dir: &SkyDirection,
-        white: White,
-        band: Band,
-    ) -> Option<Spectrum> {
-        let s = self.sample(dir);
-        let lum = s.luminance?;
-        let [x, y] = chromaticity_or_white(&s, white);
-        Some(radiance_from_xy(x, y, lum, band))
+        let spectrum = self
+            .spectrum_in_white(dir, White::D65, Band::Full)
+            .ok_or_else(|| Error::Invalid {
+                parameter: "model".into(),
+                value: self.name().into(),
+                expected: "a sky with an absolute luminance".into(),
+            })?;
+        Ok(nms.iter().map(|&nm| spectrum.at(nm)).collect())
     }
 
     /// The sun of this sky's own atmosphere, as a disc for environment maps: the physical
@@ -531,32 +469,13 @@ impl Sky {
     /// `None` for models without a sun of their own (CIE, Perez, Hosek-Wilkie's RGB data):
     /// give those a turbidity for [`SunDisc::preetham`].
     pub fn own_sun_disc(&self) -> Option<Result<SunDisc, Error>> {
-        match self {
-            Sky::Physical(s) => Some(s.sun_disc()),
-            Sky::Preetham(s) => Some(SunDisc::preetham(s.sun(), s.model().turbidity())),
-            _ => None,
-        }
-    }
-
-    /// The sun disc an environment map of this sky draws: a Preetham sun of `turbidity` where
-    /// one is given and the sky takes one ([`Sky::sun_takes_turbidity`]), else the sky's own
-    /// ([`Sky::own_sun_disc`]). The one rule of `skylum envmap --sun [--sun-turbidity T]` and
-    /// Python's `envmap(sun=True[, sun_turbidity=T])`; each front end words the refusal.
-    pub fn sun_disc_for(&self, turbidity: Option<f64>) -> Result<SunDisc, SunDiscRefusal> {
-        match turbidity {
-            Some(_) if !self.sun_takes_turbidity() => Err(SunDiscRefusal::TurbidityNotTaken),
-            Some(t) => SunDisc::preetham(self.sun(), t).map_err(SunDiscRefusal::BadTurbidity),
-            None => match self.own_sun_disc() {
-                Some(disc) => disc.map_err(SunDiscRefusal::OwnSun),
-                None => Err(SunDiscRefusal::TurbidityNeeded),
-            },
-        }
+        each_sky!(self, s => SkyKind::own_sun_disc(s))
     }
 
     /// Whether a sun of another turbidity ([`SunDisc::preetham`]) may be put in this sky:
     /// false where the sun must pass through the model's own atmosphere (the physical sky).
     pub fn sun_takes_turbidity(&self) -> bool {
-        !matches!(self, Sky::Physical(_))
+        each_sky!(self, s => SkyKind::sun_takes_turbidity(s))
     }
 
     /// The sun's direct normal illuminance (lx) that this sky's inputs give: that of
@@ -564,24 +483,14 @@ impl Sky {
     /// ([`perez_allweather::PerezAllWeatherSky::direct_normal_illuminance`]). `None` when the
     /// model does not say.
     pub fn direct_normal_illuminance(&self) -> Option<Result<f64, Error>> {
-        match self {
-            Sky::PerezAllWeather(s) => s.direct_normal_illuminance().map(Ok),
-            _ => self
-                .own_sun_disc()
-                .map(|d| d.map(|d| d.normal_illuminance())),
-        }
+        each_sky!(self, s => SkyKind::direct_normal_illuminance(s))
     }
 
     /// The ground albedo the sky was computed with, where the model has one (the physical
     /// sky's `albedo`, Hosek-Wilkie's `albedo`): what a scene's ground under this sky should
     /// reflect.
     pub fn ground_albedo(&self) -> Option<f64> {
-        match self {
-            Sky::Physical(s) => Some(s.model().params().albedo),
-            #[cfg(feature = "hosek")]
-            Sky::Hosek(s) => Some(s.model().albedo()),
-            _ => None,
-        }
+        each_sky!(self, s => SkyKind::ground_albedo(s))
     }
 }
 

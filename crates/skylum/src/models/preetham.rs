@@ -14,7 +14,12 @@
 //! Units: the paper writes zenith luminance in kcd/m^2; skylum converts once, in
 //! [`Preetham::zenith_luminance`], and speaks cd/m^2 everywhere else.
 
-use super::{Domain, ModelInfo, ParamInfo, Slider, Spectra};
+use super::{Domain, ModelInfo, ModelKind, ParamInfo, SkyKind, Slider, Spectra};
+use crate::bulk::BulkSample;
+use crate::kernel::perez::{Gradation, Indicatrix};
+use crate::kernel::{BulkVisitor, Kernel};
+use crate::math::fastmath::Madd;
+use crate::sunlight::SunDisc;
 use crate::angles::{SkyDirection, Sun};
 use crate::diagnostics::{Diagnostic, DiagnosticKind};
 use crate::error::{Error, Range};
@@ -538,6 +543,158 @@ pub const INFO_CIE: ModelInfo = ModelInfo {
     notes: PREETHAM_NOTES,
     spectra: Some(DAYLIGHT_BASIS_SPECTRA),
 };
+
+impl ModelKind for Preetham {
+    type Sky = PreethamSky;
+    const INFOS: &'static [ModelInfo] = &[INFO, INFO_CIE];
+
+    fn from_params(name: &'static str, p: &mut SpecParams) -> Result<Self, Error> {
+        let form = if name == INFO_CIE.name {
+            PerezForm::Cie2003
+        } else {
+            PerezForm::Original
+        };
+        Preetham::from_params(p, form)
+    }
+
+    fn name(&self) -> &'static str {
+        Preetham::name(self)
+    }
+
+    fn spec(&self) -> String {
+        Preetham::spec(self)
+    }
+
+    fn at(&self, sun: Sun) -> Result<PreethamSky, Error> {
+        Ok(Preetham::at(self, sun))
+    }
+}
+
+impl SkyKind for PreethamSky {
+    /// A function of the view zenith angle and the angle to the sun only.
+    fn mirror_symmetric(&self) -> bool {
+        true
+    }
+
+    fn name(&self) -> &'static str {
+        self.model().name()
+    }
+
+    fn sun(&self) -> Sun {
+        PreethamSky::sun(self)
+    }
+
+    #[inline]
+    fn sample(&self, dir: &SkyDirection) -> SkySample {
+        PreethamSky::sample(self, dir)
+    }
+
+    fn diagnostics(&self) -> Vec<Diagnostic> {
+        PreethamSky::diagnostics(self)
+    }
+
+    /// Preetham's sun attenuated by the model's turbidity ([`SunDisc::preetham`], Preetham et
+    /// al. 1999 appendix A.1).
+    fn own_sun_disc(&self) -> Option<Result<SunDisc, Error>> {
+        Some(SunDisc::preetham(self.sun(), self.model().turbidity()))
+    }
+
+    fn bulk<'a, V: BulkVisitor<'a>>(&'a self, v: V) -> V::Out {
+        v.perez(PreethamKernel::new(self))
+    }
+}
+
+/// The bulk kernel: three Perez channels (Y, x, y), in the forms of [`crate::kernel::perez`].
+pub(crate) struct PreethamKernel {
+    sun: [f64; 3],
+    grad: [Gradation; 3],
+    f: [PerezFunction; 3],
+    ind: [Indicatrix; 3],
+    /// `1 / F(0, theta_s)` times the zenith value, per channel (Y: relative, so 1 / F0).
+    scale: [f64; 3],
+    zenith_luminance: f64,
+}
+
+impl PreethamKernel {
+    fn new(s: &PreethamSky) -> Self {
+        let m = s.model();
+        let [kx, ky] = m.chromaticity_coefficients();
+        let f = [
+            PerezFunction::new(m.luminance_coefficients(), m.form()),
+            PerezFunction::new(kx, m.form()),
+            PerezFunction::new(ky, m.form()),
+        ];
+        let ts = s.sun().zenith();
+        let [xz, yz] = s.zenith_chromaticity();
+        let scale = [
+            1.0 / f[0].at_zenith(ts),
+            xz / f[1].at_zenith(ts),
+            yz / f[2].at_zenith(ts),
+        ];
+        Self {
+            sun: s.sun().direction().unit_vector(),
+            ind: [
+                Indicatrix::of(&f[0]),
+                Indicatrix::of(&f[1]),
+                Indicatrix::of(&f[2]),
+            ],
+            grad: [
+                Gradation::scaled(&f[0], scale[0]),
+                Gradation::scaled(&f[1], scale[1]),
+                Gradation::scaled(&f[2], scale[2]),
+            ],
+            scale,
+            f,
+            zenith_luminance: s.zenith_luminance(),
+        }
+    }
+}
+
+impl Kernel for PreethamKernel {
+    type Row = [f64; 3];
+
+    fn sun_vector(&self) -> [f64; 3] {
+        self.sun
+    }
+
+    fn row_fast_holds(&self) -> bool {
+        self.grad.iter().all(Gradation::fits_exp_upper)
+    }
+
+    #[inline(always)]
+    fn row(&self, ct: f64) -> [f64; 3] {
+        [
+            self.f[0].gradation(ct) * self.scale[0],
+            self.f[1].gradation(ct) * self.scale[1],
+            self.f[2].gradation(ct) * self.scale[2],
+        ]
+    }
+
+    /// One division for the three channels: `B / cos theta` as `B (1 / cos theta)`
+    /// (a rounding of difference in the exponent, `|B / cos theta|` x 1e-16 relative in
+    /// `e^(B / cos theta)`).
+    #[inline(always)]
+    fn row_fast<M: Madd>(&self, ct: f64) -> [f64; 3] {
+        let inv = 1.0 / ct;
+        [
+            self.grad[0].eval_inv::<M>(ct, inv),
+            self.grad[1].eval_inv::<M>(ct, inv),
+            self.grad[2].eval_inv::<M>(ct, inv),
+        ]
+    }
+
+    #[inline(always)]
+    fn eval<M: Madd>(&self, row: &[f64; 3], gamma: f64, cg: f64) -> BulkSample {
+        let c2 = cg * cg;
+        let rel = row[0] * self.ind[0].eval::<M>(gamma, c2);
+        BulkSample {
+            relative: rel,
+            luminance: self.zenith_luminance * rel,
+            x: row[1] * self.ind[1].eval::<M>(gamma, c2),
+            y: row[2] * self.ind[2].eval::<M>(gamma, c2),
+        }
+    }
+}
 
 #[cfg(test)]
 mod tests {

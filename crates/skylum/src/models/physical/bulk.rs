@@ -192,3 +192,27 @@ impl PhysicalSky {
         self.row_values(st, ct, row, cols, chunk)
     }
 }
+
+/// The physical sky's own bulk functions, for the field's driver ([`crate::kernel::OwnBulk`]):
+/// [`PhysicalSky::evaluate_rows`] and [`PhysicalSky::eval_block`] (its own arithmetic, plain
+/// whatever the multiply-adds `M` of the task).
+pub(crate) struct PhysicalBulk<'a>(pub(crate) &'a PhysicalSky);
+
+impl crate::kernel::BlockEval for PhysicalBulk<'_> {
+    #[inline(always)]
+    fn eval_block<M: crate::math::fastmath::Madd>(
+        &self,
+        zen: &[f64],
+        az: &[f64],
+        out: crate::bulk::Columns<'_>,
+    ) {
+        self.0
+            .eval_block(zen, az, out.relative, out.luminance, out.x, out.y);
+    }
+}
+
+impl crate::kernel::OwnBulk for PhysicalBulk<'_> {
+    fn evaluate_rows(&self, rows: &crate::bulk::ZenithRows, out: &mut [crate::bulk::BulkSample]) {
+        self.0.evaluate_rows(rows, out)
+    }
+}

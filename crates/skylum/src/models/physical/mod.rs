@@ -756,3 +756,71 @@ impl PhysicalSky {
         out
     }
 }
+
+impl super::ModelKind for Physical {
+    type Sky = PhysicalSky;
+    const INFOS: &'static [super::ModelInfo] = &[INFO];
+
+    fn from_params(_name: &'static str, p: &mut SpecParams) -> Result<Self, Error> {
+        Physical::from_params(p)
+    }
+
+    fn name(&self) -> &'static str {
+        NAME
+    }
+
+    fn spec(&self) -> String {
+        Physical::spec(self)
+    }
+
+    fn at(&self, sun: Sun) -> Result<PhysicalSky, Error> {
+        Ok(Physical::at(self, sun))
+    }
+}
+
+impl super::SkyKind for PhysicalSky {
+    fn name(&self) -> &'static str {
+        NAME
+    }
+
+    fn sun(&self) -> Sun {
+        PhysicalSky::sun(self)
+    }
+
+    #[inline]
+    fn sample(&self, dir: &SkyDirection) -> SkySample {
+        PhysicalSky::sample(self, dir)
+    }
+
+    fn diagnostics(&self) -> Vec<Diagnostic> {
+        PhysicalSky::diagnostics(self)
+    }
+
+    /// Its 48 bands, interpolated linearly between their centres
+    /// ([`PhysicalSky::spectral_radiance_at`]).
+    fn own_spectral_radiance(&self, dir: &SkyDirection, nms: &[f64]) -> Option<Vec<f64>> {
+        Some(self.spectral_radiance_at(dir, nms))
+    }
+
+    /// The direct beam through the model's own atmosphere ([`PhysicalSky::sun_disc`]).
+    fn own_sun_disc(&self) -> Option<Result<crate::sunlight::SunDisc, Error>> {
+        Some(self.sun_disc())
+    }
+
+    /// No: the sun must pass through the model's own atmosphere.
+    fn sun_takes_turbidity(&self) -> bool {
+        false
+    }
+
+    fn ground_albedo(&self) -> Option<f64> {
+        Some(self.model().params().albedo)
+    }
+
+    fn sunlight(&self) -> Option<Sunlight> {
+        Some(sunlight(self))
+    }
+
+    fn bulk<'a, V: crate::kernel::BulkVisitor<'a>>(&'a self, v: V) -> V::Out {
+        v.own(bulk::PhysicalBulk(self))
+    }
+}
