@@ -64,21 +64,35 @@ pub enum Layout {
     Equirect,
     /// Equidistant fisheye of the upper hemisphere (square image).
     Fisheye,
+    /// pbrt-v4's square equal-area octahedral map of the whole sphere (Clarberg 2008;
+    /// [`equal_area_to_direction`]): every pixel the same solid angle, `4 pi / N^2`.
+    EqualArea,
 }
 
 impl Layout {
-    /// `equirect` or `fisheye`.
+    /// `equirect`, `fisheye` or `equal-area`.
     pub fn from_name(name: &str) -> Option<Layout> {
         match name {
             "equirect" | "equirectangular" => Some(Layout::Equirect),
             "fisheye" => Some(Layout::Fisheye),
+            "equal-area" | "equalarea" => Some(Layout::EqualArea),
             _ => None,
         }
     }
 
-    /// The pixel grid of the layout.
-    pub fn grid(&self, width: usize, height: usize) -> PixelGrid {
+    /// The name [`Layout::from_name`] reads.
+    pub fn name(&self) -> &'static str {
         match self {
+            Layout::Equirect => "equirect",
+            Layout::Fisheye => "fisheye",
+            Layout::EqualArea => "equal-area",
+        }
+    }
+
+    /// The pixel grid of the layout (`None` for [`Layout::EqualArea`], which is not one of
+    /// [`skylum::projection::Projection`]'s: its pixels are [`equal_area_pixel_direction`]).
+    pub fn grid(&self, width: usize, height: usize) -> Option<PixelGrid> {
+        Some(match self {
             Layout::Equirect => PixelGrid {
                 projection: Projection::Equirectangular,
                 orientation: EQUIRECT_ORIENTATION,
@@ -93,7 +107,8 @@ impl Layout {
                 height,
                 upper_only: true,
             },
-        }
+            Layout::EqualArea => return None,
+        })
     }
 
     /// The orientation convention in words, for metadata.
@@ -109,6 +124,14 @@ impl Layout {
                 "equidistant fisheye of the upper hemisphere: zenith at the image centre, horizon \
                  on the inscribed circle, radius = zenith angle / 90 deg; north up, east left (as \
                  seen looking up); outside the circle 0; frame x east, y north, z up"
+            }
+            Layout::EqualArea => {
+                "pbrt-v4 equal-area octahedral square (Clarberg 2008), whole sphere, every pixel \
+                 4 pi / N^2 sr: pixel (i, j) (row j from the top) is the direction \
+                 EqualAreaSquareToSphere((i + 0.5) / N, (j + 0.5) / N) in the frame x east, \
+                 y north, z up (pbrt-v4's light space with no transform: zenith +z at the \
+                 centre, nadir at the corners, east +x at the middle of the right edge, north \
+                 +y at the middle of the bottom edge); upper hemisphere the inscribed diamond"
             }
         }
     }
@@ -329,6 +352,12 @@ impl EnvMapOptions {
                 self.width, self.height
             ));
         }
+        if self.layout == Layout::EqualArea && self.width != self.height {
+            return Err(format!(
+                "an equal-area map (pbrt-v4's) is square: got {}x{}; give NxN, e.g. 1024x1024",
+                self.width, self.height
+            ));
+        }
         Ok(())
     }
 }
@@ -427,6 +456,16 @@ pub trait PixelRows: Sync {
     /// and returns the findings about their directions. A NaN or infinite value is an
     /// [`EnvMapError::NonFinite`].
     fn rows(&self, rows: Range<usize>, out: &mut [[f32; 3]]) -> Result<DiagnosticLog, EnvMapError>;
+    /// The spectral channels (name, wavelength in nm), in name order; none by default
+    /// ([`Spectral`]).
+    fn spectral_channels(&self) -> &[(String, f64)] {
+        &[]
+    }
+    /// Writes the spectral values of rows `rows` into `out` (per pixel, one value per channel
+    /// of [`PixelRows::spectral_channels`], in that order).
+    fn spectral_rows(&self, _rows: Range<usize>, _out: &mut [f32]) -> Result<(), EnvMapError> {
+        Ok(())
+    }
 }
 
 impl PixelRows for EnvMap {
@@ -450,15 +489,23 @@ impl PixelRows for EnvMap {
     }
 }
 
+mod equal_area;
 mod illuminance;
 mod renderer;
+mod spectral;
 mod sun_disc;
+mod sun_light;
 mod write;
 
+pub use equal_area::*;
 pub use illuminance::*;
 pub use renderer::*;
+pub use spectral::*;
 pub use sun_disc::*;
+pub use sun_light::*;
 pub use write::*;
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_renderers;

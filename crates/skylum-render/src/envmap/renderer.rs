@@ -7,7 +7,7 @@ pub(super) fn check_finite(
     out: &[[f32; 3]],
     w: usize,
     j0: usize,
-    grid: Option<&PixelGrid>,
+    angles: Option<&dyn Fn(usize, usize) -> Option<(f64, f64)>>,
 ) -> Result<(), EnvMapError> {
     match out.iter().position(|p| !p.iter().all(|c| c.is_finite())) {
         None => Ok(()),
@@ -16,11 +16,42 @@ pub(super) fn check_finite(
             Err(EnvMapError::NonFinite {
                 i,
                 j,
-                direction_deg: grid
-                    .and_then(|g| g.angles(i, j))
+                direction_deg: angles
+                    .and_then(|f| f(i, j))
                     .map(|(z, a)| (z.to_degrees(), a.to_degrees())),
                 value: out[k],
             })
+        }
+    }
+}
+
+/// How the sun goes with a map.
+#[derive(Debug, Clone, Copy)]
+pub enum SunMode<'a> {
+    /// No sun: the sky alone, the ground lit by the sky.
+    None,
+    /// The sun as a disc of its true size in the map ([`SunDisc`]; `skylum envmap --sun`).
+    Disc(&'a SunDisc),
+    /// The sun left out of the map, to be given to the renderer as a light of its own
+    /// ([`SunLight`]; `skylum envmap --sun light`); a constant ground is still lit by it, so that
+    /// the map and the light together are the map with the disc.
+    Light(&'a SunDisc),
+}
+
+impl<'a> SunMode<'a> {
+    /// The disc drawn in the map.
+    pub fn drawn(&self) -> Option<&'a SunDisc> {
+        match self {
+            SunMode::Disc(d) => Some(d),
+            _ => None,
+        }
+    }
+
+    /// The sun, drawn or not.
+    pub fn disc(&self) -> Option<&'a SunDisc> {
+        match self {
+            SunMode::Disc(d) | SunMode::Light(d) => Some(d),
+            SunMode::None => None,
         }
     }
 }
@@ -92,7 +123,8 @@ pub(super) fn value_xyz(b: &BulkSample, absolute: bool, white: [f64; 2]) -> [f64
 pub struct EnvMapRenderer<'a> {
     sky: &'a Sky,
     opts: EnvMapOptions,
-    grid: PixelGrid,
+    /// The pixel grid (`None` for the equal-area layout).
+    grid: Option<PixelGrid>,
     enc: Encoder,
     white: [f64; 2],
     /// Sky values from luminance (true) or relative luminance.
@@ -101,13 +133,16 @@ pub struct EnvMapRenderer<'a> {
     zeniths: Vec<f64>,
     sky_rows: usize,
     azimuths: Vec<f64>,
-    /// The sun's pixels, sorted by (row, column): `pixel = keep x pixel + add`.
-    sun: Vec<(usize, usize, f64, [f64; 3])>,
+    /// The sun's pixels, sorted by (row, column): `pixel = keep x pixel + add`, `add` the
+    /// disc's value times the normalised coverage (the last field).
+    sun: Vec<(usize, usize, f64, [f64; 3], f64)>,
     /// The ground's value and its first row.
     ground: Option<([f32; 3], usize)>,
     metadata: Vec<(String, String)>,
     chromaticities: Option<([[f64; 2]; 3], [f64; 2])>,
     sky_diagnostics: DiagnosticLog,
+    /// The spectral channels, if asked for ([`Spectral`]).
+    pub(super) spectral: Option<Spectral<'a>>,
 }
 
 impl<'a> EnvMapRenderer<'a> {
@@ -122,10 +157,66 @@ impl<'a> EnvMapRenderer<'a> {
     pub fn new(
         sky: &'a Sky,
         model_spec: &str,
-        sun: Option<&SunDisc>,
+        sun: Option<&'a SunDisc>,
         opts: &EnvMapOptions,
     ) -> Result<Self, EnvMapError> {
+        let mode = match sun {
+            Some(d) => SunMode::Disc(d),
+            None => SunMode::None,
+        };
+        Self::with(sky, model_spec, mode, opts, &[])
+    }
+
+    /// [`EnvMapRenderer::new`] with the sun as a disc, as a separate light or not at all
+    /// ([`SunMode`]), and spectral channels at the wavelengths `spectral_nm` (nm; none when
+    /// empty; [`Spectral`]).
+    ///
+    /// Refused besides what [`EnvMapRenderer::new`] refuses: [`SunMode::Light`] without the sky
+    /// (the map would be empty); spectral channels of a model without spectra or outside their
+    /// range ([`skylum::models::ModelInfo::spectra`]), in units other than [`Units::Radiance`], or
+    /// in a .hdr (the caller's: this renderer does not write).
+    ///
+    /// ```
+    /// use skylum::{angles::Sun, models::Model};
+    /// use skylum_render::envmap::{
+    ///     EnvMapOptions, EnvMapRenderer, Layout, SunLight, SunMode, Units,
+    /// };
+    /// let sky = Model::parse("preetham:T=3")?.sky(Sun::from_degrees(40.0, 135.0)?)?;
+    /// let disc = sky.own_sun_disc().unwrap()?;
+    /// let opts = EnvMapOptions {
+    ///     layout: Layout::EqualArea,
+    ///     width: 64,
+    ///     height: 64,
+    ///     ground: skylum_render::envmap::Ground::Black,
+    ///     white: skylum::colour::White::D65,
+    ///     units: Units::Radiance,
+    ///     encoding: Default::default(),
+    ///     include_sky: true,
+    /// };
+    /// // The map without its sun, and the sun as a light for the renderer.
+    /// let map = EnvMapRenderer::with(&sky, "preetham:T=3", SunMode::Light(&disc), &opts, &[])?
+    ///     .render()?;
+    /// let light = SunLight::new(&sky, &disc, &opts)?;
+    /// assert_eq!(map.width, 64);
+    /// assert!(light.normal_illuminance_lx > 5e4);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn with(
+        sky: &'a Sky,
+        model_spec: &str,
+        mode: SunMode<'a>,
+        opts: &EnvMapOptions,
+        spectral_nm: &[f64],
+    ) -> Result<Self, EnvMapError> {
         opts.check().map_err(EnvMapError::Invalid)?;
+        let sun = mode.disc();
+        if matches!(mode, SunMode::Light(_)) && !opts.include_sky {
+            return Err(EnvMapError::Invalid(
+                "the sun as a separate light leaves nothing in a map without the sky: draw the \
+                 sky, or the sun as a disc"
+                    .into(),
+            ));
+        }
         if !opts.include_sky && sun.is_none() {
             return Err(EnvMapError::Invalid(
                 "neither the sky nor the sun is drawn: nothing to write".into(),
@@ -176,35 +267,66 @@ impl<'a> EnvMapRenderer<'a> {
         // Rows down to the horizon (a row centred on it included) are sky.
         let sky_rows = match opts.layout {
             Layout::Equirect => zeniths.iter().take_while(|&&z| z <= FRAC_PI_2).count(),
-            Layout::Fisheye => h,
+            Layout::Fisheye | Layout::EqualArea => h,
         };
-        let azimuths: Vec<f64> = match opts.layout {
-            Layout::Equirect => (0..w)
-                .map(|i| grid.angles(i, 0).map_or(0.0, |(_, a)| a))
+        let azimuths: Vec<f64> = match (&grid, opts.layout) {
+            (Some(g), Layout::Equirect) => (0..w)
+                .map(|i| g.angles(i, 0).map_or(0.0, |(_, a)| a))
                 .collect(),
-            Layout::Fisheye => Vec::new(),
+            _ => Vec::new(),
         };
 
         // The sun.
         let mut sun_px = Vec::new();
         let mut sun_note = "none".to_string();
         if let Some(disc) = sun {
-            let xyz = disc.xyz().map(|c| c * sun_factor);
-            sun_px = sun_pixels(&grid, disc, enc.encode(xyz));
             let [x, y] = disc.chromaticity();
-            sun_note = format!(
+            let described = format!(
                 "disc of angular radius {:.4} deg ({:.4e} sr), uniform, luminance {:.6e} cd/m^2, \
                  chromaticity x {x:.5} y {y:.5}; Preetham et al. 1999 spectral attenuation",
                 disc.radius().to_degrees(),
                 disc.solid_angle(),
                 disc.luminance()
             );
+            if let SunMode::Disc(_) = mode {
+                let xyz = disc.xyz().map(|c| c * sun_factor);
+                let l = enc.encode(xyz);
+                sun_px = match &grid {
+                    Some(g) => sun_pixels(
+                        sun_coverage(g, disc),
+                        centre_pixel(g, disc),
+                        |i, j| pixel_solid_angle(g, i, j),
+                        disc,
+                        l,
+                    ),
+                    None => {
+                        let [u, v] =
+                            equal_area_from_direction(disc.sun().direction().unit_vector());
+                        let at = |t: f64| ((t * w as f64) as usize).min(w - 1);
+                        sun_pixels(
+                            equal_area_sun_coverage(w, disc),
+                            Some((at(u), at(v))),
+                            |_, _| equal_area_pixel_solid_angle(w),
+                            disc,
+                            l,
+                        )
+                    }
+                };
+                sun_note = described;
+            } else {
+                sun_note = format!(
+                    "not in the map: a separate light for the renderer (skylum envmap --sun light \
+                     writes it beside the map, FILE.sun.json); the {described}"
+                );
+            }
         }
 
         // The ground.
         let mut ground = None;
         let mut ground_note = "black (zero radiance below the horizon)".to_string();
-        if let (Ground::Constant(albedo), Layout::Equirect) = (opts.ground, opts.layout) {
+        if let (Ground::Constant(albedo), Layout::Equirect | Layout::EqualArea) =
+            (opts.ground, opts.layout)
+        {
             let sky_e = if opts.include_sky {
                 sky_horizontal_illuminance(sky, absolute, white)
             } else {
@@ -294,6 +416,32 @@ impl<'a> EnvMapRenderer<'a> {
             ("layout".into(), opts.layout.convention().to_string()),
             ("ground".into(), ground_note),
         ];
+        let mut metadata: Vec<(String, String)> = metadata;
+        let spectral = if spectral_nm.is_empty() {
+            None
+        } else {
+            let sp = Spectral::new(sky, spectral_nm, mode.drawn(), sun, opts)?;
+            metadata.push((
+                "spectral".into(),
+                format!(
+                    "{} channels S0.<nm>nm (Fichet, Pacanowski & Wilkie 2021, JCGT 10(3)), \
+                     {}..{} nm: spectral radiance in W m^-2 sr^-1 nm^-1 at each wavelength (a \
+                     sample of the model's spectrum, not a band integral), beside the RGB \
+                     channels; {}",
+                    spectral_nm.len(),
+                    skylum::spec::spec_number(spectral_nm[0]),
+                    skylum::spec::spec_number(spectral_nm[spectral_nm.len() - 1]),
+                    sky.info().spectra.map_or("", |s| s.source)
+                ),
+            ));
+            Some(sp)
+        };
+        if opts.layout == Layout::EqualArea
+            || matches!(mode, SunMode::Light(_))
+            || spectral.is_some()
+        {
+            metadata.push(("renderers".into(), renderer_note(opts)));
+        }
         let mut sky_diagnostics = DiagnosticLog::new();
         sky_diagnostics.extend(sky.diagnostics());
         Ok(Self {
@@ -311,6 +459,7 @@ impl<'a> EnvMapRenderer<'a> {
             metadata,
             chromaticities,
             sky_diagnostics,
+            spectral,
         })
     }
 
@@ -373,9 +522,9 @@ impl PixelRows for EnvMapRenderer<'_> {
         let name = self.sky.name();
         let (enc, absolute, white) = (self.enc, self.absolute, self.white);
         // The sky.
-        match self.opts.layout {
+        match (self.opts.layout, &self.grid) {
             _ if !self.opts.include_sky => {}
-            Layout::Equirect => {
+            (Layout::Equirect, _) => {
                 let js = j1.min(self.sky_rows);
                 if js > j0 {
                     let zr = ZenithRows::new(self.zeniths[j0..js].to_vec(), self.azimuths.clone())
@@ -391,44 +540,134 @@ impl PixelRows for EnvMapRenderer<'_> {
                     }
                 }
             }
-            Layout::Fisheye => {
-                let mut index = Vec::new();
-                let mut dirs = Vec::new();
-                for j in j0..j1 {
-                    for i in 0..w {
-                        if let Some(d) = self.grid.direction(i, j) {
-                            index.push((j - j0) * w + i);
-                            dirs.push(d);
-                        }
-                    }
-                }
+            _ => {
+                let (index, dirs, fractions) = self.sky_directions(j0..j1);
                 let mut bulk = vec![BulkSample::default(); dirs.len()];
                 evaluate_directions(self.sky, &dirs, &mut bulk);
-                for ((&k, b), d) in index.iter().zip(&bulk).zip(&dirs) {
-                    out[k] = enc.encode_f32(value_xyz(b, absolute, white));
+                for (((&k, b), d), &f) in index.iter().zip(&bulk).zip(&dirs).zip(&fractions) {
+                    out[k] = if f == 1.0 {
+                        enc.encode_f32(value_xyz(b, absolute, white))
+                    } else {
+                        enc.encode_f32(value_xyz(b, absolute, white).map(|c| f * c))
+                    };
                     if b.needs_check() {
                         log.extend(check_sample(name, d, &b.to_sample()));
                     }
                 }
             }
         }
+        if self.opts.layout == Layout::EqualArea {
+            // The ground, before the sun: a pixel the horizon cuts takes both in proportion.
+            if let Some((v, _)) = self.ground {
+                for j in j0..j1 {
+                    for i in 0..w {
+                        let f = equal_area_sky_fraction(w, i, j);
+                        if f < 1.0 {
+                            let p = &mut out[(j - j0) * w + i];
+                            let sky = if self.opts.include_sky { *p } else { [0.0; 3] };
+                            *p = std::array::from_fn(|k| sky[k] + ((1.0 - f) * v[k] as f64) as f32);
+                        }
+                    }
+                }
+            }
+        }
         // The sun.
-        let first = self.sun.partition_point(|&(_, j, _, _)| j < j0);
-        for &(i, j, keep, add) in self.sun[first..].iter().take_while(|s| s.1 < j1) {
+        let first = self.sun.partition_point(|&(_, j, _, _, _)| j < j0);
+        for &(i, j, keep, add, _) in self.sun[first..].iter().take_while(|s| s.1 < j1) {
             let p = &mut out[(j - j0) * w + i];
             for k in 0..3 {
                 p[k] = (keep * p[k] as f64 + add[k]) as f32;
             }
         }
         // The ground.
-        if let Some((v, from)) = self.ground {
+        if let (Some((v, from)), Layout::Equirect) = (self.ground, self.opts.layout) {
             let g0 = from.max(j0);
             if g0 < j1 {
                 out[(g0 - j0) * w..].fill(v);
             }
         }
-        check_finite(out, w, j0, Some(&self.grid))?;
+        check_finite(out, w, j0, Some(&|i, j| self.pixel_angles(i, j)))?;
         Ok(log)
+    }
+
+    fn spectral_channels(&self) -> &[(String, f64)] {
+        self.spectral.as_ref().map_or(&[], |s| s.channels())
+    }
+
+    fn spectral_rows(&self, rows: Range<usize>, out: &mut [f32]) -> Result<(), EnvMapError> {
+        match &self.spectral {
+            Some(s) => s.rows(self, rows, out),
+            None => Ok(()),
+        }
+    }
+}
+
+impl EnvMapRenderer<'_> {
+    /// The layout.
+    pub fn layout(&self) -> Layout {
+        self.opts.layout
+    }
+
+    /// Zenith angle and azimuth (radians) of the centre of pixel `(i, j)` (`None` outside a
+    /// fisheye's circle).
+    pub fn pixel_angles(&self, i: usize, j: usize) -> Option<(f64, f64)> {
+        match &self.grid {
+            Some(g) => g.angles(i, j),
+            None => Some(angles_of(equal_area_pixel_direction(self.opts.width, i, j))),
+        }
+    }
+
+    /// The sky's directions of rows `rows` for the fisheye and equal-area layouts (the equirect
+    /// layout's are [`ZenithRows`]): the index of each in the band, the direction, and the
+    /// fraction of the pixel that is sky. The equal-area layout's sky is the upper hemisphere
+    /// (`z > 0`, [`equal_area_sky_fraction`]); a pixel the horizon cuts takes the sky of its
+    /// centre, or of the horizon below it, for its part above.
+    pub(super) fn sky_directions(
+        &self,
+        rows: Range<usize>,
+    ) -> (Vec<usize>, Vec<SkyDirection>, Vec<f64>) {
+        let w = self.opts.width;
+        let mut index = Vec::new();
+        let mut dirs = Vec::new();
+        let mut fractions = Vec::new();
+        for j in rows.clone() {
+            for i in 0..w {
+                let (d, f) = match &self.grid {
+                    Some(g) => (g.direction(i, j), 1.0),
+                    None => {
+                        let f = equal_area_sky_fraction(w, i, j);
+                        if f == 0.0 {
+                            (None, f)
+                        } else {
+                            let (z, a) = angles_of(equal_area_pixel_direction(w, i, j));
+                            (SkyDirection::new(z.min(FRAC_PI_2), a).ok(), f)
+                        }
+                    }
+                };
+                if let Some(d) = d {
+                    index.push((j - rows.start) * w + i);
+                    dirs.push(d);
+                    fractions.push(f);
+                }
+            }
+        }
+        (index, dirs, fractions)
+    }
+
+    /// The sun's pixels: `(i, j, keep, add, normalised coverage)`.
+    pub(super) fn sun_pixel_list(&self) -> &[(usize, usize, f64, [f64; 3], f64)] {
+        &self.sun
+    }
+
+    /// Equirect: the zenith angles of the rows and the azimuths of the columns, and the rows
+    /// of sky.
+    pub(super) fn equirect_rows(&self) -> (&[f64], &[f64], usize) {
+        (&self.zeniths, &self.azimuths, self.sky_rows)
+    }
+
+    /// The options.
+    pub fn options(&self) -> &EnvMapOptions {
+        &self.opts
     }
 }
 

@@ -141,29 +141,27 @@ pub fn visible_fraction(disc: &SunDisc) -> f64 {
     seen / all
 }
 
-/// The sun's pixels, sorted by (row, column), as `(i, j, keep, add)`: each touched pixel becomes
-/// `(1 - f) sky + f_n L_sun`, where `f` is its coverage and `f_n = f Omega_seen / sum(f Omega)`
-/// the coverage normalised so that the pixels hold the energy of the disc's visible part exactly
-/// (`Omega_seen` = solid angle times [`visible_fraction`]). If no subsample hit the disc, the
-/// pixel of its centre takes it. `l` is the disc's encoded value.
+/// The sun's pixels, sorted by (row, column), as `(i, j, keep, add, f_n)`: each touched pixel
+/// becomes `(1 - f) sky + f_n L_sun` (`add = f_n L_sun`), where `f` is its coverage (`cov`, from
+/// [`sun_coverage`] or [`equal_area_sun_coverage`]) and `f_n = f Omega_seen / sum(f Omega)` the
+/// coverage normalised so that the pixels hold the energy of the disc's visible part exactly
+/// (`Omega_seen` = solid angle times [`visible_fraction`], `Omega` the pixel's solid angle,
+/// `solid(i, j)`). If no subsample hit the disc, the pixel of its centre (`centre`) takes it.
+/// `l` is the disc's encoded value.
 pub(super) fn sun_pixels(
-    grid: &PixelGrid,
+    mut cov: Vec<(usize, usize, f64)>,
+    centre: Option<(usize, usize)>,
+    solid: impl Fn(usize, usize) -> f64,
     disc: &SunDisc,
     l: [f64; 3],
-) -> Vec<(usize, usize, f64, [f64; 3])> {
-    let mut cov = sun_coverage(grid, disc);
+) -> Vec<(usize, usize, f64, [f64; 3], f64)> {
     if cov.is_empty() {
-        let s = disc.sun();
-        if let Some((px, py)) = grid.pixel_of(s.zenith(), s.azimuth()) {
-            let i = (px.floor().max(0.0) as usize).min(grid.width - 1);
-            let j = (py.floor().max(0.0) as usize).min(grid.height - 1);
+        if let Some((i, j)) = centre {
             cov.push((i, j, 1.0));
         }
     }
-    let weight: f64 = cov
-        .iter()
-        .map(|&(i, j, f)| f * pixel_solid_angle(grid, i, j))
-        .sum();
+    cov.sort_by_key(|&(i, j, _)| (j, i));
+    let weight: f64 = cov.iter().map(|&(i, j, f)| f * solid(i, j)).sum();
     if weight <= 0.0 {
         return Vec::new();
     }
@@ -171,7 +169,17 @@ pub(super) fn sun_pixels(
     cov.into_iter()
         .map(|(i, j, f)| {
             let fnorm = f * seen / weight;
-            (i, j, 1.0 - f.min(1.0), l.map(|c| fnorm * c))
+            (i, j, 1.0 - f.min(1.0), l.map(|c| fnorm * c), fnorm)
         })
         .collect()
+}
+
+/// The pixel of the disc's centre in a grid, if it has one.
+pub(super) fn centre_pixel(grid: &PixelGrid, disc: &SunDisc) -> Option<(usize, usize)> {
+    let s = disc.sun();
+    grid.pixel_of(s.zenith(), s.azimuth()).map(|(px, py)| {
+        let i = (px.floor().max(0.0) as usize).min(grid.width - 1);
+        let j = (py.floor().max(0.0) as usize).min(grid.height - 1);
+        (i, j)
+    })
 }

@@ -48,7 +48,7 @@ fn exr_read_back_holds_the_direct_evaluation() {
     write_exr(&map, &p, Compression::None, |_, _| {}).unwrap();
     let back = image::open(&p).unwrap().to_rgb32f();
     assert_eq!(back.dimensions(), (256, 128));
-    let grid = o.layout.grid(256, 128);
+    let grid = o.layout.grid(256, 128).unwrap();
     for (i, j) in [(0, 0), (17, 3), (128, 32), (200, 50), (255, 63)] {
         let want = direct(&sky, &grid, i, j, &o);
         let got = back.get_pixel(i as u32, j as u32).0;
@@ -82,7 +82,7 @@ fn hdr_read_back_is_within_rgbe_precision() {
     write_hdr(&map, &p, |_, _| {}).unwrap();
     let back = image::open(&p).unwrap().to_rgb32f();
     assert_eq!(back.dimensions(), (128, 64));
-    let grid = o.layout.grid(128, 64);
+    let grid = o.layout.grid(128, 64).unwrap();
     for (i, j) in [(5, 2), (64, 16), (100, 30)] {
         let want = direct(&sky, &grid, i, j, &o);
         let got = back.get_pixel(i as u32, j as u32).0;
@@ -114,7 +114,7 @@ fn sun_energy_is_radiance_times_solid_angle() {
         o.units = Units::Luminance;
         let plain = render(&sky, "preetham:T=3", None, &o).unwrap();
         let lit = render(&sky, "preetham:T=3", Some(&disc), &o).unwrap();
-        let grid = o.layout.grid(w, h);
+        let grid = o.layout.grid(w, h).unwrap();
         let mut energy = 0.0;
         for j in 0..h {
             for i in 0..w {
@@ -150,7 +150,7 @@ fn a_setting_sun_is_cut_by_the_horizon() {
     o.units = Units::Luminance;
     let plain = render(&sky, "preetham:T=3", None, &o).unwrap();
     let lit = render(&sky, "preetham:T=3", Some(&disc), &o).unwrap();
-    let grid = o.layout.grid(4096, 2048);
+    let grid = o.layout.grid(4096, 2048).unwrap();
     let mut energy = 0.0;
     for j in 0..2048 {
         for i in 0..4096 {
@@ -177,13 +177,13 @@ fn a_setting_sun_is_cut_by_the_horizon() {
 
 #[test]
 fn equirect_solid_angles_cover_the_sphere() {
-    let g = Layout::Equirect.grid(64, 32);
+    let g = Layout::Equirect.grid(64, 32).unwrap();
     let total: f64 = (0..32)
         .flat_map(|j| (0..64).map(move |i| (i, j)))
         .map(|(i, j)| pixel_solid_angle(&g, i, j))
         .sum();
     assert!((total - 2.0 * TAU).abs() < 1e-12, "{total}");
-    let f = Layout::Fisheye.grid(256, 256);
+    let f = Layout::Fisheye.grid(256, 256).unwrap();
     let hemi: f64 = (0..256)
         .flat_map(|j| (0..256).map(move |i| (i, j)))
         .map(|(i, j)| pixel_solid_angle(&f, i, j))
@@ -194,7 +194,7 @@ fn equirect_solid_angles_cover_the_sphere() {
 
 #[test]
 fn layout_convention_north_centre_east_right() {
-    let g = Layout::Equirect.grid(360, 180);
+    let g = Layout::Equirect.grid(360, 180).unwrap();
     let (z, a) = g.angles(180, 45).unwrap();
     assert!((z.to_degrees() - 45.5).abs() < 1e-9);
     assert!(a.to_degrees().abs() < 1.0 || (a.to_degrees() - 360.0).abs() < 1.0);
@@ -237,7 +237,7 @@ fn fisheye_and_bad_options() {
     let o = opts(Layout::Fisheye, 64, 64);
     let map = render(&sky, "preetham:T=2", None, &o).unwrap();
     assert_eq!(map.at(0, 0), [0.0; 3], "outside the circle");
-    let grid = o.layout.grid(64, 64);
+    let grid = o.layout.grid(64, 64).unwrap();
     let want = direct(&sky, &grid, 32, 32, &o);
     let got = map.at(32, 32);
     assert!((got[1] as f64 / want[1] - 1.0).abs() < 1e-6);

@@ -24,11 +24,24 @@ pub const TASK_BYTES_PER_PIXEL: u64 = 68;
 /// per thread, [`TASK_BYTES_PER_PIXEL`]), the row angles and the offset table. It does not grow
 /// with the height.
 pub fn streaming_memory_bytes(width: usize, height: usize, compression: Compression) -> u64 {
+    streaming_memory_bytes_spectral(width, height, compression, 0)
+}
+
+/// [`streaming_memory_bytes`] for a map with `bands` spectral channels besides its RGB: 4 more
+/// bytes a pixel of a strip per band, and 12 more a pixel of a task in progress (the values, their
+/// planar copy, the compressor's).
+pub fn streaming_memory_bytes_spectral(
+    width: usize,
+    height: usize,
+    compression: Compression,
+    bands: usize,
+) -> u64 {
     let task = task_rows(compression.lines_per_block());
     let rows = strip_rows(width.max(1), task).min(height);
     let threads = rayon::current_num_threads().min(rows.div_ceil(task)).max(1);
-    let strip = (rows * width) as u64 * 12;
-    let tasks = (threads * task.min(height) * width) as u64 * TASK_BYTES_PER_PIXEL;
+    let strip = (rows * width) as u64 * (12 + 4 * bands as u64);
+    let tasks =
+        (threads * task.min(height) * width) as u64 * (TASK_BYTES_PER_PIXEL + 12 * bands as u64);
     strip + tasks + 8 * (width + 2 * height) as u64 + (1 << 20)
 }
 
@@ -39,7 +52,7 @@ pub fn streaming_memory_bytes(width: usize, height: usize, compression: Compress
 pub(super) fn stream_rows<T: Send>(
     src: &dyn PixelRows,
     task_rows: usize,
-    work: impl Fn(Range<usize>, &[[f32; 3]]) -> Result<T, EnvMapError> + Sync,
+    work: impl Fn(Range<usize>, &[[f32; 3]], &[f32]) -> Result<T, EnvMapError> + Sync,
     mut sink: impl FnMut(T) -> Result<(), EnvMapError>,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<DiagnosticLog, EnvMapError> {
@@ -56,7 +69,12 @@ pub(super) fn stream_rows<T: Send>(
             .map(|rows| {
                 let mut px = vec![[0f32; 3]; rows.len() * w];
                 let l = src.rows(rows.clone(), &mut px)?;
-                Ok((work(rows.clone(), &px)?, l))
+                let nb = src.spectral_channels().len();
+                let mut spec = vec![0f32; rows.len() * w * nb];
+                if nb > 0 {
+                    src.spectral_rows(rows.clone(), &mut spec)?;
+                }
+                Ok((work(rows.clone(), &px, &spec)?, l))
             })
             .collect();
         for d in done {
@@ -70,7 +88,9 @@ pub(super) fn stream_rows<T: Send>(
 }
 
 /// Writes an OpenEXR file (single part, scan lines, increasing y): 32-bit float `B`, `G`, `R`
-/// channels, the encoding's primaries in the standard `chromaticities` attribute, every metadata
+/// channels (and the spectral channels of [`PixelRows::spectral_channels`], with the attributes
+/// `spectralLayoutVersion` and `emissiveUnits` of Fichet et al. 2021, [`Spectral`]), the
+/// encoding's primaries in the standard `chromaticities` attribute, every metadata
 /// entry as a `string` attribute `skylum.NAME`, pixel data with `compression`. Rows are rendered
 /// and compressed in parallel, strip by strip ([`STRIP_PIXELS`]); `progress(rows, height)` after
 /// each strip. Returns the findings about the directions (for an [`EnvMapRenderer`]).
@@ -118,13 +138,19 @@ pub fn write_exr_to<W: Write + Seek>(
     let lpb = compression.lines_per_block();
     let blocks = h.div_ceil(lpb);
     let header = exr_header(src, compression);
+    let spectral = src.spectral_channels();
+    let nb = spectral.len();
+    let names: Vec<&str> = ["B", "G", "R"]
+        .into_iter()
+        .chain(spectral.iter().map(|c| c.0.as_str()))
+        .collect();
     // The exr crate's description of the layer, for its compressors.
     let exr_header = exr::meta::header::Header::new(
         exr::meta::attribute::Text::from("skylum"),
         (w, h),
-        ["B", "G", "R"]
-            .into_iter()
-            .map(|n| {
+        names
+            .iter()
+            .map(|&n| {
                 exr::meta::attribute::ChannelDescription::new(
                     n,
                     exr::meta::attribute::SampleType::F32,
@@ -150,12 +176,34 @@ pub fn write_exr_to<W: Write + Seek>(
     let log = stream_rows(
         src,
         task_rows,
-        |rows, px| {
+        |rows, px, spec| {
             let mut chunks = Vec::new();
             for y0 in rows.clone().step_by(lpb) {
                 let y1 = (y0 + lpb).min(rows.end);
                 let part = &px[(y0 - rows.start) * w..(y1 - rows.start) * w];
+                let spart = &spec[(y0 - rows.start) * w * nb..(y1 - rows.start) * w * nb];
                 let encode = || -> Result<Arc<Vec<u8>>, EnvMapError> {
+                    if nb > 0 {
+                        let le = planar_spectral(part, spart, w, nb, false);
+                        return Ok(Arc::new(match compression {
+                            Compression::None => le,
+                            c => {
+                                let section = exr::meta::attribute::IntegerBounds::new(
+                                    (0, y0 as i32),
+                                    (w, y1 - y0),
+                                );
+                                c.exr()
+                                    .compress_image_section_to_le(
+                                        &exr_header,
+                                        planar_spectral(part, spart, w, nb, true),
+                                        section,
+                                    )
+                                    .map_err(|e| {
+                                        EnvMapError::Invalid(format!("EXR compression: {e}"))
+                                    })?
+                            }
+                        }));
+                    }
                     Ok(Arc::new(match compression {
                         Compression::None => planar_le(part, w),
                         c => {
@@ -178,7 +226,7 @@ pub fn write_exr_to<W: Write + Seek>(
                 // A block of one value (the ground, a fisheye's corners) encodes to the
                 // same bytes wherever it is: encoded once per value and height.
                 let bits = part[0].map(f32::to_bits);
-                let data = if part.iter().all(|p| p.map(f32::to_bits) == bits) {
+                let data = if nb == 0 && part.iter().all(|p| p.map(f32::to_bits) == bits) {
                     let key = (bits, y1 - y0);
                     let known = uniform
                         .lock()
@@ -251,6 +299,39 @@ pub(super) fn planar_native(px: &[[f32; 3]], w: usize) -> Vec<u8> {
     v
 }
 
+/// One block's pixels with spectral channels, per line: all `B`, all `G`, all `R`, then each
+/// spectral channel in name order (`spec` holds `nb` values a pixel in that order);
+/// native-endian (`native`) for the compressors, else little-endian, the file's layout.
+pub(super) fn planar_spectral(
+    px: &[[f32; 3]],
+    spec: &[f32],
+    w: usize,
+    nb: usize,
+    native: bool,
+) -> Vec<u8> {
+    let bytes = |v: f32| {
+        if native {
+            v.to_ne_bytes()
+        } else {
+            v.to_le_bytes()
+        }
+    };
+    let mut v = Vec::with_capacity(px.len() * (12 + 4 * nb));
+    for (y, line) in px.chunks(w).enumerate() {
+        for c in [2, 1, 0] {
+            for p in line {
+                v.extend_from_slice(&bytes(p[c]));
+            }
+        }
+        for b in 0..nb {
+            for i in 0..w {
+                v.extend_from_slice(&bytes(spec[(y * w + i) * nb + b]));
+            }
+        }
+    }
+    v
+}
+
 /// [`planar_native`] in little-endian bytes, the file's (uncompressed) layout.
 pub(super) fn planar_le(px: &[[f32; 3]], w: usize) -> Vec<u8> {
     let mut v = Vec::with_capacity(px.len() * 12);
@@ -271,7 +352,11 @@ pub(super) fn exr_header(src: &dyn PixelRows, compression: Compression) -> Vec<u
     let (w, h) = (src.width() as i32, src.height() as i32);
     let mut attrs: Vec<(String, &'static str, Vec<u8>)> = Vec::new();
     let mut channels = Vec::new();
-    for name in ["B", "G", "R"] {
+    let spectral = src.spectral_channels();
+    for name in ["B", "G", "R"]
+        .into_iter()
+        .chain(spectral.iter().map(|c| c.0.as_str()))
+    {
         channels.extend_from_slice(name.as_bytes());
         channels.push(0);
         channels.extend_from_slice(&2i32.to_le_bytes()); // FLOAT
@@ -319,6 +404,13 @@ pub(super) fn exr_header(src: &dyn PixelRows, compression: Compression) -> Vec<u
     for (k, v) in src.metadata() {
         attrs.push((format!("skylum.{k}"), "string", v.as_bytes().to_vec()));
     }
+    if !spectral.is_empty() {
+        // Fichet et al. 2021, section 3: the layout's version, and the unit of the emissive
+        // channels (the layout's name for radiance; the values are per nm, as
+        // skylum.spectral says).
+        attrs.push(("spectralLayoutVersion".into(), "string", b"1.0".to_vec()));
+        attrs.push(("emissiveUnits".into(), "string", b"W.m^-2.sr^-1".to_vec()));
+    }
     attrs.sort_by(|a, b| a.0.cmp(&b.0));
     attrs.dedup_by(|a, b| a.0 == b.0);
     let long = attrs.iter().any(|(n, t, _)| n.len() > 31 || t.len() > 31);
@@ -347,6 +439,11 @@ pub fn write_hdr(
     path: &Path,
     mut progress: impl FnMut(usize, usize),
 ) -> Result<DiagnosticLog, EnvMapError> {
+    if !src.spectral_channels().is_empty() {
+        return Err(EnvMapError::Invalid(
+            "a Radiance HDR file holds RGB only: write spectral channels to an OpenEXR file".into(),
+        ));
+    }
     let mut header = String::from("#?RADIANCE\n");
     header.push_str("FORMAT=32-bit_rle_rgbe\n");
     if let Some((p, w)) = src.chromaticities() {
@@ -370,7 +467,7 @@ pub fn write_hdr(
             let log = stream_rows(
                 src,
                 task_rows(1),
-                |_, px| Ok(px.iter().flat_map(|p| rgbe(*p)).collect::<Vec<u8>>()),
+                |_, px, _| Ok(px.iter().flat_map(|p| rgbe(*p)).collect::<Vec<u8>>()),
                 |bytes| out.write_all(&bytes).map_err(io),
                 &mut progress,
             )?;
