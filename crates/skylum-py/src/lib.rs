@@ -458,7 +458,7 @@ fn _envmap<'py>(
     })?;
     let (dw, dh) = match layout {
         Layout::Equirect => (2048, 1024),
-        Layout::Fisheye => (1024, 1024),
+        Layout::Fisheye | Layout::EqualArea => (1024, 1024),
     };
     let (width, height) = (width.unwrap_or(dw), height.unwrap_or(dh));
     let ground = Ground::parse(ground).map_err(|e| value_error(format!("ground: {e}")))?;

@@ -9,7 +9,7 @@ use skylum::colour::White;
 use skylum::sunlight::SunDisc;
 use skylum_render::envmap::{
     self, Compression, Encoding, EnvMapError, EnvMapOptions, EnvMapRenderer, Ground, Layout,
-    PixelRows, Units, MAX_SIDE,
+    PixelRows, SunLight, SunMode, Units, MAX_SIDE,
 };
 use skylum_render::output;
 use std::path::{Path, PathBuf};
@@ -21,11 +21,21 @@ pub struct Args {
     model: String,
     #[command(flatten)]
     sun_position: SunArgs,
-    /// Draw the sun: a disc of 0.533 deg. With a physical model, the model's own direct beam
-    /// through its atmosphere; otherwise Preetham's attenuated solar spectrum (turbidity from a
-    /// preetham model, or --sun-turbidity).
-    #[arg(long = "sun")]
-    sun_disc: bool,
+    /// The sun: `--sun` (or `--sun disc`) draws it in the map, a disc of 0.533 deg; `--sun
+    /// light` leaves it out of the map and writes it beside the map as FILE.sun.json, a light
+    /// for the renderer (direction in skylum's, Mitsuba's, pbrt's and Blender's frames, solid
+    /// angle, radiance, irradiance, spectrum; Mitsuba 3 `directional` as XML and dict, a pbrt-v4
+    /// `distant` light, Blender's Sun strength). With a physical model, the model's own direct
+    /// beam through its atmosphere; otherwise Preetham's attenuated solar spectrum (turbidity
+    /// from a preetham model, or --sun-turbidity).
+    #[arg(long = "sun", value_name = "disc|light", num_args = 0..=1, default_missing_value = "disc")]
+    sun_disc: Option<String>,
+    /// Spectral channels as well, one 32-bit float per wavelength (nm: 380..780:10 or
+    /// 450,550,650), named S0.<nm>nm as Fichet et al. 2021 (JCGT 10(3)) lay out spectral
+    /// OpenEXR: spectral radiance, W m^-2 sr^-1 nm^-1, beside the RGB. For models with spectra
+    /// (physical, preetham), within their range; .exr only; units radiance.
+    #[arg(long, value_name = "NM")]
+    spectral: Option<String>,
     /// Leave the sky out: the sun alone (needs --sun).
     #[arg(long)]
     no_sky: bool,
@@ -33,10 +43,13 @@ pub struct Args {
     /// model, whose sun passes through its own atmosphere).
     #[arg(long, value_name = "T")]
     sun_turbidity: Option<f64>,
-    /// Layout: equirect (whole sphere, 2:1) or fisheye (equidistant, upper hemisphere, square).
+    /// Layout: equirect (whole sphere, 2:1), fisheye (equidistant, upper hemisphere, square) or
+    /// equal-area (pbrt-v4's square equal-area octahedral map of the whole sphere, Clarberg
+    /// 2008; what pbrt-v4's `infinite` light reads).
     #[arg(long, value_name = "L", default_value = "equirect")]
     layout: String,
-    /// Size WxH in pixels (1..=32768 each); default 2048x1024 (equirect) or 1024x1024 (fisheye).
+    /// Size WxH in pixels (1..=32768 each); default 2048x1024 (equirect) or 1024x1024 (fisheye,
+    /// equal-area; both square).
     #[arg(long, value_name = "WxH")]
     size: Option<String>,
     /// Below the horizon: black, or constant:ALBEDO (a Lambertian ground lit by the sky).
@@ -116,7 +129,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
     let format = format_of(&args.output)?;
     let layout = Layout::from_name(&args.layout).ok_or_else(|| {
         CliError::input(format!(
-            "--layout {}: unknown layout; valid: equirect, fisheye",
+            "--layout {}: unknown layout; valid: equirect, fisheye, equal-area",
             args.layout
         ))
     })?;
@@ -124,8 +137,31 @@ pub fn run(args: Args) -> Result<(), CliError> {
         Some(s) => parse_size(s)?,
         None => match layout {
             Layout::Equirect => (2048, 1024),
-            Layout::Fisheye => (1024, 1024),
+            Layout::Fisheye | Layout::EqualArea => (1024, 1024),
         },
+    };
+    let sun_mode = match args.sun_disc.as_deref() {
+        None => SunChoice::None,
+        Some("disc") => SunChoice::Disc,
+        Some("light") => SunChoice::Light,
+        Some(v) => {
+            return Err(CliError::input(format!(
+                "--sun {v}: expected disc (the sun drawn in the map; --sun alone) or light (the \
+                 map without the sun, and the sun as a light in FILE.sun.json)"
+            )))
+        }
+    };
+    let nms = match &args.spectral {
+        None => Vec::new(),
+        Some(t) => {
+            if format == Format::Hdr {
+                return Err(CliError::input(format!(
+                    "--spectral with -o {}: a Radiance HDR file holds RGB only; write an .exr",
+                    args.output.display()
+                )));
+            }
+            crate::spectral_args::parse(t)?
+        }
     };
     let ground =
         Ground::parse(&args.ground).map_err(|e| CliError::input(format!("--ground: {e}")))?;
@@ -162,10 +198,23 @@ pub fn run(args: Args) -> Result<(), CliError> {
             ))
         })?,
     };
-    if args.no_sky && !args.sun_disc {
+    if args.no_sky && sun_mode == SunChoice::None {
         return Err(CliError::input(
             "--no-sky without --sun: nothing to draw; add --sun for the sun alone",
         ));
+    }
+    if args.no_sky && sun_mode == SunChoice::Light {
+        return Err(CliError::input(
+            "--no-sky with --sun light: the map would hold nothing (the sun goes to \
+             FILE.sun.json); use --sun (disc) for the sun alone in the map",
+        ));
+    }
+    if !nms.is_empty() && units.is_some_and(|u| u != Units::Radiance) {
+        return Err(CliError::input(format!(
+            "--spectral with --units {}: the spectral channels are spectral radiance (W m^-2 \
+             sr^-1 nm^-1), so the map goes with --units radiance",
+            args.units.as_deref().unwrap_or("")
+        )));
     }
     let mut opts = EnvMapOptions {
         layout,
@@ -183,31 +232,64 @@ pub fn run(args: Args) -> Result<(), CliError> {
     // still checked against --memory-limit / SKYLUM_MEMORY_LIMIT like every command's.
     crate::limits::check_memory(
         &format!("--size {width}x{height}: the map, written in strips,"),
-        envmap::streaming_memory_bytes(
+        envmap::streaming_memory_bytes_spectral(
             width,
             height,
             match format {
                 Format::Exr => compression,
                 Format::Hdr => Compression::None,
             },
+            nms.len(),
         ),
     )?;
     output::check_output("-o", &args.output).map_err(CliError::input)?;
-    let model = parse_model(&args.model)?;
+    let sidecar = sidecar_path(&args.output);
+    if sun_mode == SunChoice::Light {
+        output::check_output("-o (its FILE.sun.json)", &sidecar).map_err(CliError::input)?;
+    }
+    let model = crate::cache::attach_if_cached(parse_model(&args.model)?);
+    if !nms.is_empty() {
+        // A model without spectra, or wavelengths outside them: refused before the sky is made.
+        if model.info().spectra.is_none() {
+            return Err(CliError::input(format!(
+                "--spectral with --model {}: this model has no spectra; models with spectra: {}",
+                model.spec(),
+                skylum::models::catalogue()
+                    .iter()
+                    .filter(|m| m.spectra.is_some())
+                    .map(|m| m.name)
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )));
+        }
+        crate::spectral_args::check(model.name(), &nms)?;
+    }
     let sun = args.sun_position.sun()?;
     let sky = model.sky(sun)?;
     if units.is_none() {
         // A relative-only sky: relative units unless asked otherwise (then refused below).
         opts.units = Units::default_for(&sky);
     }
-    let disc = if args.sun_disc {
+    let disc = if sun_mode != SunChoice::None {
         Some(sun_disc(&sky, &model.spec(), args.sun_turbidity)?)
     } else {
         None
     };
     let spec = model.spec();
-    let renderer = EnvMapRenderer::new(&sky, &spec, disc.as_ref(), &opts)
+    let mode = match (&disc, sun_mode) {
+        (Some(d), SunChoice::Disc) => SunMode::Disc(d),
+        (Some(d), SunChoice::Light) => SunMode::Light(d),
+        _ => SunMode::None,
+    };
+    let renderer = EnvMapRenderer::with(&sky, &spec, mode, &opts, &nms)
         .map_err(|e| CliError::input(format!("--model {spec}: {e}")))?;
+    let light = match (&disc, sun_mode) {
+        (Some(d), SunChoice::Light) => Some(
+            SunLight::new(&sky, d, &opts)
+                .map_err(|e| CliError::input(format!("--sun light: {e}")))?,
+        ),
+        _ => None,
+    };
     warn(renderer.sky_diagnostics());
     // A bar for maps that take more than a moment (about 1 s per 16 Mpixel on 2 cores).
     let bar = (width * height >= 16 << 20).then(|| {
@@ -237,10 +319,25 @@ pub fn run(args: Args) -> Result<(), CliError> {
         Err(e) => return Err(CliError::input(format!("--model {spec}: {e}"))),
     };
     warn(&log);
+    if let Some(light) = &light {
+        let name = args
+            .output
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let text = serde_json::to_string_pretty(&light.to_json(&name)).expect("json") + "\n";
+        output::save_text(&sidecar, &text)?;
+        crate::say!("wrote {} (the sun as a light)", sidecar.display());
+    }
     crate::say!(
-        "wrote {} ({width}x{height} {}{}, {})",
+        "wrote {} ({width}x{height} {}{}{}, {})",
         args.output.display(),
         args.layout,
+        if nms.is_empty() {
+            String::new()
+        } else {
+            format!(", {} spectral channels", nms.len())
+        },
         match format {
             Format::Exr => format!(", {} compression", compression.name()),
             Format::Hdr => String::new(),
@@ -253,6 +350,19 @@ pub fn run(args: Args) -> Result<(), CliError> {
             .unwrap_or("")
     );
     Ok(())
+}
+
+/// What `--sun` asks for.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum SunChoice {
+    None,
+    Disc,
+    Light,
+}
+
+/// `FILE.sun.json` beside `FILE.exr` (or `.hdr`).
+fn sidecar_path(output: &Path) -> PathBuf {
+    output.with_extension("sun.json")
 }
 
 /// The sun for `--sun`: a Preetham sun of `--sun-turbidity` where one is given (and the sky

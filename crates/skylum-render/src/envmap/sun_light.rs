@@ -142,7 +142,7 @@ impl SunLight {
         let d = self.to_sun_mitsuba().map(|c| -c);
         json!({
             "type": "directional",
-            "direction": d,
+            "direction": clean(d),
             "irradiance": {"type": "rgb", "value": self.irradiance},
         })
     }
@@ -187,14 +187,14 @@ impl SunLight {
             "zenith_deg": self.zenith_deg,
             "azimuth_deg": self.azimuth_deg,
             "direction_to_sun": {
-                "skylum": self.to_sun,
+                "skylum": clean(self.to_sun),
                 "skylum_frame": "x east, y north, z up",
-                "mitsuba": self.to_sun_mitsuba(),
+                "mitsuba": clean(self.to_sun_mitsuba()),
                 "mitsuba_frame": "Mitsuba 3 envmap reading the equirect map: x west, y up, z north",
-                "pbrt": self.to_sun,
+                "pbrt": clean(self.to_sun),
                 "pbrt_frame": "pbrt-v4 infinite light reading the equal-area map, no transform: \
                                x east, y north, z up",
-                "blender": self.to_sun_blender(),
+                "blender": clean(self.to_sun_blender()),
                 "blender_frame": "Blender world texture reading the equirect map: x north, \
                                   y west, z up",
             },
@@ -233,6 +233,11 @@ impl SunLight {
             },
         })
     }
+}
+
+/// A vector without negative zeros, for the JSON.
+fn clean(v: [f64; 3]) -> [f64; 3] {
+    v.map(|c| if c == 0.0 { 0.0 } else { c })
 }
 
 /// A number for a scene file: shortest round-trip form.
