@@ -547,3 +547,140 @@ fn physical_sun_disc_carries_the_models_direct_beam() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--sun-turbidity"));
 }
+
+/// Issue 23: what renderers take. Bad combinations end with status 2 and one message, before any
+/// work (nothing written).
+#[test]
+fn renderer_options_refused_before_work() {
+    let out = tmp("refused.exr");
+    let hdr = tmp("refused.hdr");
+    let o = out.to_str().unwrap();
+    let h = hdr.to_str().unwrap();
+    let base = ["envmap", "--model", "preetham:T=3", "--sun-zenith", "40"];
+    for (extra, output, want) in [
+        (
+            &["--layout", "equal-area", "--size", "512x256"][..],
+            o,
+            "square",
+        ),
+        (&["--spectral", "380..780:10"][..], h, "RGB only"),
+        (&["--spectral", "200..780:10"][..], o, "200"),
+        (
+            &["--spectral", "550", "--units", "luminance"][..],
+            o,
+            "radiance",
+        ),
+        (&["--sun", "light", "--no-sky"][..], o, "nothing"),
+        (&["--sun", "moon"][..], o, "disc"),
+        (&["--layout", "octahedral"][..], o, "equal-area"),
+    ] {
+        let mut args: Vec<&str> = base.to_vec();
+        args.extend_from_slice(extra);
+        args.extend_from_slice(&["-o", output]);
+        let r = skylum(&args);
+        assert_eq!(r.status.code(), Some(2), "{extra:?}: {}", text(&r.stderr));
+        assert!(
+            text(&r.stderr).contains(want),
+            "{extra:?}: {}",
+            text(&r.stderr)
+        );
+        assert!(!out.exists() && !hdr.exists(), "{extra:?} wrote a file");
+    }
+    // A model without spectra.
+    let r = skylum(&[
+        "envmap",
+        "--model",
+        "cie:type=12,Dv=20000",
+        "--sun-zenith",
+        "40",
+        "--spectral",
+        "550",
+        "-o",
+        o,
+    ]);
+    assert_eq!(r.status.code(), Some(2));
+    assert!(
+        text(&r.stderr).contains("no spectra"),
+        "{}",
+        text(&r.stderr)
+    );
+}
+
+#[test]
+fn sun_light_writes_the_map_without_the_sun_and_its_sidecar() {
+    let bare = tmp("bare.exr");
+    let disc = tmp("disc.exr");
+    let common = [
+        "envmap",
+        "--model",
+        "preetham:T=3",
+        "--sun-zenith",
+        "45",
+        "--sun-azimuth",
+        "90",
+        "--size",
+        "256x128",
+    ];
+    let run = |extra: &[&str], path: &std::path::Path| {
+        let mut a: Vec<&str> = common.to_vec();
+        a.extend_from_slice(extra);
+        a.extend_from_slice(&["-o", path.to_str().unwrap()]);
+        let r = skylum(&a);
+        assert!(r.status.success(), "{}", text(&r.stderr));
+    };
+    run(&["--sun", "light"], &bare);
+    run(&["--sun"], &disc);
+    let sidecar: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(bare.with_extension("sun.json")).unwrap())
+            .unwrap();
+    assert_eq!(sidecar["map"], "bare.exr");
+    assert_eq!(sidecar["mitsuba"]["dict"]["type"], "directional");
+    assert!(sidecar["mitsuba"]["xml"]
+        .as_str()
+        .unwrap()
+        .contains("irradiance"));
+    assert!(sidecar["pbrt"]["distant"]
+        .as_str()
+        .unwrap()
+        .contains("distant"));
+    // East in skylum's frame is -x in Mitsuba's.
+    let m = &sidecar["direction_to_sun"]["mitsuba"];
+    assert!(m[0].as_f64().unwrap() < -0.7 && m[2].as_f64().unwrap().abs() < 1e-12);
+    // The maps differ by the disc: the brightest pixel of the bare map is sky.
+    let a = image::open(&bare).unwrap().to_rgb32f();
+    let b = image::open(&disc).unwrap().to_rgb32f();
+    let max = |img: &image::Rgb32FImage| img.pixels().map(|p| p.0[1]).fold(0f32, f32::max);
+    assert!(max(&b) > 1e3 * max(&a), "{} vs {}", max(&b), max(&a));
+    assert!(!disc.with_extension("sun.json").exists());
+}
+
+#[test]
+fn equal_area_and_spectral_maps_read_back() {
+    let path = tmp("ea.exr");
+    let r = skylum(&[
+        "envmap",
+        "--model",
+        "preetham:T=3",
+        "--sun-zenith",
+        "30",
+        "--layout",
+        "equal-area",
+        "--size",
+        "64x64",
+        "--spectral",
+        "400..700:50",
+        "--sun",
+        "-o",
+        path.to_str().unwrap(),
+    ]);
+    assert!(r.status.success(), "{}", text(&r.stderr));
+    let img = image::open(&path).unwrap().to_rgb32f();
+    assert_eq!(img.dimensions(), (64, 64));
+    // The zenith at the centre is lit, the corners (the nadir) are black.
+    assert!(img.get_pixel(32, 32).0[1] > 0.0);
+    assert_eq!(img.get_pixel(0, 0).0, [0.0; 3]);
+    let bytes = std::fs::read(&path).unwrap();
+    let has = |s: &str| bytes.windows(s.len()).any(|w| w == s.as_bytes());
+    assert!(has("S0.400,000000nm") && has("S0.700,000000nm") && has("spectralLayoutVersion"));
+    assert!(has("skylum.renderers"));
+}
