@@ -7,7 +7,7 @@ pub(super) fn check_finite(
     out: &[[f32; 3]],
     w: usize,
     j0: usize,
-    angles: Option<&dyn Fn(usize, usize) -> Option<(f64, f64)>>,
+    angles: Option<&PixelAngles>,
 ) -> Result<(), EnvMapError> {
     match out.iter().position(|p| !p.iter().all(|c| c.is_finite())) {
         None => Ok(()),
@@ -24,6 +24,9 @@ pub(super) fn check_finite(
         }
     }
 }
+
+/// Zenith angle and azimuth of a pixel `(i, j)`, if it shows a direction.
+pub(super) type PixelAngles<'a> = dyn Fn(usize, usize) -> Option<(f64, f64)> + 'a;
 
 /// How the sun goes with a map.
 #[derive(Debug, Clone, Copy)]

@@ -153,9 +153,9 @@ impl<'a> Spectral<'a> {
             match opts.layout {
                 Layout::Equirect => {
                     let (zeniths, azimuths, sky_rows) = r.equirect_rows();
-                    for j in j0..j1.min(sky_rows) {
-                        for i in 0..w {
-                            let d = SkyDirection::new(zeniths[j], azimuths[i])
+                    for (j, &z) in zeniths.iter().enumerate().take(j1.min(sky_rows)).skip(j0) {
+                        for (i, &a) in azimuths.iter().enumerate().take(w) {
+                            let d = SkyDirection::new(z, a)
                                 .map_err(|e| EnvMapError::Invalid(e.to_string()))?;
                             put(out, (j - j0) * w + i, &eval(&d)?);
                         }

@@ -327,8 +327,11 @@ fn spectral_channel_names_follow_fichet_2021() {
     assert_eq!(spectral_channel_name(1000.25), "S0.1000,250000nm");
 }
 
+/// An EXR read back: width, height, the float channels (name, values) and the string attributes.
+type ReadBack = (usize, usize, Vec<(String, Vec<f32>)>, Vec<(String, String)>);
+
 /// Reads an EXR's float channels and string attributes through the `exr` crate.
-fn read_exr(path: &Path) -> (usize, usize, Vec<(String, Vec<f32>)>, Vec<(String, String)>) {
+fn read_exr(path: &Path) -> ReadBack {
     use exr::prelude::*;
     let img = read()
         .no_deep_data()
