@@ -71,8 +71,8 @@ impl SkyField {
 /// vectorises; the row loop is compiled for AVX2 and AVX-512 too, chosen at run time, with
 /// bit-identical results). The tests hold every value to 1e-12 relative of [`Sky::sample`],
 /// which the 1e-9 bound contains. Preetham, CIE and Perez all-weather have row
-/// kernels; the physical sky its own row loop (its tables' row once per zenith angle);
-/// Hosek-Wilkie runs the `hw-skymodel` crate's per-direction code here, rows in parallel.
+/// kernels, and so does Hosek-Wilkie (`models::hosek::kernel`); the physical sky its own row
+/// loop (its tables' row once per zenith angle).
 ///
 /// # Panics
 ///
@@ -104,9 +104,11 @@ pub fn evaluate_rows(sky: &Sky, rows: &ZenithRows, out: &mut [BulkSample]) {
             None => run_rows(&kernel::CieOvercast::new(s), rows, out),
         },
         Sky::PerezAllWeather(s) => run_rows(&kernel::CiePerez::all_weather(s), rows, out),
-        // Hosek-Wilkie: the hw-skymodel crate's own f32 code per direction, still matched once.
         #[cfg(feature = "hosek")]
-        Sky::Hosek(s) => run_rows_each(rows, out, |d| s.sample(d)),
+        Sky::Hosek(s) => match s.kernel() {
+            crate::models::hosek::kernel::Kernels::Tristimulus(k) => run_rows(&k, rows, out),
+            crate::models::hosek::kernel::Kernels::Spectral(k) => run_rows(&k, rows, out),
+        },
         Sky::Physical(s) => s.evaluate_rows(rows, out),
     }
 }
@@ -122,11 +124,9 @@ pub fn evaluate_rows(sky: &Sky, rows: &ZenithRows, out: &mut [BulkSample]) {
 /// The values equal [`Sky::sample`] in the same directions to rounding: the tests hold every
 /// model's to 1e-12 relative on random directions. Preetham, CIE and Perez all-weather run one
 /// vectorised loop per block; the physical sky a vectorised pass (angles, table nodes, phase
-/// functions), its tables gathered, and a vectorised pass for the chromaticity; Hosek-Wilkie a
-/// vectorised pass for `gamma`, then the `hw-skymodel` crate's own `f32` arithmetic (the same
-/// bits as `sample` wherever the two `gamma`s round to the same `f32`, which they did in every
-/// direction tested; where they would not, the difference is one `f32` step of `gamma`, a
-/// few 1e-7 relative). [`evaluate_degrees`] gives the same bits from degrees.
+/// functions), its tables gathered, and a vectorised pass for the chromaticity; Hosek-Wilkie
+/// a vectorised pass for the geometry and one for its channels (`models::hosek::kernel`).
+/// [`evaluate_degrees`] gives the same bits from degrees.
 ///
 /// # Panics
 ///
@@ -346,30 +346,6 @@ fn run_rows<K: Kernel>(k: &K, rows: &ZenithRows, out: &mut [BulkSample]) {
             simd::Level::Avx512 => unsafe { simd::row_avx512(k, &state, st, ct, &s, &cols, line) },
             simd::Level::Avx2 => unsafe { simd::row_avx2(k, &state, st, ct, &s, &cols, line) },
             simd::Level::Baseline => row_loop(k, &state, st, ct, &s, &cols, line),
-        }
-    };
-    #[cfg(feature = "parallel")]
-    {
-        use rayon::prelude::*;
-        out.par_chunks_mut(w).enumerate().for_each(body);
-    }
-    #[cfg(not(feature = "parallel"))]
-    out.chunks_mut(w).enumerate().for_each(body);
-}
-
-/// Rows of a model without a row kernel: its own `sample` per direction, rows in parallel.
-#[cfg(feature = "hosek")]
-fn run_rows_each<F>(rows: &ZenithRows, out: &mut [BulkSample], f: F)
-where
-    F: Fn(&SkyDirection) -> SkySample + Sync,
-{
-    let w = rows.width();
-    if w == 0 || rows.height() == 0 {
-        return;
-    }
-    let body = |(r, line): (usize, &mut [BulkSample])| {
-        for (c, o) in line.iter_mut().enumerate() {
-            *o = BulkSample::from_sample(&f(&rows.direction(r, c)));
         }
     };
     #[cfg(feature = "parallel")]

@@ -48,6 +48,10 @@ fn bulk_rows_equal_plain_samples() {
         "perez:dni=600,dhi=150,doy=172",
         #[cfg(feature = "hosek")]
         "hosek:T=3,albedo=0.1",
+        #[cfg(feature = "hosek")]
+        "hosek:T=1,albedo=1,data=rgb",
+        #[cfg(feature = "hosek")]
+        "hosek:T=10,albedo=0.4,data=spectral",
     ];
     let g = grid();
     let mut out = vec![BulkSample::default(); g.len()];
@@ -124,8 +128,11 @@ fn random_directions(n: usize, seed: u64, sun: &Sun) -> Vec<SkyDirection> {
 #[test]
 fn fast_directions_equal_plain_samples_for_every_model() {
     // The fast path (blocks, fast sin/cos/exp/atan, parallel tasks) against `Sky::sample`
-    // on random directions: 1e-12 relative for every model and value (Hosek-Wilkie: the
-    // crate's own f32 code on both paths).
+    // on random directions: 1e-12 relative for every model and value. (Not Hosek-Wilkie's
+    // spectral set at T 10 with a sun 0.5 deg high, as the row test has it: there, near the
+    // horizon opposite the sun, its luminance (1e-4 of the zenith's, with X < 0) is what is
+    // left of band radiances that nearly cancel, and the last-place differences of the fast
+    // `exp` and `sin_cos` come out as 5e-12 relative.)
     let specs = [
         "preetham:T=2",
         "preetham:T=1.1",
@@ -139,6 +146,10 @@ fn fast_directions_equal_plain_samples_for_every_model() {
         "perez:epsilon=1.1,delta=0.3",
         #[cfg(feature = "hosek")]
         "hosek:T=3,albedo=0.1",
+        #[cfg(feature = "hosek")]
+        "hosek:T=1,albedo=1,data=rgb",
+        #[cfg(feature = "hosek")]
+        "hosek:T=7.5,albedo=0.9,data=spectral",
         "physical:aod=0.1",
     ];
     for spec in specs {

@@ -117,39 +117,6 @@ impl<K: Kernel> BlockEval for PerezBlocks<K> {
     }
 }
 
-/// Hosek-Wilkie over a block: the view vector from the fast `sin_cos`, `gamma` by the
-/// half-angle form, the model's three channels in one pass of the crate's own `f32` arithmetic
-/// (`HosekSky::bulk_angles`, libm's `f32` functions: the same bits as its `sample` for the same
-/// `gamma` in `f32`).
-#[cfg(feature = "hosek")]
-struct HosekBlocks<'a> {
-    sky: &'a crate::models::hosek::HosekSky,
-    sun: [f64; 3],
-}
-
-#[cfg(feature = "hosek")]
-impl BlockEval for HosekBlocks<'_> {
-    #[inline(always)]
-    fn eval_block<M: Madd>(&self, zen: &[f64], az: &[f64], out: Columns<'_>) {
-        let n = zen.len().min(az.len()).min(out.len()).min(BLOCK);
-        // The geometry in a pass of its own (it vectorises; the crate's libm calls below do
-        // not), then the model per direction.
-        let mut gamma = [0.0; BLOCK];
-        for i in 0..n {
-            let (st, ct) = fastmath::sin_cos_in::<M>(zen[i]);
-            let (sa, ca) = fastmath::sin_cos_in::<M>(az[i]);
-            gamma[i] = gamma_between_1sqrt::<M>(&[st * sa, st * ca, ct], &self.sun).0;
-        }
-        for i in 0..n {
-            let [r, l, x, y] = self.sky.bulk_angles(zen[i], gamma[i]);
-            out.relative[i] = r;
-            out.luminance[i] = l;
-            out.x[i] = x;
-            out.y[i] = y;
-        }
-    }
-}
-
 /// The physical sky's block function (its own arithmetic, [`Plain`] whatever `M`).
 struct PhysicalBlocks<'a>(&'a crate::models::physical::PhysicalSky);
 
@@ -255,13 +222,10 @@ fn tasks_at(sky: &Sky, level: simd::Level) -> Box<dyn Tasks + '_> {
         },
         Sky::PerezAllWeather(s) => perez(kernel::CiePerez::all_weather(s), sky, level),
         #[cfg(feature = "hosek")]
-        Sky::Hosek(s) => wide(
-            HosekBlocks {
-                sky: s,
-                sun: s.sun().direction().unit_vector(),
-            },
-            level,
-        ),
+        Sky::Hosek(s) => match s.kernel() {
+            crate::models::hosek::kernel::Kernels::Tristimulus(k) => perez(k, sky, level),
+            crate::models::hosek::kernel::Kernels::Spectral(k) => perez(k, sky, level),
+        },
         Sky::Physical(s) => wide(PhysicalBlocks(s), level),
     }
 }
@@ -655,6 +619,8 @@ mod tests {
             "perez:dni=500,dhi=100,doy=100",
             #[cfg(feature = "hosek")]
             "hosek:T=4,albedo=0.3",
+            #[cfg(feature = "hosek")]
+            "hosek:T=4,albedo=0.3,data=spectral",
             "physical:aod=0.2",
         ] {
             let sky = Model::parse(spec)

@@ -313,3 +313,34 @@ impl Kernel for CieOvercast {
         }
     }
 }
+
+/// Hosek-Wilkie: its own kernel (`models::hosek::kernel`), three channels or eleven bands.
+#[cfg(feature = "hosek")]
+impl<const N: usize> Kernel for crate::models::hosek::kernel::Kernel<N> {
+    type Row = crate::models::hosek::kernel::Row<N>;
+
+    fn sun_vector(&self) -> [f64; 3] {
+        self.sun_vector()
+    }
+
+    #[inline(always)]
+    fn row(&self, ct: f64) -> Self::Row {
+        self.row(ct)
+    }
+
+    #[inline(always)]
+    fn row_fast<M: Madd>(&self, ct: f64) -> Self::Row {
+        self.row_in::<M>(ct)
+    }
+
+    #[inline(always)]
+    fn eval<M: Madd>(&self, row: &Self::Row, gamma: f64, cg: f64) -> BulkSample {
+        let [relative, luminance, x, y] = self.eval::<M>(row, gamma, cg);
+        BulkSample {
+            relative,
+            luminance,
+            x,
+            y,
+        }
+    }
+}

@@ -1,55 +1,74 @@
-//! Hošek & Wilkie 2012, through the `hw-skymodel` crate.
+//! Hošek & Wilkie 2012, from the datasets of the authors' reference implementation.
 //!
 //! L. Hošek, A. Wilkie, *An Analytic Model for Full Spectral Sky-Dome Radiance*, ACM TOG 31(4)
-//! (SIGGRAPH 2012). The model extends the Perez function with a Mie term and a zenith glow,
+//! (SIGGRAPH 2012); the sun from L. Hošek, A. Wilkie, *Adding a Solar-Radiance Function to the
+//! Hošek-Wilkie Skylight Model*, IEEE CG&A 33(3) (2013). The model extends the Perez function
+//! with a Mie term and a zenith glow (eq. (9)),
 //!
 //! `F(theta, gamma) = (1 + A e^(B / (cos theta + 0.01))) (C + D e^(E gamma) + F cos^2 gamma +
 //! G chi(H, gamma) + I sqrt(cos theta))`, with
 //! `chi(g, gamma) = (1 + cos^2 gamma) / (1 + g^2 - 2 g cos gamma)^(3/2)`,
 //!
-//! times a separately fitted radiance `L_M`; the nine coefficients and
-//! `L_M` are quintic Bézier interpolations in the solar elevation of fitted data at turbidities
-//! 1..10 and albedos 0 and 1 (`references/models.md` section 5).
+//! times a separately fitted radiance `L_M` (eq. (8)); the nine coefficients and `L_M` are
+//! quintic Bézier interpolations in the solar elevation of fitted data at turbidities 1..10 and
+//! albedos 0 and 1 ([`formula::cook`]).
 //!
-//! The fitted data and the evaluation come from the crates.io crate `hw-skymodel` 0.1.1 (a Rust
-//! port of the authors' BSD-licensed `ArHosekSkyModel.c` v1.4a, RGB datasets only, in `f32`).
-//! It gives radiance in three channels with linear sRGB primaries; skylum turns them into:
+//! The data are those of the reference implementation `ArHosekSkyModel.c` v1.4a (3-clause BSD,
+//! Copyright (c) 2012-2013 Lukas Hosek and Alexander Wilkie), built in (`crates/skylum/data/hosek/`,
+//! with the licence and their provenance): three sets fitted separately,
 //!
-//! - luminance `L = 683 lm/W x Y`, `Y = 0.2126 R + 0.7152 G + 0.0722 B` (the `Y` row of the sRGB
-//!   to XYZ matrix; the reference's tristimulus output is in units where `683 Y` is the luminance,
-//!   `references/models.md` section 5);
-//! - chromaticity `x = X / (X + Y + Z)`, `y = Y / (X + Y + Z)` through the sRGB to XYZ matrix of
-//!   IEC 61966-2-1:1999 ([`SRGB_TO_XYZ`]).
+//! - `xyz` (the default): CIE 1931 XYZ, `683 lm/W x Y` the luminance in cd/m^2 (reference v1.1
+//!   notes). Luminance and chromaticity come straight from the fitted tristimulus values, which
+//!   the authors made from their spectral simulations through the CIE 2-degree observer;
+//! - `rgb`: linear sRGB primaries, turned into XYZ by the IEC 61966-2-1 matrix
+//!   ([`SRGB_TO_XYZ`]); what skylum used before it had the reference's own XYZ;
+//! - `spectral`: 11 bands, 320..=720 nm in 40 nm, W m^-2 sr^-1 nm^-1, turned into XYZ by
+//!   integrating the piecewise-linear spectrum against the CIE 1931 functions (360..=720 nm; the
+//!   data stop at 720 nm, so about 0.1 % of `Y` and more of `X` beyond 720 nm is missing).
 //!
-//! The RGB and XYZ datasets of the reference are separate fits, so `Y` from the RGB fit differs
-//! from the reference's own XYZ fit: by 0.01-0.25 % at the test vectors of models.md, and by
-//! 3.7 % at `T = 10`, albedo 1 (see the tests).
+//! Whatever `data` says, the spectra ([`HosekSky::spectral_radiance_at`]) come from the spectral
+//! set, and so does the sun ([`HosekSky::sun_disc`]: the solar radiance function times the
+//! limb darkening, spread over the reference's disc of radius 0.255 deg).
 //!
-//! skylum validates every parameter before calling the crate (turbidity 1..=10, albedo 0..=1,
-//! solar elevation 0..=90 deg) and maps any error the crate could still return to a skylum
-//! [`Error`]; the crate never panics on validated input. The model has no solar disc.
+//! Every parameter is validated (turbidity 1..=10, albedo 0..=1, solar elevation 0..=90 deg):
+//! the reference code reads outside its tables otherwise.
 
-use super::{Domain, ModelInfo, ParamInfo};
+mod data;
+pub mod formula;
+pub(crate) mod kernel;
+pub mod sun;
+#[cfg(test)]
+mod tests;
+
+use super::{Domain, ModelInfo, ParamInfo, Spectra};
 use crate::angles::{SkyDirection, Sun};
 use crate::diagnostics::{Diagnostic, DiagnosticKind};
 use crate::error::{Error, Range};
 use crate::sample::SkySample;
 use crate::spec::SpecParams;
-use hw_skymodel::rgb::{Channel, SkyParams, SkyState};
+use crate::sunlight::SunDisc;
+use formula::Channel;
+
+pub use data::BANDS;
 
 const NAME: &str = "hosek";
 
 /// Valid turbidity: the fitted range of the model's data, 1..=10 (the reference C code reads
-/// outside its tables below 1).
+/// outside its tables below 1 and above 10).
 pub const TURBIDITY_RANGE: Range = Range::closed(1.0, 10.0, "");
 /// Valid ground albedo.
 pub const ALBEDO_RANGE: Range = Range::closed(0.0, 1.0, "");
 /// Valid solar elevation, degrees.
 pub const ELEVATION_RANGE_DEG: Range = Range::closed(0.0, 90.0, "deg");
 
-/// Luminous efficacy of the tristimulus `Y` (lm/W): luminance = 683 `Y`
-/// (`references/models.md` section 5, "Units").
+/// Luminous efficacy of the tristimulus `Y` (lm/W): luminance = 683 `Y` (reference v1.1 notes;
+/// `references/models.md` section 5, "Units").
 pub const LUMINOUS_EFFICACY: f64 = 683.0;
+
+/// The wavelengths of the spectral set's bands, nm.
+pub const BAND_NM: [f64; BANDS] = [
+    320.0, 360.0, 400.0, 440.0, 480.0, 520.0, 560.0, 600.0, 640.0, 680.0, 720.0,
+];
 
 /// Linear sRGB to CIE 1931 XYZ (D65), IEC 61966-2-1:1999 section 5.2 (4-digit matrix).
 pub const SRGB_TO_XYZ: [[f64; 3]; 3] = [
@@ -64,16 +83,66 @@ pub fn srgb_to_xyz(rgb: [f64; 3]) -> [f64; 3] {
     [0, 1, 2].map(|i| m[i][0] * rgb[0] + m[i][1] * rgb[1] + m[i][2] * rgb[2])
 }
 
+/// Which of the reference's datasets gives luminance and chromaticity.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Data {
+    /// The CIE XYZ set (the default).
+    Xyz,
+    /// The RGB set, through the sRGB matrix.
+    Rgb,
+    /// The spectral set, through the CIE 1931 functions.
+    Spectral,
+}
+
+impl Data {
+    /// The word in specs.
+    pub fn name(self) -> &'static str {
+        match self {
+            Data::Xyz => "xyz",
+            Data::Rgb => "rgb",
+            Data::Spectral => "spectral",
+        }
+    }
+}
+
+/// `int [xbar, ybar, zbar](lambda) h_b(lambda) d lambda` for the hat function `h_b` of each band
+/// (1 at its wavelength, 0 at the next ones), by [`crate::colour::Spectrum::tristimulus`]: the
+/// linear map from the eleven band radiances to the tristimulus values of their
+/// piecewise-linear spectrum, times 683 lm/W.
+fn spectral_to_xyz() -> &'static [[f64; BANDS]; 3] {
+    static W: std::sync::OnceLock<[[f64; BANDS]; 3]> = std::sync::OnceLock::new();
+    W.get_or_init(|| {
+        let mut w = [[0.0; BANDS]; 3];
+        for b in 0..BANDS {
+            let mut unit = vec![0.0; BANDS];
+            unit[b] = 1.0;
+            let t = crate::colour::Spectrum::new(320.0, 40.0, unit)
+                .expect("a valid grid")
+                .tristimulus();
+            for k in 0..3 {
+                w[k][b] = LUMINOUS_EFFICACY * t[k];
+            }
+        }
+        w
+    })
+}
+
+/// `m v`, the sums in the order of `v`.
+fn mat_vec<const N: usize>(m: &[[f64; N]; 3], v: &[f64; N]) -> [f64; 3] {
+    std::array::from_fn(|k| (0..N).fold(0.0, |acc, n| acc + m[k][n] * v[n]))
+}
+
 /// The Hošek-Wilkie model at one turbidity and ground albedo.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Hosek {
     turbidity: f64,
     albedo: f64,
+    data: Data,
 }
 
 impl Hosek {
-    /// The model at turbidity `T` (1..=10) and ground albedo (0..=1, the same in all three
-    /// channels).
+    /// The model at turbidity `T` (1..=10) and ground albedo (0..=1), with luminance and
+    /// chromaticity from the XYZ set.
     ///
     /// ```
     /// use skylum::models::hosek::Hosek;
@@ -83,6 +152,11 @@ impl Hosek {
     /// assert!(Hosek::new(3.0, -0.1).is_err());
     /// ```
     pub fn new(turbidity: f64, albedo: f64) -> Result<Self, Error> {
+        Self::with_data(turbidity, albedo, Data::Xyz)
+    }
+
+    /// The model with luminance and chromaticity from the dataset `data`.
+    pub fn with_data(turbidity: f64, albedo: f64, data: Data) -> Result<Self, Error> {
         if !TURBIDITY_RANGE.contains(turbidity) {
             return Err(Error::out_of_range(
                 format!("{NAME}:T"),
@@ -97,14 +171,23 @@ impl Hosek {
                 ALBEDO_RANGE,
             ));
         }
-        Ok(Self { turbidity, albedo })
+        Ok(Self {
+            turbidity,
+            albedo,
+            data,
+        })
     }
 
-    /// Reads `T` and `albedo` from a spec.
+    /// Reads `T`, `albedo` and `data` from a spec.
     pub(crate) fn from_params(p: &mut SpecParams) -> Result<Self, Error> {
         let t = p.required_number("T", &TURBIDITY_RANGE)?;
         let albedo = p.required_number("albedo", &ALBEDO_RANGE)?;
-        Self::new(t, albedo)
+        let data = match p.choice("data", &["xyz", "rgb", "spectral"])? {
+            Some("rgb") => Data::Rgb,
+            Some("spectral") => Data::Spectral,
+            _ => Data::Xyz,
+        };
+        Self::with_data(t, albedo, data)
     }
 
     /// Turbidity.
@@ -117,42 +200,47 @@ impl Hosek {
         self.albedo
     }
 
-    /// The canonical spec, e.g. `hosek:T=3,albedo=0.1`.
+    /// The dataset of luminance and chromaticity.
+    pub fn data(&self) -> Data {
+        self.data
+    }
+
+    /// The canonical spec, e.g. `hosek:T=3,albedo=0.1` (`data` only where it is not `xyz`).
     pub fn spec(&self) -> String {
-        format!("{NAME}:T={},albedo={}", self.turbidity, self.albedo)
+        let mut s = format!("{NAME}:T={},albedo={}", self.turbidity, self.albedo);
+        if self.data != Data::Xyz {
+            s.push_str(",data=");
+            s.push_str(self.data.name());
+        }
+        s
     }
 
     /// The sky for one sun. The solar elevation (`90 deg` minus the zenith angle) is checked
-    /// against 0..=90 deg here, before the crate sees it.
+    /// against 0..=90 deg.
     pub fn at(&self, sun: Sun) -> Result<HosekSky, Error> {
-        let elevation = sun.altitude();
-        if !ELEVATION_RANGE_DEG.contains(elevation.to_degrees()) {
+        let el_deg = sun.altitude().to_degrees();
+        if !ELEVATION_RANGE_DEG.contains(el_deg) {
             return Err(Error::out_of_range(
                 "hosek: solar elevation",
-                elevation.to_degrees(),
+                el_deg,
                 ELEVATION_RANGE_DEG,
             ));
         }
-        // Rounding to f32 can carry pi/2 a few ulps past the crate's f32 bound; the value is
-        // already validated, so keep it inside.
-        let params = SkyParams {
-            elevation: (elevation as f32).clamp(0.0, std::f32::consts::FRAC_PI_2),
-            turbidity: (self.turbidity as f32).clamp(1.0, 10.0),
-            albedo: [(self.albedo as f32).clamp(0.0, 1.0); 3],
+        let elevation = sun.altitude().clamp(0.0, std::f64::consts::FRAC_PI_2);
+        let (t, a) = (self.turbidity, self.albedo);
+        let tristimulus_set = match self.data {
+            Data::Rgb => &data::RGB_SET,
+            _ => &data::XYZ_SET,
         };
-        let state = SkyState::new(&params).map_err(|e| Error::Invalid {
-            parameter: "hosek".into(),
-            value: self.spec(),
-            expected: format!("parameters the Hosek-Wilkie data cover ({e})"),
-        })?;
         let mut sky = HosekSky {
             model: self.clone(),
             sun,
-            state,
+            channels: std::array::from_fn(|c| formula::cook(tristimulus_set, c, t, a, elevation)),
+            bands: std::array::from_fn(|b| formula::cook(&data::SPECTRAL_SET, b, t, a, elevation)),
             zenith_luminance: 1.0,
         };
-        let theta_s = sun.zenith();
-        sky.zenith_luminance = sky.luminance_of(sky.rgb_angles(0.0, theta_s));
+        let ts = sun.zenith();
+        sky.zenith_luminance = sky.xyz_angles(1.0, ts, ts.cos())[1];
         Ok(sky)
     }
 }
@@ -162,7 +250,10 @@ impl Hosek {
 pub struct HosekSky {
     model: Hosek,
     sun: Sun,
-    state: SkyState,
+    /// The XYZ or RGB set's channels (unused with `data=spectral`).
+    channels: [Channel; 3],
+    /// The spectral set's bands.
+    bands: [Channel; BANDS],
     zenith_luminance: f64,
 }
 
@@ -182,64 +273,54 @@ impl HosekSky {
         self.zenith_luminance
     }
 
-    /// Radiance in the three channels (linear sRGB primaries, the reference's units) for a view
-    /// zenith angle `theta` and angle to the sun `gamma`, radians, evaluated by `hw-skymodel` in
-    /// `f32`.
-    #[inline]
-    pub fn rgb_angles(&self, theta: f64, gamma: f64) -> [f64; 3] {
-        let (t, g) = (theta as f32, gamma as f32);
-        [
-            f64::from(self.state.radiance(t, g, Channel::R)),
-            f64::from(self.state.radiance(t, g, Channel::G)),
-            f64::from(self.state.radiance(t, g, Channel::B)),
-        ]
+    /// The three channels of the XYZ or RGB set in the reference's units, for the view zenith
+    /// angle `theta` and angle to the sun `gamma` (radians): `arhosek_tristim_skymodel_radiance`
+    /// of the set `data` names (`xyz` for `data=spectral`, whose luminance does not use it).
+    pub fn tristimulus_angles(&self, theta: f64, gamma: f64) -> [f64; 3] {
+        let (ct, cg) = (theta.cos(), gamma.cos());
+        self.channels.map(|c| c.radiance_at(ct, gamma, cg))
     }
 
-    /// [`HosekSky::rgb_angles`] with the three channels in one pass: the arithmetic of
-    /// `hw-skymodel`'s `SkyState::radiance` (the formula in this module's documentation), in
-    /// `f32` and in the crate's order, on its own coefficients (`SkyState::raw`), so the same
-    /// bits; what the channels share (`cos gamma`, `cos theta`, `sqrt(cos theta)`) once instead
-    /// of three times. For the bulk path.
-    #[inline]
-    pub(crate) fn rgb_fused(&self, theta: f64, gamma: f64) -> [f64; 3] {
-        let (params, radiances) = self.state.raw();
-        let (t, g) = (theta as f32, gamma as f32);
-        let cos_gamma = g.cos();
-        let cos_gamma2 = cos_gamma * cos_gamma;
-        let cos_theta = t.cos().abs();
-        let zenith = cos_theta.sqrt();
-        std::array::from_fn(|c| {
-            let p = &params[9 * c..9 * c + 9];
-            let exp_m = (p[4] * g).exp();
-            let mie_rhs = (1.0 + p[8] * p[8] - 2.0 * p[8] * cos_gamma).powf(1.5);
-            let mie = (1.0 + cos_gamma2) / mie_rhs;
-            let lhs = 1.0 + p[0] * (p[1] / (cos_theta + 0.01)).exp();
-            let rhs = p[2] + p[3] * exp_m + p[5] * cos_gamma2 + p[6] * mie + p[7] * zenith;
-            f64::from(radiances[c] * (lhs * rhs))
-        })
+    /// Spectral radiance in the eleven bands ([`BAND_NM`]), W m^-2 sr^-1 nm^-1, for
+    /// `cos theta`, `gamma`, `cos gamma`: `arhosekskymodel_radiance` at the bands' wavelengths.
+    pub fn bands_at(&self, cos_theta: f64, gamma: f64, cos_gamma: f64) -> [f64; BANDS] {
+        self.bands
+            .map(|b| b.radiance_at(cos_theta, gamma, cos_gamma))
     }
 
-    /// [`HosekSky::sample_angles`] through [`HosekSky::rgb_fused`] (the same bits), as plain
-    /// numbers for the bulk path: `(relative, luminance, x, y)`.
-    #[inline]
-    pub(crate) fn bulk_angles(&self, theta: f64, gamma: f64) -> [f64; 4] {
-        let xyz = srgb_to_xyz(self.rgb_fused(theta, gamma));
-        let lum = LUMINOUS_EFFICACY * xyz[1];
-        let sum = xyz[0] + xyz[1] + xyz[2];
-        [lum / self.zenith_luminance, lum, xyz[0] / sum, xyz[1] / sum]
+    /// Absolute CIE XYZ (`Y` the luminance, cd/m^2) from the set `data` names.
+    fn xyz_angles(&self, cos_theta: f64, gamma: f64, cos_gamma: f64) -> [f64; 3] {
+        match self.model.data {
+            Data::Spectral => mat_vec(
+                spectral_to_xyz(),
+                &self.bands_at(cos_theta, gamma, cos_gamma),
+            ),
+            _ => mat_vec(
+                &self.tristimulus_to_xyz(),
+                &self
+                    .channels
+                    .map(|c| c.radiance_at(cos_theta, gamma, cos_gamma)),
+            ),
+        }
     }
 
-    fn luminance_of(&self, rgb: [f64; 3]) -> f64 {
-        LUMINOUS_EFFICACY * srgb_to_xyz(rgb)[1]
+    /// The matrix from the three channels to absolute XYZ: `683 I` for the XYZ set, `683`
+    /// [`SRGB_TO_XYZ`] for the RGB set.
+    fn tristimulus_to_xyz(&self) -> [[f64; 3]; 3] {
+        match self.model.data {
+            Data::Rgb => SRGB_TO_XYZ.map(|r| r.map(|v| LUMINOUS_EFFICACY * v)),
+            _ => std::array::from_fn(|i| {
+                std::array::from_fn(|j| if i == j { LUMINOUS_EFFICACY } else { 0.0 })
+            }),
+        }
     }
 
-    /// Luminance, relative luminance and chromaticity for `theta`, `gamma` (radians). The
-    /// signature is that of the other models' `sample_angles`; `cos_gamma` is not used, because
-    /// the crate takes `gamma` and computes its cosine itself (in `f32`).
+    /// Luminance, relative luminance and chromaticity for `theta`, `gamma` (radians) and
+    /// `cos gamma`.
     #[inline]
-    pub fn sample_angles(&self, theta: f64, gamma: f64, _cos_gamma: f64) -> SkySample {
-        let xyz = srgb_to_xyz(self.rgb_angles(theta, gamma));
-        let lum = LUMINOUS_EFFICACY * xyz[1];
+    pub fn sample_angles(&self, theta: f64, gamma: f64, cos_gamma: f64) -> SkySample {
+        let xyz = self.xyz_angles(theta.cos(), gamma, cos_gamma);
+        let lum = xyz[1];
         let sum = xyz[0] + xyz[1] + xyz[2];
         SkySample {
             luminance: Some(lum),
@@ -253,6 +334,51 @@ impl HosekSky {
     pub fn sample(&self, dir: &SkyDirection) -> SkySample {
         let (gamma, cos_gamma) = self.sun.gamma_to(dir);
         self.sample_angles(dir.zenith(), gamma, cos_gamma)
+    }
+
+    /// Spectral radiance (W m^-2 sr^-1 nm^-1) at each wavelength of `nms` in one direction,
+    /// from the spectral set whatever `data` says: the bands interpolated as
+    /// `arhosekskymodel_radiance` does ([`formula::interpolate_bands`]). The caller checks the
+    /// wavelengths against 320..=720 nm ([`INFO`]`.spectra`).
+    pub fn spectral_radiance_at(&self, dir: &SkyDirection, nms: &[f64]) -> Vec<f64> {
+        let (gamma, cos_gamma) = self.sun.gamma_to(dir);
+        let l = self.bands_at(dir.zenith().cos(), gamma, cos_gamma);
+        nms.iter()
+            .map(|&nm| formula::interpolate_bands(&l, nm))
+            .collect()
+    }
+
+    /// The sun of the spectral set as a disc for environment maps: in each band the solar
+    /// radiance function at the sun's elevation and the model's turbidity, times the mean
+    /// limb darkening over the disc ([`sun::disc_mean`]), on the reference's disc of radius
+    /// [`sun::SOLAR_RADIUS`]; XYZ by the CIE 1931 functions over the bands' piecewise-linear
+    /// spectrum (320..=720 nm).
+    pub fn sun_disc(&self) -> Result<SunDisc, Error> {
+        let elevation = self.sun.altitude().clamp(0.0, std::f64::consts::FRAC_PI_2);
+        let l = sun::disc_mean(self.model.turbidity, elevation);
+        let spectrum = crate::colour::Spectrum::new(320.0, 40.0, l.to_vec())?;
+        let xyz = spectrum.xyz();
+        SunDisc::from_model(self.sun, sun::SOLAR_RADIUS, spectrum, xyz)
+    }
+
+    /// The bulk path's kernel ([`kernel`]): the channels of the set `data` names and their
+    /// matrix into XYZ.
+    pub(crate) fn kernel(&self) -> kernel::Kernels {
+        let s = self.sun.direction().unit_vector();
+        match self.model.data {
+            Data::Spectral => kernel::Kernels::Spectral(kernel::Kernel::new(
+                &self.bands,
+                *spectral_to_xyz(),
+                s,
+                self.zenith_luminance,
+            )),
+            _ => kernel::Kernels::Tristimulus(kernel::Kernel::new(
+                &self.channels,
+                self.tristimulus_to_xyz(),
+                s,
+                self.zenith_luminance,
+            )),
+        }
     }
 
     /// Findings independent of the direction: a non-positive zenith luminance.
@@ -308,191 +434,54 @@ const HOSEK_PARAMS: &[ParamInfo] = &[
         },
         slider: None,
         required: true,
-        description: "ground albedo (all three channels); interpolated linearly between the \
+        description: "ground albedo (every channel); interpolated linearly between the \
                       albedo 0 and 1 datasets",
+    },
+    ParamInfo {
+        key: "data",
+        unit: "",
+        default: Some("xyz"),
+        valid: "xyz | rgb | spectral",
+        domain: Domain::Choice(&["xyz", "rgb", "spectral"]),
+        slider: None,
+        required: false,
+        description: "the reference's dataset for luminance and chromaticity: its CIE XYZ fit \
+                      (the default: the tristimulus values the authors derived from their \
+                      spectra, so Y is the luminance with nothing converted), its RGB fit \
+                      through the sRGB matrix, or its 11-band spectral fit through the CIE 1931 \
+                      functions; spectra and the sun always come from the spectral set",
     },
 ];
 
 const HOSEK_NOTES: &[&str] = &[
-    "through the crates.io crate hw-skymodel 0.1.1 (RGB datasets of ArHosekSkyModel.c v1.4a, \
-     f32); skylum's cargo feature `hosek` (on by default)",
-    "luminance = 683 lm/W x (0.2126 R + 0.7152 G + 0.0722 B); chromaticity through the \
-     IEC 61966-2-1 sRGB to XYZ matrix. The RGB fit's Y differs from the reference's XYZ fit by \
-     up to 0.25 % at its test vectors, 3.7 % at T = 10, albedo 1",
-    "sun elevation 0..=90 deg (sun zenith 0..=90); no solar disc; view zenith 0..=90 deg",
+    "the datasets of the reference implementation ArHosekSkyModel.c v1.4a (3-clause BSD, \
+     Hosek & Wilkie 2012-2013), built in: spectral (11 bands, 320..=720 nm), CIE XYZ, RGB, the \
+     solar radiance function and limb darkening; skylum's cargo feature `hosek` (on by default)",
+    "luminance = 683 lm/W x Y of the set `data` names (xyz by default); the three sets are \
+     separate fits: at T = 10, albedo 1 the RGB set's Y is 3.7 % below the XYZ set's",
+    "spectra (eval --spectral, Sky.spectrum): the spectral set, linear between its bands, \
+     320..=720 nm",
+    "own sun (envmap --sun): the spectral set's solar radiance at the sun's elevation and T, \
+     times the disc's mean limb darkening, on a disc of radius 0.255 deg (the reference's)",
+    "sun elevation 0..=90 deg (sun zenith 0..=90); view zenith 0..=90 deg",
     "diagnostics: non-positive zenith luminance, negative values in a direction",
 ];
 
 /// This model in the catalogue ([`crate::models::catalogue`]).
 pub const INFO: ModelInfo = ModelInfo {
     name: "hosek",
-    summary: "Hosek & Wilkie analytic sky-dome radiance (RGB), as luminance and \
-              chromaticity",
+    summary: "Hosek & Wilkie analytic sky-dome radiance: luminance and chromaticity from \
+              the reference's XYZ, RGB or spectral data, spectra and the sun",
     source: "L. Hosek, A. Wilkie, An Analytic Model for Full Spectral Sky-Dome \
              Radiance, ACM TOG 31(4), SIGGRAPH 2012",
     colour: true,
     example: "hosek:T=3,albedo=0.1",
     params: HOSEK_PARAMS,
     notes: HOSEK_NOTES,
-    spectra: None,
+    spectra: Some(Spectra {
+        first_nm: 320.0,
+        last_nm: 720.0,
+        source: "the spectral dataset of the reference implementation (11 bands, 320..=720 nm \
+                 in 40 nm), linear between bands",
+    }),
 };
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn fused_channels_give_the_crate_bits() {
-        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
-        let mut u = move || {
-            seed ^= seed >> 12;
-            seed ^= seed << 25;
-            seed ^= seed >> 27;
-            (seed.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64
-        };
-        for (t, albedo, sz) in [(2.0, 0.0, 30.0), (6.5, 0.4, 80.0), (10.0, 1.0, 0.0)] {
-            let sky = sky(t, albedo, 90.0 - sz);
-            for _ in 0..20_000 {
-                let (theta, gamma) = (
-                    u() * std::f64::consts::FRAC_PI_2,
-                    u() * std::f64::consts::PI,
-                );
-                let a = sky.rgb_angles(theta, gamma);
-                let b = sky.rgb_fused(theta, gamma);
-                assert_eq!(a.map(f64::to_bits), b.map(f64::to_bits), "{theta} {gamma}");
-                let s = sky.sample_angles(theta, gamma, gamma.cos());
-                let [rel, lum, x, y] = sky.bulk_angles(theta, gamma);
-                let c = s.chromaticity.unwrap();
-                assert_eq!(
-                    [rel, lum, x, y],
-                    [s.relative, s.luminance.unwrap(), c[0], c[1]]
-                );
-            }
-        }
-    }
-
-    /// `references/models.md` section 5 test vectors: (T, albedo, elevation deg), then RGB at
-    /// (theta 0, gamma 90 - el), (60, 30), (85, 120) deg, then XYZ at (60, 30).
-    #[allow(clippy::type_complexity)]
-    const VECTORS: [((f64, f64, f64), [[f64; 3]; 3], [f64; 3]); 4] = [
-        (
-            (2.0, 0.0, 30.0),
-            [
-                [1.29262, 2.66311, 5.6111],
-                [5.31383, 8.46493, 13.3797],
-                [9.93263, 15.2832, 18.8571],
-            ],
-            [7.6248, 8.14619, 13.8265],
-        ),
-        (
-            (3.0, 0.3, 45.0),
-            [
-                [2.53525, 4.43185, 8.97707],
-                [8.9302, 12.9136, 19.689],
-                [13.6272, 20.0369, 26.8818],
-            ],
-            [11.807, 12.557, 20.4467],
-        ),
-        (
-            (6.5, 0.1, 10.0),
-            [
-                [1.3871, 2.17096, 3.25398],
-                [13.1651, 12.1049, 9.74904],
-                [6.69677, 7.43104, 6.52366],
-            ],
-            [11.5337, 12.1317, 10.9295],
-        ),
-        (
-            (10.0, 1.0, 80.0),
-            [
-                [97.7512, 92.5379, 83.6122],
-                [53.7903, 59.1908, 55.0217],
-                [31.2519, 29.639, 35.8741],
-            ],
-            [56.1376, 59.9384, 61.3024],
-        ),
-    ];
-
-    fn sky(t: f64, albedo: f64, el: f64) -> HosekSky {
-        Hosek::new(t, albedo)
-            .unwrap()
-            .at(Sun::from_degrees(90.0 - el, 0.0).unwrap())
-            .unwrap()
-    }
-
-    #[test]
-    fn rgb_matches_the_reference_vectors_to_f32_precision() {
-        // The vectors carry 6 significant digits (rounding <= 5e-6 relative); the crate's f32
-        // data match the C tables to ~6e-8 and f32 arithmetic (exp, powf, sqrt over a handful of
-        // terms) adds a few 1e-7. Measured worst case: 3.4e-6. 1e-5 relative covers both and
-        // still fails on any wrong coefficient, channel or angle.
-        for ((t, a, el), rgbs, _) in VECTORS {
-            let s = sky(t, a, el);
-            let views = [(0.0, 90.0 - el), (60.0, 30.0), (85.0, 120.0)];
-            for ((th, g), want) in views.into_iter().zip(rgbs) {
-                let (th, g) = (f64::to_radians(th), f64::to_radians(g));
-                let got = s.rgb_angles(th, g);
-                for c in 0..3 {
-                    let rel = (got[c] - want[c]).abs() / want[c];
-                    assert!(rel < 1e-5, "T {t} a {a} el {el}: {got:?} vs {want:?}");
-                }
-            }
-        }
-    }
-
-    #[test]
-    fn luminance_against_the_xyz_vectors() {
-        // Y from the RGB fit vs the reference's XYZ fit, measured relative differences:
-        // +0.045 %, -0.009 %, +0.235 %, -3.66 %. The conversion itself is exact (the sRGB Y row);
-        // the difference is between two separately fitted datasets, and grows at T = 10,
-        // albedo 1. The tolerances are those differences rounded up, per vector.
-        let tol = [1e-3, 1e-3, 4e-3, 4e-2];
-        for (((t, a, el), _, xyz), tol) in VECTORS.into_iter().zip(tol) {
-            let s = sky(t, a, el);
-            let (th, g) = (60f64.to_radians(), 30f64.to_radians());
-            let smp = s.sample_angles(th, g, g.cos());
-            let lum = smp.luminance.unwrap();
-            let want = LUMINOUS_EFFICACY * xyz[1];
-            let rel = (lum - want) / want;
-            assert!(rel.abs() < tol, "T {t}: L {lum} vs {want} ({rel:+.5})");
-            // Chromaticity from the RGB against x, y of the XYZ vector (measured: within 0.006).
-            let sum = xyz[0] + xyz[1] + xyz[2];
-            let [x, y] = smp.chromaticity.unwrap();
-            assert!((x - xyz[0] / sum).abs() < 0.01 && (y - xyz[1] / sum).abs() < 0.01);
-        }
-    }
-
-    #[test]
-    fn srgb_white_is_d65() {
-        // IEC 61966-2-1: RGB (1, 1, 1) is D65, x = 0.3127, y = 0.3290.
-        let [x, y, z] = srgb_to_xyz([1.0, 1.0, 1.0]);
-        let s = x + y + z;
-        assert!((x / s - 0.3127).abs() < 1e-4 && (y / s - 0.3290).abs() < 1e-4);
-        assert!((y - 1.0).abs() < 1e-12);
-    }
-
-    #[test]
-    fn ranges_are_skylum_errors() {
-        let e = Hosek::new(0.5, 0.1).unwrap_err().to_string();
-        assert!(e.contains("hosek:T") && e.contains("1..=10"), "{e}");
-        let e = Hosek::new(3.0, 1.5).unwrap_err().to_string();
-        assert!(e.contains("hosek:albedo") && e.contains("0..=1"), "{e}");
-        assert!(Hosek::new(f64::NAN, 0.1).is_err());
-        // The ends of every range work.
-        for (t, a, sz) in [(1.0, 0.0, 0.0), (10.0, 1.0, 90.0), (10.0, 0.0, 0.0)] {
-            let s = Hosek::new(t, a)
-                .unwrap()
-                .at(Sun::from_degrees(sz, 0.0).unwrap())
-                .unwrap();
-            assert!(s.zenith_luminance() > 0.0);
-        }
-    }
-
-    #[test]
-    fn zenith_is_relative_one() {
-        let s = sky(3.0, 0.1, 35.0);
-        let z = s.sample(&SkyDirection::ZENITH);
-        assert!((z.relative - 1.0).abs() < 1e-12);
-        assert!(s.diagnostics().is_empty());
-    }
-}

@@ -468,7 +468,8 @@ impl Sky {
     /// Spectral radiance (W m^-2 sr^-1 nm^-1) at each wavelength of `nms` (nm) in one
     /// direction: the model's own spectra ([`ModelInfo::spectra`]). The physical sky's bands
     /// are interpolated linearly between their centres
-    /// ([`physical::PhysicalSky::spectral_radiance_at`]); Preetham's spectrum is the CIE
+    /// ([`physical::PhysicalSky::spectral_radiance_at`]), and so are Hosek-Wilkie's eleven
+    /// bands of its spectral dataset (`hosek::HosekSky::spectral_radiance_at`); Preetham's spectrum is the CIE
     /// daylight basis of its chromaticity scaled to its luminance over 300..=830 nm
     /// (Preetham et al. 1999, section 3). This is the one path by which every front end
     /// (`skylum eval --spectral`, `sunlight`, Python's `Sky.spectrum`) gets a sky's spectra.
@@ -495,6 +496,8 @@ impl Sky {
         spectra.check(self.name(), nms)?;
         match self {
             Sky::Physical(s) => Ok(s.spectral_radiance_at(dir, nms)),
+            #[cfg(feature = "hosek")]
+            Sky::Hosek(s) => Ok(s.spectral_radiance_at(dir, nms)),
             _ => {
                 let spectrum = self
                     .spectrum_in_white(dir, White::D65, Band::Full)
@@ -527,13 +530,16 @@ impl Sky {
 
     /// The sun of this sky's own atmosphere, as a disc for environment maps: the physical
     /// sky's direct beam ([`physical::PhysicalSky::sun_disc`]), Preetham's sun attenuated by
-    /// the model's turbidity ([`SunDisc::preetham`], Preetham et al. 1999 appendix A.1).
-    /// `None` for models without a sun of their own (CIE, Perez, Hosek-Wilkie's RGB data):
-    /// give those a turbidity for [`SunDisc::preetham`].
+    /// the model's turbidity ([`SunDisc::preetham`], Preetham et al. 1999 appendix A.1),
+    /// Hosek-Wilkie's solar radiance function with its limb darkening
+    /// ([`hosek::HosekSky::sun_disc`]). `None` for models without a sun of their own (CIE,
+    /// Perez): give those a turbidity for [`SunDisc::preetham`].
     pub fn own_sun_disc(&self) -> Option<Result<SunDisc, Error>> {
         match self {
             Sky::Physical(s) => Some(s.sun_disc()),
             Sky::Preetham(s) => Some(SunDisc::preetham(s.sun(), s.model().turbidity())),
+            #[cfg(feature = "hosek")]
+            Sky::Hosek(s) => Some(s.sun_disc()),
             _ => None,
         }
     }
