@@ -147,15 +147,19 @@ fn perez_outside_the_paper_warns_and_radiance_clamps_are_opt_in() {
 
 #[test]
 fn hosek_zenith_matches_the_reference_vector() {
-    // models.md section 5: T 2, albedo 0, elevation 30 deg; RGB at the zenith (theta 0,
-    // gamma 60 deg) = 1.29262 2.66311 5.6111. L = 683 (0.2126 R + 0.7152 G + 0.0722 B).
-    let want = 683.0 * (0.2126 * 1.29262 + 0.7152 * 2.66311 + 0.0722 * 5.6111);
+    // T 2, albedo 0, elevation 30 deg, the zenith (theta 0, gamma 60 deg): XYZ of the
+    // reference's XYZ set = 2.56379027 2.61725567 5.7029077, from an independent numpy
+    // implementation of ArHosekSkyModel.c v1.4a (see crates/skylum/src/models/hosek/tests.rs).
+    // L = 683 Y; before skylum had the XYZ set it was 683 (0.2126 R + 0.7152 G + 0.0722 B) of
+    // the RGB set, 1765.3 cd/m^2.
+    let want = 683.0 * 2.61725567;
     let v = zenith_json("hosek:T=2,albedo=0", "60");
     let l = v["luminance"].as_f64().unwrap();
     assert!((l - want).abs() / want < 1e-5, "{l} vs {want}");
     let (x, y) = (v["x"].as_f64().unwrap(), v["y"].as_f64().unwrap());
+    let sum = 2.56379027 + 2.61725567 + 5.7029077;
     assert!(
-        x > 0.2 && x < 0.3 && y > 0.2 && y < 0.3,
+        (x - 2.56379027 / sum).abs() < 1e-6 && (y - 2.61725567 / sum).abs() < 1e-6,
         "a blue zenith: {x} {y}"
     );
 }

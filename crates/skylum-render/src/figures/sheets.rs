@@ -393,8 +393,8 @@ pub(super) fn models_spec(opts: &FigureOptions, absolute: bool) -> SheetSpec {
         title: format!("Preetham, Hosek-Wilkie, the physical sky and the CIE clear skies, {what}"),
         caption: format!(
             "Beyond the review: the model that replaced Preetham's in rendering (Hosek & \
-             Wilkie 2012, built to answer the review's findings; RGB data of the hw-skymodel \
-             crate, luminance = 683 x Rec. 709 Y) and skylum's physically based spectral sky \
+             Wilkie 2012, built to answer the review's findings; the CIE XYZ data of its \
+             reference implementation v1.4a, luminance = 683 Y) and skylum's physically based spectral sky \
              (multiple scattering solved to convergence, its aerosol optical depth at 550 nm \
              (T - 1) times Rayleigh's, other parameters at their defaults, its tables \
              precomputed once for all suns) next to Preetham at the same turbidity T = {t} \
