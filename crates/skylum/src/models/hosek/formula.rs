@@ -60,10 +60,10 @@ pub fn cook(set: &SkySet, c: usize, turbidity: f64, albedo: f64, elevation: f64)
 
 /// The extended Perez function, eq. (9) of Hosek & Wilkie 2012, as
 /// `ArHosekSkyModel_GetRadianceInternal` computes it:
-/// `(1 + A e^(B / (cos theta + 0.01))) (C + D e^(E gamma) + F cos^2 gamma + G chi(H, gamma)
-/// + I sqrt(cos theta))`, with `chi(H, gamma) = (1 + cos^2 gamma) / (1 + H^2 - 2 H cos
-/// gamma)^(3/2)`, for `cos theta` of the view's zenith angle and `gamma`, `cos gamma` of its
-/// angle to the sun.
+/// `(1 + A e^(B / (cos theta + 0.01))) (C + D e^(E gamma) + F cos^2 gamma +
+/// G chi(H, gamma) + I sqrt(cos theta))`, with
+/// `chi(H, gamma) = (1 + cos^2 gamma) / (1 + H^2 - 2 H cos gamma)^(3/2)`, for `cos theta` of
+/// the view's zenith angle and `gamma`, `cos gamma` of its angle to the sun.
 #[inline]
 pub fn perez_extended(c: &[f64; 9], cos_theta: f64, gamma: f64, cos_gamma: f64) -> f64 {
     let exp_m = (c[4] * gamma).exp();

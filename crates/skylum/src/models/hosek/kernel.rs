@@ -47,7 +47,10 @@ pub struct Row<const N: usize> {
 }
 
 /// A sky's kernel: three channels (the XYZ or RGB set) or the eleven bands of the spectral set.
+///
+/// Made once per bulk call and moved into the driver's tasks, so its size does not matter.
 #[derive(Debug, Clone)]
+#[allow(clippy::large_enum_variant)]
 pub enum Kernels {
     /// The XYZ or RGB set.
     Tristimulus(Kernel<3>),
