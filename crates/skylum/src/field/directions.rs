@@ -618,6 +618,8 @@ mod tests {
             "perez:dni=500,dhi=100,doy=100",
             #[cfg(feature = "hosek")]
             "hosek:T=4,albedo=0.3",
+            #[cfg(feature = "hosek")]
+            "hosek:T=4,albedo=0.3,data=spectral",
             "physical:aod=0.2",
         ] {
             let sky = Model::parse(spec)
@@ -657,7 +659,12 @@ mod tests {
         }
         let (z, a) = test_degrees();
         let sun = Sun::from_degrees(33.0, 77.0).unwrap();
-        for spec in ["preetham:T=2.7", "cie:type=9"] {
+        for spec in [
+            "preetham:T=2.7",
+            "cie:type=9",
+            #[cfg(feature = "hosek")]
+            "hosek:T=4,albedo=0.3,data=spectral",
+        ] {
             let sky = Model::parse(spec).unwrap().sky(sun).unwrap();
             let want = column_bits(&z, &a, |i, o| {
                 tasks_at(&sky, simd::level()).task(i, 0, o, true)
