@@ -395,8 +395,17 @@ impl NativeSky {
         // Models with spectra of their own: the band's 10 nm grid within the model's range,
         // through `Sky::spectral_radiance`, the path `skylum eval --spectral` takes.
         let own = sky.info().spectra;
+        // "visible" is 380..=780 nm within the model's own range (Hosek-Wilkie's spectral set
+        // ends at 720 nm), "full" the model's whole range.
         let (lo, hi) = match (own, band) {
             (Some(s), Band::Full) => (s.first_nm, s.last_nm),
+            (Some(s), Band::Visible) => {
+                let (lo, hi) = band.range_nm();
+                (
+                    (lo.max(s.first_nm) / 10.0).ceil() * 10.0,
+                    (hi.min(s.last_nm) / 10.0).floor() * 10.0,
+                )
+            }
             _ => band.range_nm(),
         };
         let n = ((hi - lo) / 10.0).round() as usize + 1;

@@ -364,13 +364,14 @@ class Sky:
         """Spectral radiance (W m^-2 sr^-1 nm^-1) in each direction, in 10 nm steps.
 
         Models with spectra of their own (``spectra`` in :func:`models`: the physical sky's
-        bands, Preetham's daylight-basis spectrum) give exactly what ``skylum eval --spectral``
-        gives; ``band="full"`` is then the model's whole range (physical 360..=830 nm, Preetham
-        300..=830 nm) and ``white`` is not used. The other models get a spectrum through the
+        bands, Hosek-Wilkie's spectral set, Preetham's daylight-basis spectrum) give exactly what
+        ``skylum eval --spectral`` gives; ``band="visible"`` is then 380..=780 nm within the
+        model's range (Hosek-Wilkie 380..=720 nm), ``band="full"`` the model's whole range
+        (physical 360..=830 nm, Hosek-Wilkie 320..=720 nm, Preetham 300..=830 nm), and ``white``
+        is not used. The other models (CIE, Perez: luminance only) get a spectrum through the
         CIE daylight basis ``S0 + M1 S1 + M2 S2`` (CIE 15:2004 eqs. 3.5-3.7; Preetham et al.
-        1999, section 3) scaled so that ``683 lm/W * int ybar L dlambda`` is the model's
-        luminance: Hosek-Wilkie from its chromaticity, luminance-only models (CIE, Perez) from
-        that of ``white`` (``"D65"`` or a daylight CCT such as ``"5500"``).
+        1999, section 3) of the chromaticity of ``white`` (``"D65"`` or a daylight CCT such as
+        ``"5500"``), scaled so that ``683 lm/W * int ybar L dlambda`` is the model's luminance.
         ``band``: ``"visible"`` (380..=780 nm) or ``"full"`` (300..=830 nm).
 
         Needs a sky with absolute luminance (:class:`ValueError` otherwise).
