@@ -220,6 +220,7 @@ pub struct SunDisc {
     radius: f64,
     spectrum: Spectrum,
     xyz: [f64; 3],
+    source: &'static str,
 }
 
 impl SunDisc {
@@ -249,18 +250,26 @@ impl SunDisc {
             |l| extraterrestrial_radiance(l) * atm.transmittance(l, m).total(),
         )?;
         let xyz = spectrum.xyz();
-        Self::from_model(sun, radius, spectrum, xyz)
+        Self::from_model(
+            sun,
+            radius,
+            spectrum,
+            xyz,
+            "Preetham et al. 1999 spectral attenuation",
+        )
     }
 
     /// A disc of angular radius `radius` (as [`Self::with_atmosphere`]) whose spectral radiance
     /// and XYZ a model computed itself (the physical sky: its direct beam spread evenly over the
     /// disc, [`crate::models::physical::PhysicalSky::sun_disc`]); `xyz` must be the model's own
-    /// integral of `spectrum`, so that the disc agrees with the model's sunlight.
+    /// integral of `spectrum`, so that the disc agrees with the model's sunlight. `source` says
+    /// in a few words where the spectrum comes from ([`SunDisc::source`]).
     pub(crate) fn from_model(
         sun: Sun,
         radius: f64,
         spectrum: Spectrum,
         xyz: [f64; 3],
+        source: &'static str,
     ) -> Result<Self, Error> {
         check_radius(radius)?;
         Ok(Self {
@@ -268,7 +277,15 @@ impl SunDisc {
             radius,
             spectrum,
             xyz,
+            source,
         })
+    }
+
+    /// Where the disc's spectrum comes from, in a few words (what an environment map's sun note
+    /// names): Preetham's spectral attenuation, the physical sky's direct beam, Hosek-Wilkie's
+    /// solar radiance with its limb darkening.
+    pub fn source(&self) -> &'static str {
+        self.source
     }
 
     /// The sun's position.

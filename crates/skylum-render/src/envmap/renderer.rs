@@ -286,10 +286,11 @@ impl<'a> EnvMapRenderer<'a> {
             let [x, y] = disc.chromaticity();
             let described = format!(
                 "disc of angular radius {:.4} deg ({:.4e} sr), uniform, luminance {:.6e} cd/m^2, \
-                 chromaticity x {x:.5} y {y:.5}; Preetham et al. 1999 spectral attenuation",
+                 chromaticity x {x:.5} y {y:.5}; {}",
                 disc.radius().to_degrees(),
                 disc.solid_angle(),
-                disc.luminance()
+                disc.luminance(),
+                disc.source()
             );
             if let SunMode::Disc(_) = mode {
                 let xyz = disc.xyz().map(|c| c * sun_factor);

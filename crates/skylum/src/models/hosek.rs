@@ -358,7 +358,13 @@ impl HosekSky {
         let l = sun::disc_mean(self.model.turbidity, elevation);
         let spectrum = crate::colour::Spectrum::new(320.0, 40.0, l.to_vec())?;
         let xyz = spectrum.xyz();
-        SunDisc::from_model(self.sun, sun::SOLAR_RADIUS, spectrum, xyz)
+        SunDisc::from_model(
+            self.sun,
+            sun::SOLAR_RADIUS,
+            spectrum,
+            xyz,
+            "Hosek & Wilkie 2013 solar radiance with limb darkening",
+        )
     }
 
     /// The bulk path's kernel ([`kernel`]): the channels of the set `data` names and their

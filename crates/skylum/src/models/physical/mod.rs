@@ -711,7 +711,13 @@ impl PhysicalSky {
         let spectrum =
             crate::colour::Spectrum::new(atmosphere::FIRST_BAND_NM, BAND_WIDTH_NM, l.to_vec())?;
         let xyz = self.spectrum_xyz(&l);
-        crate::sunlight::SunDisc::from_model(self.sun, radius, spectrum, xyz)
+        crate::sunlight::SunDisc::from_model(
+            self.sun,
+            radius,
+            spectrum,
+            xyz,
+            "the physical sky's direct beam through its own atmosphere",
+        )
     }
 
     /// Findings independent of the direction.
