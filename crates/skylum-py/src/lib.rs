@@ -437,10 +437,11 @@ type EnvOut<'py> = (
     usize,
     Vec<(String, String)>,
     Vec<DiagTuple>,
+    Option<String>,
 );
 
 /// An environment map (`skylum envmap`) in memory: `(pixels as flat f32, height, width,
-/// metadata, findings)`.
+/// metadata, findings, the sun as a light as JSON when sun is "light")`.
 #[pyfunction]
 #[pyo3(signature = (spec, sun_zenith, sun_azimuth, sun, sky, sun_turbidity, layout, width, height, ground, white, units, encoding))]
 #[allow(clippy::too_many_arguments)]
@@ -449,7 +450,7 @@ fn _envmap<'py>(
     spec: &str,
     sun_zenith: f64,
     sun_azimuth: f64,
-    sun: bool,
+    sun: &str,
     sky: bool,
     sun_turbidity: Option<f64>,
     layout: &str,
@@ -462,9 +463,22 @@ fn _envmap<'py>(
 ) -> PyResult<EnvOut<'py>> {
     let layout = Layout::from_name(layout).ok_or_else(|| {
         value_error(format!(
-            "layout {layout}: unknown layout; valid: equirect, fisheye"
+            "layout {layout}: unknown layout; valid: equirect, fisheye, equal-area"
         ))
     })?;
+    // "none", "disc" (the sun drawn in the map) or "light" (the map without it, and the sun as
+    // a light of its own: `skylum envmap --sun light`).
+    let (sun, light) = match sun {
+        "none" => (false, false),
+        "disc" => (true, false),
+        "light" => (true, true),
+        other => {
+            return Err(value_error(format!(
+                "sun {other}: expected True (the sun as a disc in the map), \"disc\", \"light\" \
+                 (the map without the sun, and the sun as a light) or False"
+            )))
+        }
+    };
     let (dw, dh) = match layout {
         Layout::Equirect => (2048, 1024),
         Layout::Fisheye | Layout::EqualArea => (1024, 1024),
@@ -532,8 +546,24 @@ fn _envmap<'py>(
         None
     };
     let spec = model.spec();
-    let map = py
-        .detach(|| envmap::render(&sk, &spec, disc.as_ref(), &opts))
+    let mode = match (&disc, light) {
+        (Some(d), true) => envmap::SunMode::Light(d),
+        (Some(d), false) => envmap::SunMode::Disc(d),
+        (None, _) => envmap::SunMode::None,
+    };
+    let (map, sun_light) = py
+        .detach(|| -> Result<_, envmap::EnvMapError> {
+            let map = envmap::EnvMapRenderer::with(&sk, &spec, mode, &opts, &[])?.render()?;
+            let sun_light = match (&disc, light) {
+                (Some(d), true) => Some(
+                    envmap::SunLight::new(&sk, d, &opts)?
+                        .to_json("")
+                        .to_string(),
+                ),
+                _ => None,
+            };
+            Ok((map, sun_light))
+        })
         .map_err(|e| value_error(format!("spec {spec}: {e}")))?;
     let flat: Vec<f32> = map.pixels.iter().flatten().copied().collect();
     Ok((
@@ -542,6 +572,7 @@ fn _envmap<'py>(
         map.width,
         map.metadata.clone(),
         diagnostics_tuples(&map.diagnostics),
+        sun_light,
     ))
 }
 

@@ -181,3 +181,29 @@ def _flatten(doc, prefix=""):
             yield from _flatten(v, f"{prefix}{k}.")
     elif isinstance(doc, (int, float)) and not isinstance(doc, bool):
         yield prefix, doc
+
+
+def test_envmap_sun_as_a_light_is_the_clis_sidecar(cli, tmp_path):
+    """`envmap(sun="light")` gives what `skylum envmap --sun light` writes: the map without the
+    sun, and the sun light of FILE.sun.json (all but the map's file name)."""
+    size = (128, 64)
+    img, light = skylum.envmap("physical:aod=0.1", 30, 135, sun="light", size=size)
+    sky_only = skylum.envmap("physical:aod=0.1", 30, 135, size=size)
+    # A black ground: the map without the sun is the sky alone, bit for bit.
+    assert bits(img.astype(np.float64)).tolist() == bits(sky_only.astype(np.float64)).tolist()
+    out = tmp_path / "sky.exr"
+    p = run_cli(cli, ["envmap", "--model", "physical:aod=0.1", "--sun-zenith", "30", "--sun-azimuth", "135",
+                      "--size", "128x64", "--sun", "light", "-o", str(out)])
+    assert p.returncode == 0, p.stderr
+    doc = json.loads((tmp_path / "sky.sun.json").read_text())
+    doc.pop("map")
+    assert light == doc
+    assert light["mitsuba"]["dict"]["type"] == "directional"
+    # With the metadata too, and in pbrt-v4's square equal-area layout.
+    img2, meta, light2 = skylum.envmap("physical:aod=0.1", 30, 135, sun="light", size=(64, 64),
+                                       layout="equal-area", metadata=True)
+    assert img2.shape == (64, 64, 3) and meta and light2["zenith_deg"] == light["zenith_deg"]
+    with pytest.raises(ValueError, match="sun"):
+        skylum.envmap("physical:aod=0.1", 30, 135, sun="moon", size=size)
+    with pytest.raises(ValueError, match="square|equal-area"):
+        skylum.envmap("physical:aod=0.1", 30, 135, layout="equal-area", size=(64, 32))

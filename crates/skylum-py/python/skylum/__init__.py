@@ -750,7 +750,7 @@ def envmap(
     lon: Optional[float] = None,
     time: Union[str, _dt.datetime, None] = None,
     sun_algorithm: str = "spa",
-    sun: bool = False,
+    sun: Union[bool, str] = False,
     sky: bool = True,
     sun_turbidity: Optional[float] = None,
     layout: str = "equirect",
@@ -766,8 +766,9 @@ def envmap(
     a linear HDR environment map, as ``skylum envmap`` writes it: a float32 array of shape
     ``(H, W, 3)``, rows from the top.
 
-    ``layout``: ``"equirect"`` (whole sphere, 2:1, default 2048x1024) or ``"fisheye"``
-    (equidistant upper hemisphere, square, default 1024x1024); ``size=(W, H)``. ``ground``:
+    ``layout``: ``"equirect"`` (whole sphere, 2:1, default 2048x1024), ``"fisheye"``
+    (equidistant upper hemisphere, square, default 1024x1024) or ``"equal-area"`` (pbrt-v4's
+    square equal-area octahedral map of the whole sphere, default 1024x1024); ``size=(W, H)``. ``ground``:
     ``"black"`` or ``"constant:ALBEDO"`` (a Lambertian ground lit by the sky). ``white`` for
     luminance-only models: ``"D65"`` or a daylight CCT in K. ``units``: ``"radiance"``
     (W m^-2 sr^-1, XYZ / 683 lm/W) or ``"luminance"`` (cd/m^2). ``encoding``: ``"srgb"`` (linear
@@ -775,6 +776,14 @@ def envmap(
     ``sun_turbidity`` gives a Preetham sun of that turbidity to models without a sun of their own
     (CIE, Perez, Hosek-Wilkie) and is refused for the physical sky, as ``skylum envmap`` does.
     With ``metadata=True`` returns ``(array, dict)`` with the metadata the files carry.
+
+    ``sun="light"`` (as ``skylum envmap --sun light``): the map without the sun, and the sun as
+    a light of its own, returned beside the map as a dict, what ``FILE.sun.json`` holds (its
+    direction in skylum's, Mitsuba's, pbrt-v4's and Blender's frames, solid angle, radiance,
+    irradiance, spectrum, and the Mitsuba ``directional`` emitter as XML and as a
+    ``mitsuba.load_dict`` dict, a pbrt-v4 ``distant`` light, Blender's Sun strength):
+    ``(array, light)``, or ``(array, metadata, light)`` with ``metadata=True``. ``sun=True`` is
+    ``sun="disc"``.
     """
     z, a = _sun_degrees(sun_zenith, sun_azimuth, lat, lon, time, sun_algorithm)
     if size is None:
@@ -786,15 +795,26 @@ def envmap(
             raise ValueError(f"size {size!r}: expected (width, height) in pixels") from None
         if w < 1 or h < 1:
             raise ValueError(f"size {size!r}: expected (width, height) with each side 1..=32768 pixels")
-    flat, height, width, meta, raw = _skylum._envmap(
-        spec, z, a, bool(sun), bool(sky), _float_or_none("sun_turbidity", sun_turbidity),
+    if isinstance(sun, str):
+        mode = sun
+    elif isinstance(sun, (bool, _np.bool_)):
+        mode = "disc" if sun else "none"
+    else:
+        raise ValueError(f"sun {sun!r}: expected True, False, \"disc\" or \"light\"")
+    flat, height, width, meta, raw, light = _skylum._envmap(
+        spec, z, a, mode, bool(sky), _float_or_none("sun_turbidity", sun_turbidity),
         layout, w, h, ground, str(white), units, encoding,
     )
     _warn(_diagnostics(raw))
     img = flat.reshape(height, width, 3)
+    out = (img,)
     if metadata:
-        return img, dict(meta)
-    return img
+        out += (dict(meta),)
+    if light is not None:
+        doc = _json.loads(light)
+        doc.pop("map", None)
+        out += (doc,)
+    return out[0] if len(out) == 1 else out
 
 
 @_dataclass(frozen=True)

@@ -203,10 +203,10 @@ def envmap(
     lon: Optional[float] = None,
     time: Optional[_Time] = None,
     sun_algorithm: Literal["spa", "preetham"] = "spa",
-    sun: bool = False,
+    sun: Union[bool, Literal["disc"]] = False,
     sky: bool = True,
     sun_turbidity: Optional[float] = None,
-    layout: Literal["equirect", "fisheye"] = "equirect",
+    layout: Literal["equirect", "fisheye", "equal-area"] = "equirect",
     size: Optional[Tuple[int, int]] = None,
     ground: str = "black",
     white: str = "D65",
@@ -224,10 +224,10 @@ def envmap(
     lon: Optional[float] = None,
     time: Optional[_Time] = None,
     sun_algorithm: Literal["spa", "preetham"] = "spa",
-    sun: bool = False,
+    sun: Union[bool, Literal["disc"]] = False,
     sky: bool = True,
     sun_turbidity: Optional[float] = None,
-    layout: Literal["equirect", "fisheye"] = "equirect",
+    layout: Literal["equirect", "fisheye", "equal-area"] = "equirect",
     size: Optional[Tuple[int, int]] = None,
     ground: str = "black",
     white: str = "D65",
@@ -235,6 +235,27 @@ def envmap(
     encoding: Literal["srgb", "aces", "grey"] = "srgb",
     metadata: Literal[True] = ...,
 ) -> Tuple[npt.NDArray[np.float32], Dict[str, str]]: ...
+@overload
+def envmap(
+    spec: str,
+    sun_zenith: Optional[float] = None,
+    sun_azimuth: Optional[float] = None,
+    *,
+    lat: Optional[float] = None,
+    lon: Optional[float] = None,
+    time: Optional[_Time] = None,
+    sun_algorithm: Literal["spa", "preetham"] = "spa",
+    sun: Literal["light"],
+    sky: bool = True,
+    sun_turbidity: Optional[float] = None,
+    layout: Literal["equirect", "fisheye", "equal-area"] = "equirect",
+    size: Optional[Tuple[int, int]] = None,
+    ground: str = "black",
+    white: str = "D65",
+    units: Literal["radiance", "luminance"] = "radiance",
+    encoding: Literal["srgb", "aces", "grey"] = "srgb",
+    metadata: bool = False,
+) -> Tuple[Any, ...]: ...
 
 class Figure:
     id: str
