@@ -107,7 +107,7 @@ pub struct ModelInfo {
     pub params: &'static [ParamInfo],
     /// Further notes: fitted ranges, diagnostics, where sources disagree.
     pub notes: &'static [&'static str],
-    /// The model's spectra, if it has any ([`Sky::spectral_radiance`]).
+    /// The model's spectra, if it has any ([`super::Sky::spectral_radiance`]).
     pub spectra: Option<Spectra>,
 }
 

@@ -5,14 +5,14 @@
 //! sun once, giving a [`Sky`] that is evaluated per direction. [`catalogue`] describes every model
 //! with its parameters, units, defaults and valid ranges (what `skylum models` prints).
 //!
-//! A model's file implements two traits: [`ModelKind`] (its catalogue entries, spec parsing,
-//! canonical spec, and its sky for a sun) and [`SkyKind`] (evaluation, diagnostics, and the
+//! A model's file implements two traits: `ModelKind` (its catalogue entries, spec parsing,
+//! canonical spec, and its sky for a sun) and `SkyKind` (evaluation, diagnostics, and the
 //! capabilities it has: its own spectra, its own sun, a ground albedo, an absolute-scale check,
 //! its bulk kernel). The list in [`models!`](self) below is the one place that names every
 //! model: it declares each model's module and makes the [`Model`] and [`Sky`] enums and their
 //! dispatch, so that adding a model is its file plus one line there. Dispatch is an `enum`,
 //! matched once per call; bulk evaluation ([`crate::field`]) matches once per batch, through
-//! [`Sky::bulk`], so that the inner loops see one concrete model.
+//! `Sky::bulk`, so that the inner loops see one concrete model.
 
 mod info;
 
