@@ -79,6 +79,7 @@ pub mod perez;
 pub mod projection;
 pub mod sample;
 pub mod spec;
+pub mod spectral_error;
 pub mod spectrum;
 pub mod sun;
 pub mod sunlight;

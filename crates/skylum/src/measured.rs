@@ -49,6 +49,65 @@ impl Spectrum {
         }
         self.values.get(i as usize).copied()
     }
+
+    /// The last wavelength of the grid, nm.
+    pub fn end_nm(&self) -> f64 {
+        self.start_nm + self.step_nm * self.values.len().saturating_sub(1) as f64
+    }
+
+    /// Spectral radiance (W m^-2 sr^-1 nm^-1) at any wavelength `nm` of
+    /// `start_nm..=end_nm`, linear between the two grid wavelengths around it:
+    /// `S(lambda) = (1 - t) S_i + t S_(i+1)` with `t = (lambda - lambda_i) / step`, the grid's
+    /// own value at a grid wavelength (to `1e-9` of a step). This is how Bruneton's
+    /// clear-sky-models resamples the Kider spectra onto its wavelengths
+    /// (`physics/spectrum.h`, `WavelengthFunction::Init`: linear between the two nearest
+    /// samples); unlike it, a wavelength outside the measured range is not extended as a
+    /// constant but refused (`None`), as is a non-finite one.
+    ///
+    /// ```
+    /// use skylum::measured::Spectrum;
+    /// let s = Spectrum { start_nm: 400.0, step_nm: 1.0, values: vec![1.0, 3.0, 2.0] };
+    /// assert_eq!(s.interpolate(401.0), Some(3.0));
+    /// assert_eq!(s.interpolate(400.25), Some(1.5));
+    /// assert_eq!(s.interpolate(402.5), None);
+    /// ```
+    pub fn interpolate(&self, nm: f64) -> Option<f64> {
+        let n = self.values.len();
+        if n == 0 || !nm.is_finite() || !(self.step_nm > 0.0) {
+            return None;
+        }
+        let k = (nm - self.start_nm) / self.step_nm;
+        let last = (n - 1) as f64;
+        let snap = k.round();
+        if (k - snap).abs() <= 1e-9 && (0.0..=last).contains(&snap) {
+            return Some(self.values[snap as usize]);
+        }
+        if !(0.0..=last).contains(&k) {
+            return None;
+        }
+        let i = (k.floor() as usize).min(n - 2);
+        let t = k - i as f64;
+        Some((1.0 - t) * self.values[i] + t * self.values[i + 1])
+    }
+
+    /// [`Spectrum::interpolate`] at every wavelength of `nms`; an error naming the first
+    /// wavelength outside the measured range, `origin` (the sample, for the message) and the
+    /// range.
+    pub fn radiance_at(&self, origin: &str, nms: &[f64]) -> Result<Vec<f64>, crate::Error> {
+        nms.iter()
+            .map(|&nm| {
+                self.interpolate(nm).ok_or_else(|| crate::Error::Invalid {
+                    parameter: "wavelength".into(),
+                    value: format!("{} nm", crate::error::spec_number(nm)),
+                    expected: format!(
+                        "{}..={} nm, the measured spectrum of {origin}",
+                        crate::error::spec_number(self.start_nm),
+                        crate::error::spec_number(self.end_nm())
+                    ),
+                })
+            })
+            .collect()
+    }
 }
 
 /// One measured direction.
@@ -66,6 +125,25 @@ pub struct MeasuredSample {
     pub bad: Option<String>,
     /// Where the sample came from, for messages (e.g. `scan.csv:12` or a file name).
     pub origin: String,
+}
+
+impl MeasuredSample {
+    /// Spectral radiance (W m^-2 sr^-1 nm^-1) of this direction at each wavelength of `nms`,
+    /// from its measured spectrum in full ([`Spectrum::radiance_at`]: linear between the
+    /// measured wavelengths); an error naming the sample when it has no spectrum (a luminance
+    /// scan) or a wavelength lies outside it.
+    pub fn spectral_radiance(&self, nms: &[f64]) -> Result<Vec<f64>, crate::Error> {
+        match &self.spectrum {
+            Some(s) => s.radiance_at(&self.origin, nms),
+            None => Err(crate::Error::Invalid {
+                parameter: "measured sample".into(),
+                value: self.origin.clone(),
+                expected: "a sample with a spectrum (a Kider et al. 2014 capture): this one has \
+                           luminance only"
+                    .into(),
+            }),
+        }
+    }
 }
 
 /// Where a scan was taken.

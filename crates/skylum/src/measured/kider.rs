@@ -12,6 +12,17 @@
 //! 380..=780 nm; chromaticity `x = X / (X + Y + Z)`, `y = Y / (X + Y + Z)`. Every wavelength of
 //! 380..=780 must be present.
 //!
+//! **Spectra in full.** Each direction keeps its whole spectrum as read
+//! ([`super::MeasuredSample::spectrum`], 350..=2500 nm in 1 nm steps in the published files, about
+//! 17 kB a direction, 1.4 MB for a capture of 81), not only its luminance and chromaticity;
+//! [`super::MeasuredSample::spectral_radiance`] gives it at any wavelengths inside it, linear
+//! between the measured ones ([`super::Spectrum::interpolate`]). The values are the files' own, in
+//! W m^-2 sr^-1 nm^-1, with no calibration factor: the units the data's README gives, and the
+//! way Bruneton's clear-sky-models (2017) reads the same files
+//! (`atmosphere/measurement/measured_atmosphere.cc`, `LoadKiderRadianceFile`: each value times
+//! `watt_per_square_meter_per_sr_per_nm`, nothing else). The luminance and chromaticity above are
+//! computed from the same values.
+//!
 //! The file azimuth is not skylum's (clockwise from north): the data's README (and its users)
 //! find it running counter-clockwise with an offset of several degrees. [`KiderAzimuth`] sets the
 //! convention, `azimuth = offset + file_azimuth` (clockwise) or `offset - file_azimuth`
