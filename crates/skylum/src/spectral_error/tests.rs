@@ -324,3 +324,168 @@ fn a_synthetic_capture_is_read_in_full() {
         "{e}"
     );
 }
+
+/// Expected errors of a model against `preetham:T=2.5` at sun zenith 40 deg, azimuth 10 deg, in
+/// the directions (zenith, azimuth) (0, 0), (30, 90), (60, 180), (75, 270), (45, 45) deg with
+/// weights 0.3, 0.5, 0.7, 0.2, 0.4, at 400, 500, 600, 700 nm: per band and over all bands, each
+/// `(absolute, relative, zenith)` log-RMS error, the relative scales, and Bruneton's RMSE (mW).
+/// Source: an independent numpy computation (`errors.py`, outside the repository) from the
+/// spectral radiance that `skylum eval --spectral 400,500,600,700 --precision full` printed for
+/// the three models in those directions.
+struct Expected {
+    spec: &'static str,
+    absolute: [f64; 5],
+    relative: [f64; 5],
+    zenith: [f64; 5],
+    scales: [f64; 5],
+    rmse_mw: [f64; 5],
+}
+
+fn check_against_numpy(x: &Expected) {
+    let dirs: Vec<SkyDirection> = [
+        (0.0, 0.0),
+        (30.0, 90.0),
+        (60.0, 180.0),
+        (75.0, 270.0),
+        (45.0, 45.0),
+    ]
+    .iter()
+    .map(|&(z, a)| SkyDirection::from_degrees(z, a).unwrap())
+    .collect();
+    let weights = [0.3, 0.5, 0.7, 0.2, 0.4];
+    let nms = [400.0, 500.0, 600.0, 700.0];
+    let target = sky("preetham:T=2.5", 40.0, 10.0);
+    let model = sky(x.spec, 40.0, 10.0);
+    let t = SpectralTarget::from_sky_at("preetham:T=2.5", &target, &nms, &dirs, &weights).unwrap();
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b.abs();
+    for (measure, want) in [
+        (Measure::Absolute, x.absolute),
+        (Measure::Relative, x.relative),
+        (Measure::Zenith, x.zenith),
+    ] {
+        let e = spectral_errors(&t, &model, measure).unwrap();
+        for (b, w) in e.bands.iter().zip(&want) {
+            assert!(
+                close(b.error, *w),
+                "{} {measure:?} {} nm: {} vs {w}",
+                x.spec,
+                b.nm,
+                b.error
+            );
+        }
+        assert!(
+            close(e.error, want[4]),
+            "{} {measure:?}: {} vs {}",
+            x.spec,
+            e.error,
+            want[4]
+        );
+        for (b, r) in e.bands.iter().zip(&x.rmse_mw) {
+            assert!(
+                close(b.rmse_mw, *r),
+                "{} {} nm: {} vs {r}",
+                x.spec,
+                b.nm,
+                b.rmse_mw
+            );
+        }
+        assert!(close(e.rmse_mw, x.rmse_mw[4]), "{}: {}", x.spec, e.rmse_mw);
+        if measure == Measure::Relative {
+            for (b, k) in e.bands.iter().zip(&x.scales) {
+                assert!(
+                    close(b.scale, *k),
+                    "{} {} nm: k {} vs {k}",
+                    x.spec,
+                    b.nm,
+                    b.scale
+                );
+            }
+            assert!(close(e.scale, x.scales[4]));
+        }
+    }
+}
+
+#[test]
+fn two_preetham_skies_against_numpy() {
+    check_against_numpy(&Expected {
+        spec: "preetham:T=6",
+        absolute: [
+            0.4213631304016377,
+            0.5820367051109018,
+            0.7701630436705691,
+            0.7586369311818747,
+            0.6490367325789792,
+        ],
+        relative: [
+            0.3386186458456788,
+            0.25513520999988154,
+            0.19192688263640445,
+            0.11238401157272328,
+            0.31493175061442247,
+        ],
+        zenith: [
+            0.5514870193064025,
+            0.42334743780759737,
+            0.31897868581291766,
+            0.18792749042166873,
+            0.3938353492326585,
+        ],
+        scales: [
+            0.778203342852624,
+            0.5926582156832786,
+            0.4743236455699217,
+            0.4722406818530813,
+            0.5669358148901815,
+        ],
+        rmse_mw: [
+            124.80443428057487,
+            137.63861526944513,
+            99.54885051770536,
+            66.64593481551293,
+            110.53527660459206,
+        ],
+    });
+}
+
+#[cfg(feature = "hosek")]
+#[test]
+fn hosek_against_preetham_and_numpy() {
+    check_against_numpy(&Expected {
+        spec: "hosek:T=4,albedo=0.1",
+        absolute: [
+            0.532086393072816,
+            0.4383973319520439,
+            0.3640641699081867,
+            0.414974688995982,
+            0.44160357297981595,
+        ],
+        relative: [
+            0.20325467192729849,
+            0.18858713930290422,
+            0.1576160820884679,
+            0.2708637789007231,
+            0.22067323042521714,
+        ],
+        zenith: [
+            0.29883357468084343,
+            0.3256445097428649,
+            0.2816628326601855,
+            0.4412586311338658,
+            0.34255984255838234,
+        ],
+        scales: [
+            1.6351510092149064,
+            1.4855148798868159,
+            1.3884341686092743,
+            1.3694144159648396,
+            1.4659655526490005,
+        ],
+        rmse_mw: [
+            93.40315550720527,
+            55.46896031686204,
+            22.854282168760562,
+            17.20832098673413,
+            56.168050397820885,
+        ],
+    });
+}
