@@ -31,6 +31,14 @@ pub struct Args {
     /// weighted mean log ratio 0, as the relative fit error of `fit`).
     #[arg(long, value_enum, default_value_t = ErrorChoice::Auto)]
     error: ErrorChoice,
+    /// Compare spectral radiance at these wavelengths (nm), e.g. 400..700:10 or 450,550,650
+    /// (increasing, each once), for two models with spectra (physical, preetham, hosek): the
+    /// log-RMS error of --error in each band and over all bands (auto = absolute; relative:
+    /// one free scale per band, and one for all bands together), with Bruneton's (2017)
+    /// spectral RMSE beside it in mW m^-2 sr^-1 nm^-1 (every cell and wavelength counted once,
+    /// absolute radiance, no scale). Not with --map.
+    #[arg(long, value_name = "RANGE")]
+    spectral: Option<String>,
     /// Most sun angles of a --sun-zenith range.
     #[arg(long = "max-sun-angles", value_name = "N", default_value_t = MAX_SUN_ANGLES)]
     max_sun_angles: usize,
@@ -89,6 +97,10 @@ pub fn run(args: Args) -> Result<(), CliError> {
             args.max_sun_angles
         )));
     }
+    let spectral = match &args.spectral {
+        Some(text) => Some(spectral_grid(&args, text, &a, &b)?),
+        None => None,
+    };
     if let Some(m) = &args.map {
         check_png("--map", m)?;
         crate::commands::map::check_size(args.map_size)?;
@@ -128,6 +140,9 @@ pub fn run(args: Args) -> Result<(), CliError> {
             )));
         }
         pairs.push((sa, sb, absolute));
+    }
+    if let Some(nms) = spectral {
+        return run_spectral(&args, &a, &b, &pairs, &nms);
     }
     let cells = 4 * (args.grid as u64) * (args.grid as u64);
     let bar = (cells * suns.len() as u64 > PROGRESS_CELLS).then(|| {
@@ -324,6 +339,221 @@ pub fn run(args: Args) -> Result<(), CliError> {
                         "min": st.min, "max": st.max, "rms_log": st.rms_log,
                         "count": st.count, "excluded": st.excluded,
                     })),
+                })).collect::<Vec<_>>(),
+                "diagnostics": crate::commands::diagnostics_json(&log),
+            });
+            serde_json::to_string_pretty(&v).expect("json") + "\n"
+        }
+    };
+    warn(&log);
+    crate::commands::print(&out)
+}
+
+/// The wavelengths of `--spectral`, checked before any work: parsed, increasing, inside both
+/// models' spectra ([`crate::spectral_args::check`]: an error naming the model and its range),
+/// and within the values a comparison may hold; not with `--map`.
+fn spectral_grid(args: &Args, text: &str, a: &Model, b: &Model) -> Result<Vec<f64>, CliError> {
+    let nms = crate::spectral_args::parse(text)?;
+    skylum::spectral_error::check_wavelengths(&nms)
+        .map_err(|e| CliError::input(format!("--spectral {text}: {e}")))?;
+    for (flag, m) in [("a", a), ("b", b)] {
+        crate::spectral_args::check(m.name(), &nms).map_err(|e| {
+            CliError::input(format!("--{flag} {} with --spectral {text}: {e}", m.spec()))
+        })?;
+    }
+    if args.map.is_some() {
+        return Err(CliError::input(format!(
+            "--map with --spectral {text}: the map is of the luminance ratio; run compare without --spectral for it"
+        )));
+    }
+    let values = 4 * args.grid * args.grid * nms.len();
+    if values > skylum::spectral_error::MAX_SPECTRAL_VALUES {
+        return Err(CliError::input(format!(
+            "--grid {} with --spectral {text}: {} cells x {} wavelengths = {values} values, more than {}; use a coarser --grid or fewer wavelengths",
+            args.grid,
+            4 * args.grid * args.grid,
+            nms.len(),
+            skylum::spectral_error::MAX_SPECTRAL_VALUES
+        )));
+    }
+    Ok(nms)
+}
+
+/// `compare --spectral`: a's spectra on the equal-area grid are the target, b the model
+/// ([`skylum::spectral_error`]), so that the scale k is a factor on b, as in the luminance
+/// comparison.
+fn run_spectral(
+    args: &Args,
+    a: &Model,
+    b: &Model,
+    pairs: &[(skylum::models::Sky, skylum::models::Sky, bool)],
+    nms: &[f64],
+) -> Result<(), CliError> {
+    use skylum::fit::Measure;
+    use skylum::spectral_error::{spectral_errors, SpectralErrors, SpectralTarget};
+    use skylum_render::json::json_number;
+    use skylum_render::output::{format_number, Precision};
+    let measure = match args.error {
+        ErrorChoice::Auto | ErrorChoice::Absolute => Measure::Absolute,
+        ErrorChoice::Zenith => Measure::Zenith,
+        ErrorChoice::Relative => Measure::Relative,
+    };
+    let mut log = DiagnosticLog::new();
+    let mut rows: Vec<(skylum::angles::Sun, SpectralErrors)> = Vec::with_capacity(pairs.len());
+    for (sa, sb, _) in pairs {
+        log.extend(sa.diagnostics());
+        log.extend(sb.diagnostics());
+        let fail = |e: skylum::Error| {
+            CliError::input(format!(
+                "--spectral at sun zenith {} deg: {e}",
+                degrees(sa.sun().zenith())
+            ))
+        };
+        let target = SpectralTarget::from_sky(a.spec(), sa, nms, args.grid).map_err(fail)?;
+        rows.push((
+            sa.sun(),
+            spectral_errors(&target, sb, measure).map_err(fail)?,
+        ));
+    }
+    let cells = 4 * args.grid * args.grid;
+    let range = if nms.len() == 1 {
+        format!("{} nm", format_number(nms[0], Precision::Full))
+    } else {
+        format!(
+            "{}..{} nm",
+            format_number(nms[0], Precision::Full),
+            format_number(nms[nms.len() - 1], Precision::Full)
+        )
+    };
+    let compared = format!(
+        "spectral radiance (W m^-2 sr^-1 nm^-1, each model's own spectra) at {} wavelengths, {range}",
+        nms.len()
+    );
+    let error = match measure {
+        Measure::Absolute => "absolute: RMS of ln(a / b), solid-angle weighted".to_string(),
+        Measure::Zenith => "zenith: RMS of ln((a / a_z) / (b / b_z)), each band divided by its own zenith, solid-angle weighted".to_string(),
+        _ => "relative: RMS of ln(a / (k b)), k free per band (and one k over all bands), solid-angle weighted".to_string(),
+    };
+    let rmse =
+        "Bruneton 2017: sqrt(mean (b - a)^2) over every cell and wavelength, mW m^-2 sr^-1 nm^-1";
+    let note = |e: &SpectralErrors| {
+        (e.non_positive > 0).then(|| {
+            format!(
+                "{} model values not finite and positive: their bands' log error is inf",
+                e.non_positive
+            )
+        })
+    };
+    let out = match args.format {
+        Format::Text => {
+            let f = |v: f64| format!("{v:.6}");
+            let mut s = format!(
+                "a: {}\nb: {}\ncompared: {compared}\nerror: {error}\nrmse: {rmse}\ngrid: {cells} equal-area cells ({} bands in cos Z x {} azimuths), weights = solid angle\n",
+                a.spec(),
+                b.spec(),
+                args.grid,
+                4 * args.grid
+            );
+            for (sun, e) in &rows {
+                let _ = writeln!(
+                    s,
+                    "\nsun_zenith {} deg, sun_azimuth {} deg: {} directions, {} excluded",
+                    degrees(sun.zenith()),
+                    degrees(sun.azimuth()),
+                    e.directions,
+                    e.excluded
+                );
+                if let Some(n) = note(e) {
+                    let _ = writeln!(s, "note: {n}");
+                }
+                s.push_str("band_nm     rms_log     scale_k     rmse_mW\n");
+                for band in &e.bands {
+                    let _ = writeln!(
+                        s,
+                        "{:<11} {:<11} {:<11} {:.3}",
+                        format_number(band.nm, Precision::Full),
+                        f(band.error),
+                        f(band.scale),
+                        band.rmse_mw
+                    );
+                }
+                let _ = writeln!(
+                    s,
+                    "{:<11} {:<11} {:<11} {:.3}",
+                    "all",
+                    f(e.error),
+                    f(e.scale),
+                    e.rmse_mw
+                );
+            }
+            s
+        }
+        Format::Csv => {
+            let g = |v: f64| format_number(v, Precision::Full);
+            let mut table = Vec::new();
+            for (sun, e) in &rows {
+                let row = |band: String, err: f64, k: f64, r: f64| {
+                    vec![
+                        g(degrees(sun.zenith())),
+                        g(degrees(sun.azimuth())),
+                        band,
+                        measure.name().to_string(),
+                        g(err),
+                        g(k),
+                        g(r),
+                        e.directions.to_string(),
+                        e.excluded.to_string(),
+                        e.non_positive.to_string(),
+                    ]
+                };
+                for band in &e.bands {
+                    table.push(row(g(band.nm), band.error, band.scale, band.rmse_mw));
+                }
+                table.push(row("all".into(), e.error, e.scale, e.rmse_mw));
+            }
+            skylum_render::output::csv_table(
+                &[
+                    "sun_zenith_deg",
+                    "sun_azimuth_deg",
+                    "band_nm",
+                    "error",
+                    "rms_log",
+                    "scale_k",
+                    "rmse_mw_m2_sr_nm",
+                    "count",
+                    "excluded",
+                    "non_positive",
+                ],
+                table,
+            )
+            .map_err(|e| CliError::io("writing the CSV", e))?
+        }
+        Format::Json => {
+            let n = |v: f64| json_number(v, Precision::Full);
+            let v = serde_json::json!({
+                "a": a.spec(),
+                "b": b.spec(),
+                "compared": compared,
+                "error": measure.name(),
+                "error_definition": error,
+                "rmse_definition": rmse,
+                "wavelengths_nm": nms,
+                "grid": {"bands": args.grid, "azimuths": 4 * args.grid, "cells": cells,
+                         "weights": "solid angle (equal-area cells)"},
+                "rows": rows.iter().map(|(sun, e)| serde_json::json!({
+                    "sun_zenith_deg": degrees(sun.zenith()),
+                    "sun_azimuth_deg": degrees(sun.azimuth()),
+                    "count": e.directions,
+                    "excluded": e.excluded,
+                    "non_positive": e.non_positive,
+                    "bands": e.bands.iter().map(|band| serde_json::json!({
+                        "nm": band.nm,
+                        "rms_log": n(band.error),
+                        "scale_k": n(band.scale),
+                        "rmse_mw": n(band.rmse_mw),
+                    })).collect::<Vec<_>>(),
+                    "all": {"rms_log": n(e.error), "scale_k": n(e.scale), "rmse_mw": n(e.rmse_mw)},
+                    "note": note(e),
                 })).collect::<Vec<_>>(),
                 "diagnostics": crate::commands::diagnostics_json(&log),
             });
