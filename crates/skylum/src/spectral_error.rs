@@ -239,11 +239,11 @@ impl SpectralTarget {
     ///     origin: format!("z{z}"),
     /// };
     /// let sun = Sun::from_degrees(30.0, 0.0)?;
-    /// let sky = MeasuredSky::new("s", vec![sample(0.0, 0.1), sample(60.0, 0.2)], Some(sun), None, None)
+    /// let sky = MeasuredSky::new("s", vec![sample(0.0, 0.5), sample(60.0, 1.0)], Some(sun), None, None)
     ///     .unwrap();
     /// let t = SpectralTarget::from_measured(&sky, &[405.0])?;
-    /// assert_eq!(t.spectra, vec![vec![0.15], vec![0.3]]);
-    /// assert_eq!(t.zenith, Some(vec![0.15]));
+    /// assert_eq!(t.spectra, vec![vec![0.75], vec![1.5]]);
+    /// assert_eq!(t.zenith, Some(vec![0.75]));
     /// assert!(SpectralTarget::from_measured(&sky, &[420.0]).is_err()); // outside 400..=410 nm
     /// # Ok::<(), skylum::Error>(())
     /// ```
