@@ -92,10 +92,10 @@ fn run() -> Result<(), String> {
         );
         println!("\nmodel: {}", m.spec());
         println!("band_nm   absolute  relative  k         zenith    rmse_mW");
-        for k in 0..nms.len() {
+        for (k, nm) in nms.iter().enumerate() {
             println!(
                 "{:<9} {:<9.4} {:<9.4} {:<9.4} {:<9.4} {:.2}",
-                nms[k],
+                nm,
                 abs.bands[k].error,
                 rel.bands[k].error,
                 rel.bands[k].scale,

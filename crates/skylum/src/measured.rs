@@ -73,7 +73,7 @@ impl Spectrum {
     /// ```
     pub fn interpolate(&self, nm: f64) -> Option<f64> {
         let n = self.values.len();
-        if n == 0 || !nm.is_finite() || !(self.step_nm > 0.0) {
+        if n == 0 || !nm.is_finite() || self.step_nm.is_nan() || self.step_nm <= 0.0 {
             return None;
         }
         let k = (nm - self.start_nm) / self.step_nm;

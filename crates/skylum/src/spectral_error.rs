@@ -89,7 +89,7 @@ pub const MAX_SPECTRAL_VALUES: usize = 20_000_000;
 /// ```
 pub fn log_rms(pairs: &[(f64, f64)], free_scale: bool) -> (f64, f64) {
     let total: f64 = pairs.iter().map(|p| p.1).sum();
-    if !(total > 0.0) || pairs.iter().any(|p| !p.0.is_finite()) {
+    if total.is_nan() || total <= 0.0 || pairs.iter().any(|p| !p.0.is_finite()) {
         return (f64::INFINITY, f64::NAN);
     }
     let ln_k = if free_scale {
@@ -268,7 +268,7 @@ impl SpectralTarget {
         let tol = ZENITH_TOLERANCE_DEG.to_radians();
         let mut zenith: Option<(f64, Vec<f64>)> = None;
         for (s, &w) in sky.samples.iter().zip(sky.solid_angles()) {
-            if s.bad.is_some() || !(w > 0.0) {
+            if s.bad.is_some() || w.is_nan() || w <= 0.0 {
                 t.excluded += 1;
                 continue;
             }
