@@ -29,9 +29,35 @@ pub struct MeasuredArgs {
         allow_negative_numbers = true
     )]
     pub kider_offset: String,
-    /// Kider data: sample indices (from the file names) to flag bad, e.g. 0.
-    #[arg(long = "bad", value_name = "INDEX,...", value_delimiter = ',')]
-    pub bad: Vec<usize>,
+    /// Kider data: sample indices (from the file names) to flag bad, besides sample 0 of every
+    /// capture (north, near the horizon, systematically wrong), which is left out by default;
+    /// `none` keeps every sample, sample 0 included.
+    #[arg(long = "bad", value_name = "INDEX,...|none", value_delimiter = ',')]
+    pub bad: Vec<String>,
+}
+
+impl MeasuredArgs {
+    /// `--bad`: the indices given, and whether `none` keeps the known defects.
+    pub fn bad_samples(&self) -> Result<(Vec<usize>, bool), CliError> {
+        if self.bad.iter().any(|b| b.eq_ignore_ascii_case("none")) {
+            if self.bad.len() > 1 {
+                return Err(CliError::input(format!(
+                    "--bad {}: none keeps every sample; give it alone",
+                    self.bad.join(",")
+                )));
+            }
+            return Ok((Vec::new(), true));
+        }
+        let mut out = Vec::new();
+        for b in &self.bad {
+            out.push(b.trim().parse::<usize>().map_err(|_| {
+                CliError::input(format!(
+                    "--bad {b}: expected sample indices (integers >= 0, comma-separated) or none"
+                ))
+            })?);
+        }
+        Ok((out, false))
+    }
 }
 
 /// Whether `text` names something on disk.
@@ -46,6 +72,7 @@ pub fn options(
     given: Option<Sun>,
     place: &PlaceTimeArgs,
 ) -> Result<LoadOptions, CliError> {
+    let (bad, keep_known_defects) = m.bad_samples()?;
     let counter_clockwise = match m.kider_azimuth.to_ascii_lowercase().as_str() {
         "ccw" => true,
         "cw" => false,
@@ -78,7 +105,8 @@ pub fn options(
             counter_clockwise,
             offset,
         },
-        bad: m.bad.clone(),
+        bad,
+        keep_known_defects,
         sun: given,
         algorithm: place.algorithm()?,
     })
@@ -250,7 +278,7 @@ pub fn load(
             "--kider-azimuth-offset day needs a folder of the captures of one day; for one scan use auto",
         ));
     }
-    if !Path::new(path).is_dir() && !m.bad.is_empty() {
+    if !Path::new(path).is_dir() && !m.bad_samples()?.0.is_empty() {
         return Err(CliError::input(
             "--bad applies to Kider capture directories; in a CSV, flag samples with a bad column",
         ));

@@ -77,10 +77,44 @@ pub fn catalogue_json() -> Value {
                 "spectra": m.spectra.map(|s| serde_json::json!({
                     "first_nm": s.first_nm, "last_nm": s.last_nm, "source": s.source,
                 })),
+                "fit": m.fit.as_ref().map(fit_space_json),
             })
         })
         .collect::<Vec<_>>()
         .into()
+}
+
+/// What `fit` may vary in a model ([`skylum::models::FitSpace`]) as JSON: `params` (each with
+/// `key`, `min`, `max`, `scan` — `{"kind": "step", "step", "log"}`, `{"kind": "points",
+/// "points"}` or `{"kind": "levels", "levels"}` — `tolerance`, `note`, and whether it is
+/// `free` by default), `level` (`{"kind": "own"}` or `{"kind": "solved", "key"}`), `search`
+/// (`scan` or `atmosphere`) and the `base` spec whose other parameters are held.
+fn fit_space_json(f: &skylum::models::FitSpace) -> Value {
+    use skylum::models::{FitLevel, FitScan, FitSearch};
+    serde_json::json!({
+        "params": f.params.iter().enumerate().map(|(i, p)| serde_json::json!({
+            "key": p.key,
+            "min": p.min,
+            "max": p.max,
+            "scan": match p.scan {
+                FitScan::Step { step, log } => serde_json::json!({"kind": "step", "step": step, "log": log}),
+                FitScan::Points(v) => serde_json::json!({"kind": "points", "points": v}),
+                FitScan::Levels(v) => serde_json::json!({"kind": "levels", "levels": v}),
+            },
+            "tolerance": p.tolerance,
+            "note": p.note,
+            "free": i < f.default_free,
+        })).collect::<Vec<_>>(),
+        "level": match f.level {
+            FitLevel::Own => serde_json::json!({"kind": "own"}),
+            FitLevel::Solved { key } => serde_json::json!({"kind": "solved", "key": key}),
+        },
+        "search": match f.search {
+            FitSearch::Scan => "scan",
+            FitSearch::Atmosphere => "atmosphere",
+        },
+        "base": f.base,
+    })
 }
 
 /// A parameter's domain as JSON: `{"kind": "number", "min", "min_open", "max", "max_open",

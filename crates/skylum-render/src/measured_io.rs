@@ -20,6 +20,10 @@ pub struct LoadOptions {
     pub kider_azimuth: KiderAzimuth,
     /// Kider data: sample indices (from the file names) to flag bad.
     pub bad: Vec<usize>,
+    /// Kider data: keep the samples known to be wrong in every capture
+    /// ([`skylum::measured::kider::KNOWN_BAD_SAMPLES`]); by default (`false`) they are flagged
+    /// bad, and a note of the scan says so. CSV files have no known defects.
+    pub keep_known_defects: bool,
     /// A sun that replaces the scan's own (or the one from its place and time).
     pub sun: Option<Sun>,
     /// The algorithm for a sun from place and time.
@@ -50,6 +54,7 @@ pub fn load(path: &Path, opts: &LoadOptions) -> Result<MeasuredSky, String> {
         let kopts = KiderOptions {
             azimuth: opts.kider_azimuth,
             bad_samples: opts.bad.clone(),
+            known_defects: !opts.keep_known_defects,
             sun,
             algorithm: opts.algorithm,
             ..KiderOptions::default()

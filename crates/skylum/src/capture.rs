@@ -175,10 +175,13 @@ pub fn parse_capture(
                 continue;
             }
         };
-        let bad = opts
-            .bad_samples
-            .contains(&fname.index)
-            .then(|| format!("sample {} flagged bad by the user", fname.index));
+        let bad = if opts.bad_samples.contains(&fname.index) {
+            Some(format!("sample {} flagged bad by the user", fname.index))
+        } else if opts.known_defects && KNOWN_BAD_SAMPLES.contains(&fname.index) {
+            Some(format!("sample {} {KNOWN_DEFECT}", fname.index))
+        } else {
+            None
+        };
         samples.push((
             fname.index,
             fname.azimuth_deg,
@@ -263,6 +266,19 @@ pub fn parse_capture(
     };
     let mut sky = sky.rotated(offset.to_radians());
     sky.notes.push(note);
+    let defects: Vec<String> = sky
+        .samples
+        .iter()
+        .filter_map(|s| s.bad.as_deref())
+        .filter(|b| b.contains(KNOWN_DEFECT))
+        .map(|b| b.split(' ').take(2).collect::<Vec<_>>().join(" "))
+        .collect();
+    if !defects.is_empty() {
+        sky.notes.push(format!(
+            "{} {KNOWN_DEFECT}; --bad none keeps it",
+            defects.join(", ")
+        ));
+    }
     Ok(sky)
 }
 

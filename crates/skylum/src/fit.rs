@@ -48,20 +48,25 @@
 //! 16 types with its optimal `Lz`; the runner-up is the second-best type.
 
 pub mod physical;
+pub mod space;
+
+pub use space::fit_model;
 
 use crate::angles::{SkyDirection, Sun};
 use crate::compare::DEFAULT_BANDS;
 use crate::error::Error;
 use crate::measured::{equal_area_grid, MeasuredSky};
-use crate::models::cie::{solar_constant::CIE85_KLX, Cie, ZenithSource};
-use crate::models::preetham::{CoefficientSet, Preetham};
-use crate::models::{Model, Sky};
+use crate::models::preetham::{CoefficientSet, Preetham, TURBIDITY_FIT};
+use crate::models::{FitScan, Model, Sky};
 use crate::perez::PerezForm;
 
-/// The lowest and highest turbidity searched.
-pub const TURBIDITY_SEARCH: (f64, f64) = (1.0, 20.0);
+/// The lowest and highest turbidity searched (Preetham's declaration, [`TURBIDITY_FIT`]).
+pub const TURBIDITY_SEARCH: (f64, f64) = (TURBIDITY_FIT.min, TURBIDITY_FIT.max);
 /// Step of the coarse turbidity scan.
-pub const TURBIDITY_SCAN_STEP: f64 = 0.25;
+pub const TURBIDITY_SCAN_STEP: f64 = match TURBIDITY_FIT.scan {
+    FitScan::Step { step, .. } => step,
+    _ => f64::NAN,
+};
 
 /// Which error is minimised (module documentation).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -433,6 +438,8 @@ pub struct Family<'a> {
     pub range: (f64, f64),
     /// Step of the coarse scan.
     pub scan_step: f64,
+    /// Golden-section tolerance in the parameter.
+    pub tolerance: f64,
     /// The model at a parameter value.
     pub model: &'a dyn Fn(f64) -> Result<Model, Error>,
 }
@@ -443,9 +450,6 @@ struct Point {
     error: f64,
     valid: bool,
 }
-
-/// Golden-section tolerance in the parameter (results print to 4 decimals).
-const GOLDEN_TOLERANCE: f64 = 1e-5;
 
 /// Best parameter of a one-parameter family for a target (module documentation: valid domain,
 /// scan, refinement, runner-up).
@@ -529,13 +533,13 @@ pub fn fit_family(
                 _ => f64::INFINITY,
             }
         };
-        let mut p = golden(a, b, GOLDEN_TOLERANCE, |p| f(coarse, p));
+        let mut p = golden(a, b, family.tolerance, |p| f(coarse, p));
         if stride > 1 {
             // The coarse optimum, refined on every direction in a narrow bracket around it.
             let (c, d) = ((p - 0.01).max(a), (p + 0.01).min(b));
-            let q = golden(c, d, GOLDEN_TOLERANCE, |p| f(target, p));
+            let q = golden(c, d, family.tolerance, |p| f(target, p));
             p = if (q - c).abs() < 1e-4 || (d - q).abs() < 1e-4 {
-                golden(a, b, GOLDEN_TOLERANCE, |p| f(target, p))
+                golden(a, b, family.tolerance, |p| f(target, p))
             } else {
                 q
             };
@@ -663,99 +667,26 @@ pub(crate) fn golden_try<E>(
 }
 
 /// Best Preetham turbidity (paper coefficients, the given Perez form) for a target, over
-/// [`TURBIDITY_SEARCH`] ([`fit_family`]).
+/// [`TURBIDITY_SEARCH`] ([`fit_model`] over Preetham's declared space: [`fit_family`]).
 pub fn fit_preetham(
     target: &Target,
     form: PerezForm,
     measure: Measure,
     search: &Search<'_>,
 ) -> Result<Fit, Error> {
-    let model = move |t: f64| -> Result<Model, Error> {
-        Ok(Model::Preetham(Preetham::new(
-            t,
-            CoefficientSet::Paper,
-            form,
-        )?))
-    };
-    fit_family(
-        target,
-        &Family {
-            parameter: "turbidity",
-            range: TURBIDITY_SEARCH,
-            scan_step: TURBIDITY_SCAN_STEP,
-            model: &model,
-        },
-        measure,
-        search,
-    )
+    let base = Model::Preetham(Preetham::new(3.0, CoefficientSet::Paper, form)?);
+    fit_model(target, &base, measure, search)
 }
 
 /// Best CIE 2003 sky type, with `Lz` by least squares in `ln L` (module documentation); with
 /// [`Measure::Zenith`] each type is held against the target relative to the zenith (`Lz` then is
-/// the target's zenith luminance). The result carries `Lz` when the target is absolute.
+/// the target's zenith luminance). The result carries `Lz` when the target is absolute
+/// ([`fit_model`] over the CIE skies' declared space: 16 levels, the level solved).
 pub fn fit_cie(target: &Target, measure: Measure, search: &Search<'_>) -> Result<Fit, Error> {
-    check_measure(target, measure)?;
-    let mut cands: Vec<Candidate> = Vec::with_capacity(16);
-    for n in 1..=16u8 {
-        let rel = Cie::new(n, ZenithSource::Relative, CIE85_KLX)?;
-        let sky = Model::Cie(rel.clone()).sky(target.sun)?;
-        search.tick();
-        if !search.allow_invalid && invalidity(&sky).is_some() {
-            continue;
-        }
-        let (s, lz) = if measure == Measure::Zenith {
-            (
-                score(target, &sky, Measure::Zenith),
-                target.zenith.unwrap_or(f64::NAN),
-            )
-        } else {
-            let s = score(target, &sky, Measure::Relative);
-            (s, s.scale)
-        };
-        let model = if target.absolute && lz.is_finite() && lz > 0.0 {
-            Model::Cie(Cie::new(
-                n,
-                ZenithSource::Luminance(round_sig(lz, 6)),
-                CIE85_KLX,
-            )?)
-        } else {
-            Model::Cie(rel)
-        };
-        cands.push(Candidate { model, score: s });
-    }
-    let curve: Vec<(f64, f64)> = cands
-        .iter()
-        .map(|c| match &c.model {
-            Model::Cie(m) => (m.sky_type().number as f64, c.score.error),
-            _ => (f64::NAN, c.score.error),
-        })
-        .collect();
-    cands.sort_by(|a, b| a.score.error.total_cmp(&b.score.error));
-    let mut it = cands.into_iter();
-    let best = it.next().ok_or_else(|| Error::Invalid {
-        parameter: format!("CIE fit to {}", target.name),
-        value: "no valid sky type".into(),
-        expected: "a sun for which some CIE type is valid".into(),
-    })?;
-    Ok(Fit {
-        measure,
-        best,
-        runner_up: it.next(),
-        curve,
-        invalid_better: None,
-        at_edge: false,
-    })
+    fit_model(target, &Model::fit_base("cie")?, measure, search)
 }
 
-/// `v` rounded to `n` significant digits (so that specs print short and read back the same).
-pub fn round_sig(v: f64, n: i32) -> f64 {
-    if v == 0.0 || !v.is_finite() {
-        return v;
-    }
-    let p = n - 1 - v.abs().log10().floor() as i32;
-    let s = 10f64.powi(p);
-    (v * s).round() / s
-}
+pub use crate::spec::round_sig;
 
 #[cfg(test)]
 mod tests;

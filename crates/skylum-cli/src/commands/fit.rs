@@ -13,19 +13,20 @@ use clap::ValueEnum;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use skylum::angles::Sun;
 use skylum::fit::physical::AodSearch;
-use skylum::fit::{fit_cie, fit_preetham, Candidate, Fit, Measure, Search, Target};
+use skylum::fit::{fit_model, Candidate, Fit, Measure, Search, Target};
 use skylum::models::physical::Physical;
-use skylum::models::Model;
-use skylum::perez::PerezForm;
+use skylum::models::{FitLevel, FitScan, FitSearch, FitSpace, Model};
 use skylum_render::output::OutputSet;
 use std::fmt::Write as _;
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// The model to fit: preetham (T), preetham-cie (T, CIE 2003 Perez form), cie (type and
-    /// Lz), or physical (aod).
-    #[arg(long, value_enum)]
-    model: FitModel,
+    /// The model to fit, any the catalogue declares fittable (`skylum models` says what each
+    /// varies): preetham (T), preetham-cie (T, CIE 2003 Perez form), cie (type and Lz), perez
+    /// (clearness bin, Delta and Dv), hosek (T and albedo), physical (aod; see --physical-fit);
+    /// or all: each of them, ranked by the error.
+    #[arg(long, value_name = "MODEL|all", value_parser = fit_model_name)]
+    model: String,
     /// With --model physical: the atmosphere whose aod is fitted (its other parameters stay,
     /// unless freed by --physical-fit).
     #[arg(long, value_name = "SPEC", default_value = "physical")]
@@ -101,17 +102,62 @@ const PROGRESS_WORK: f64 = 4e7;
 struct TargetInfo {
     target: Target,
     note: String,
+    /// The `bad` reasons of samples left out by default as known defects of the data.
+    known_defects: Vec<String>,
     measured: Option<skylum::measured::MeasuredSky>,
     sky: Option<skylum::models::Sky>,
 }
 
-#[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
-enum FitModel {
-    Preetham,
-    PreethamCie,
-    Cie,
-    /// The physical sky's aerosol optical depth (the rest from --physical-base).
-    Physical,
+/// `--model`: a fittable model of the catalogue, or `all`.
+fn fit_model_name(s: &str) -> Result<String, String> {
+    let names = skylum::models::fittable_names();
+    if s == ALL || names.contains(&s) {
+        Ok(s.to_string())
+    } else {
+        Err(format!("expected one of {}, {ALL}", names.join(", ")))
+    }
+}
+
+/// The word of `--model all`.
+const ALL: &str = "all";
+
+/// One model to fit: its name, the model whose other parameters are held, and its space.
+struct Fitter {
+    name: &'static str,
+    base: Model,
+    space: FitSpace,
+}
+
+impl Fitter {
+    fn physical(&self) -> bool {
+        self.space.search == FitSearch::Atmosphere
+    }
+
+    fn solved_level(&self) -> bool {
+        matches!(self.space.level, FitLevel::Solved { .. })
+    }
+}
+
+/// The models of `--model` (every fittable one for `all`, in catalogue order), their bases
+/// (`--physical-base` for the physical sky) checked before any work.
+fn fitters(args: &Args, physical: Option<&Physical>) -> Result<Vec<Fitter>, CliError> {
+    let names: Vec<&'static str> = skylum::models::fittable_names()
+        .into_iter()
+        .filter(|n| args.model == ALL || *n == args.model)
+        .collect();
+    let mut out = Vec::new();
+    for name in names {
+        let base = match physical {
+            Some(p) if name == "physical" => Model::Physical(p.clone()),
+            _ => Model::fit_base(name)?,
+        };
+        let space = base
+            .info()
+            .fit
+            .ok_or_else(|| CliError::input(format!("--model {name}: not fittable")))?;
+        out.push(Fitter { name, base, space });
+    }
+    Ok(out)
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
@@ -184,9 +230,17 @@ fn targets(args: &Args) -> Result<Vec<TargetInfo>, CliError> {
                     t.excluded
                 ),
             );
+            let known_defects = sky
+                .samples
+                .iter()
+                .filter_map(|s| s.bad.as_deref())
+                .filter(|b| b.contains(skylum::measured::kider::KNOWN_DEFECT))
+                .map(String::from)
+                .collect();
             out.push(TargetInfo {
                 target: t,
                 note: notes.join("\n  "),
+                known_defects,
                 measured: Some(sky),
                 sky: None,
             });
@@ -247,6 +301,7 @@ fn targets(args: &Args) -> Result<Vec<TargetInfo>, CliError> {
         out.push(TargetInfo {
             target: t,
             note,
+            known_defects: Vec::new(),
             measured: None,
             sky: Some(sky),
         });
@@ -254,8 +309,9 @@ fn targets(args: &Args) -> Result<Vec<TargetInfo>, CliError> {
     Ok(out)
 }
 
-/// The measures to fit for a target; refuses one the target cannot take.
-fn measures_for(args: &Args, target: &Target) -> Result<Vec<Measure>, CliError> {
+/// The measures to fit for a target; refuses one the target cannot take. With a solved level
+/// (`solved`) absolute is dropped beside relative (the two coincide).
+fn measures_for(args: &Args, target: &Target, solved: bool) -> Result<Vec<Measure>, CliError> {
     let mut ms = match args.error {
         Which::Relative => vec![Measure::Relative],
         Which::Absolute => vec![Measure::Absolute],
@@ -279,58 +335,85 @@ fn measures_for(args: &Args, target: &Target) -> Result<Vec<Measure>, CliError> 
             skylum::fit::ZENITH_TOLERANCE_DEG
         )));
     }
-    ms = skylum::fit::usable_measures(target, &ms, args.model == FitModel::Cie);
+    ms = skylum::fit::usable_measures(target, &ms, solved);
     Ok(ms)
 }
 
-fn candidate_text(c: &Candidate, measure: Measure, absolute: bool) -> String {
+/// The value of `key` in a spec (for the notes on a candidate).
+fn spec_value(spec: &str, key: &str) -> Option<f64> {
+    skylum::spec::Spec::parse(spec)
+        .ok()?
+        .params
+        .iter()
+        .find(|(k, _)| k == key)
+        .and_then(|(_, v)| v.parse().ok())
+}
+
+fn candidate_text(c: &Candidate, f: &Fitter, measure: Measure, absolute: bool) -> String {
     let mut s = format!("{}  error {:.6}", c.model.spec(), c.score.error);
-    if let Model::Preetham(p) = &c.model {
-        let (lo, hi) = skylum::fit::TURBIDITY_SEARCH;
-        if p.turbidity() <= lo || p.turbidity() >= hi {
-            let _ = write!(s, "  (at the end of the search range {lo}..{hi})");
+    if f.space.search == FitSearch::Scan {
+        let continuous: Vec<_> = f
+            .space
+            .params
+            .iter()
+            .filter(|p| !p.scan.is_levels())
+            .collect();
+        let spec = c.model.spec();
+        for p in &continuous {
+            let Some(v) = spec_value(&spec, p.key) else {
+                continue;
+            };
+            if v <= p.min || v >= p.max {
+                let key = if continuous.len() > 1 {
+                    format!("{} ", p.key)
+                } else {
+                    String::new()
+                };
+                let _ = write!(
+                    s,
+                    "  ({key}at the end of the search range {}..{})",
+                    p.min, p.max
+                );
+            }
         }
-    }
-    if absolute && measure == Measure::Relative && matches!(c.model, Model::Preetham(_)) {
-        let _ = write!(s, "  (luminance scale k = {:.4})", c.score.scale);
+        if absolute && measure == Measure::Relative && f.space.level == FitLevel::Own {
+            let _ = write!(s, "  (luminance scale k = {:.4})", c.score.scale);
+        }
     }
     s
 }
 
-fn label(model: FitModel, m: Measure) -> &'static str {
-    match (model, m) {
-        (FitModel::Cie, Measure::Zenith) => "zenith-normalised (k = 1, Lz = the target's zenith)",
-        (FitModel::Cie, _) => "fit (Lz free)",
-        (_, Measure::Absolute) => "absolute (k = 1)",
-        (_, Measure::Relative) => "relative (k free)",
-        (_, Measure::Zenith) => "zenith-normalised (each sky / its zenith, k = 1)",
+fn label(f: &Fitter, m: Measure) -> String {
+    match (f.space.level, m) {
+        (FitLevel::Solved { key }, Measure::Zenith) => {
+            format!("zenith-normalised (k = 1, {key} from the target's zenith luminance)")
+        }
+        (FitLevel::Solved { key }, _) => format!("fit ({key} free)"),
+        (_, Measure::Absolute) => "absolute (k = 1)".into(),
+        (_, Measure::Relative) => "relative (k free)".into(),
+        (_, Measure::Zenith) => "zenith-normalised (each sky / its zenith, k = 1)".into(),
     }
 }
 
 /// One fit. `aod` is the physical sky's search of this target (its solves shared between the
 /// measures), present when the model is physical.
 fn fit_one(
-    args: &Args,
+    f: &Fitter,
     target: &Target,
     m: Measure,
     search: &Search<'_>,
     aod: Option<&mut AodSearch<'_>>,
-) -> Result<Fit, CliError> {
-    Ok(match (args.model, aod) {
-        (FitModel::Preetham, _) => fit_preetham(target, PerezForm::Original, m, search)?,
-        (FitModel::PreethamCie, _) => fit_preetham(target, PerezForm::Cie2003, m, search)?,
-        (FitModel::Cie, _) => fit_cie(target, m, search)?,
-        (FitModel::Physical, Some(aod)) => aod.fit(m, search)?,
-        (FitModel::Physical, None) => {
-            return Err(CliError::input("--model physical: no base atmosphere"))
-        }
-    })
+) -> Result<Fit, skylum::Error> {
+    match aod {
+        Some(aod) if f.physical() => aod.fit(m, search),
+        _ => fit_model(target, &f.base, m, search),
+    }
 }
 
 /// The base atmosphere of `--model physical` (checked before any work), and `--physical-fit`
 /// checked too.
 fn physical_base(args: &Args) -> Result<Option<Physical>, CliError> {
-    if args.model != FitModel::Physical {
+    if args.model != "physical" && args.model != ALL {
         if args.physical_fit != ["aod"] {
             return Err(CliError::input(format!(
                 "--physical-fit {}: only with --model physical",
@@ -361,20 +444,30 @@ fn physical_fit_text(args: &Args) -> String {
     for k in &args.physical_fit {
         if let Some(f) = skylum::fit::physical::free(k) {
             if f.key != "aod" {
-                keys.push(format!("{} over {}..{}", f.key, f.search.0, f.search.1));
+                keys.push(format!("{} over {}..{}", f.key, f.min, f.max));
             }
         }
     }
     keys.join(", ")
 }
 
-/// Models scored per fit, for the progress bar (the scan and a few refinements; for the
-/// physical sky, solves: its scan of 12 plus two refinements of about 9).
-fn evaluations_per_fit(model: FitModel) -> u64 {
-    match model {
-        FitModel::Cie => 16,
-        FitModel::Physical => 30,
-        _ => 60,
+/// Models scored per fit, for the progress bar (the model's estimate, [`FitSpace::evaluations`]:
+/// its scan and refinements; for the physical sky, solves).
+fn evaluations_per_fit(f: &Fitter) -> u64 {
+    f.space.evaluations()
+}
+
+/// What `--model` searches, for the text output's header.
+fn search_text(args: &Args, f: &Fitter) -> String {
+    if f.physical() {
+        format!(
+            "{} ({} searched; the rest of {})",
+            f.name,
+            physical_fit_text(args),
+            args.physical_base
+        )
+    } else {
+        format!("{} ({})", f.name, f.space.describe())
     }
 }
 
@@ -389,6 +482,8 @@ pub fn run(args: Args) -> Result<(), CliError> {
         crate::commands::check_output_file("--cut", c, &["png", "svg"])?;
     }
     let base = physical_base(&args)?;
+    let fitters = fitters(&args, base.as_ref())?;
+    let all = args.model == ALL;
     let targets = targets(&args)?;
     // Every numbered picture name too (e.g. FILE-z90.png must not be a folder).
     let many = targets.len() > 1;
@@ -401,10 +496,13 @@ pub fn run(args: Args) -> Result<(), CliError> {
             }
         }
     }
+    // A solved level makes absolute and relative one fit; with `all` both are kept (ranked).
+    let solved = !all && fitters.iter().all(Fitter::solved_level);
     let mut plan = Vec::new();
     for info in &targets {
-        plan.push(measures_for(&args, &info.target)?);
+        plan.push(measures_for(&args, &info.target, solved)?);
     }
+    let per_fit: u64 = fitters.iter().map(evaluations_per_fit).sum();
     let work: f64 = targets
         .iter()
         .zip(&plan)
@@ -414,11 +512,10 @@ pub fn run(args: Args) -> Result<(), CliError> {
                 .directions
                 .len()
                 .min(skylum::fit::SCAN_DIRECTIONS * 4) as f64;
-            n * ms.len() as f64 * evaluations_per_fit(args.model) as f64
+            n * ms.len() as f64 * per_fit as f64
         })
         .sum();
-    let total_evals: u64 =
-        plan.iter().map(|ms| ms.len() as u64).sum::<u64>() * evaluations_per_fit(args.model);
+    let total_evals: u64 = plan.iter().map(|ms| ms.len() as u64).sum::<u64>() * per_fit;
     // The physical sky solves its atmosphere per candidate (about 0.4 s each): always a bar.
     let bar = if work > PROGRESS_WORK || base.is_some() {
         let b = ProgressBar::with_draw_target(Some(total_evals), ProgressDrawTarget::stderr());
@@ -447,26 +544,33 @@ pub fn run(args: Args) -> Result<(), CliError> {
     };
     let mut text = String::new();
     let mut json = Vec::new();
+    let model_text = if all {
+        let mut t = format!(
+            "all ({}), each fitted as --model NAME fits it and ranked by the error",
+            fitters
+                .iter()
+                .map(|f| f.name)
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+        for f in &fitters {
+            let _ = write!(t, "\n  {}", search_text(&args, f));
+        }
+        t
+    } else {
+        search_text(&args, &fitters[0])
+    };
     let _ = writeln!(
         text,
-        "model: {}\nerror: E = sqrt(sum w ln^2(L / (k M)) / sum w), w = solid angle; absolute: k = 1; relative: k free (least squares in ln L); zenith: L / Lz against M / Mz, k = 1\nsearch: {}",
-        match args.model {
-            FitModel::Preetham => "preetham (T searched over 1..20)".to_string(),
-            FitModel::PreethamCie => "preetham-cie (T searched over 1..20)".to_string(),
-            FitModel::Cie => "cie (16 types, Lz by least squares in ln L)".to_string(),
-            FitModel::Physical => format!(
-                "physical ({} searched; the rest of {})",
-                physical_fit_text(&args),
-                args.physical_base
-            ),
-        },
+        "model: {model_text}\nerror: E = sqrt(sum w ln^2(L / (k M)) / sum w), w = solid angle; absolute: k = 1; relative: k free (least squares in ln L); zenith: L / Lz against M / Mz, k = 1\nsearch: {}",
         if args.allow_invalid {
             "every parameter (--allow-invalid)"
         } else {
             "valid skies only (no negative factor, diverging gradation or non-positive zenith luminance; --allow-invalid searches everywhere)"
         }
     );
-    let mut all_fits: Vec<Vec<Fit>> = Vec::new();
+    // Per target, the fit drawn by --residual-map and --cut: the last error's (best) fit.
+    let mut drawn: Vec<Option<Fit>> = Vec::new();
     let mut warnings = skylum::diagnostics::DiagnosticLog::new();
     for (info, measures) in targets.iter().zip(&plan) {
         let (target, note) = (&info.target, &info.note);
@@ -477,72 +581,73 @@ pub fn run(args: Args) -> Result<(), CliError> {
             degrees(target.sun.zenith()),
             degrees(target.sun.azimuth())
         );
-        let mut fits: Vec<Fit> = Vec::new();
         let keys: Vec<&str> = args.physical_fit.iter().map(String::as_str).collect();
-        let mut aod = match &base {
-            Some(b) => Some(AodSearch::with_free(target, b, &keys).map_err(CliError::from)?),
+        let mut aod = match fitters.iter().find(|f| f.physical()) {
+            Some(f) => match &f.base {
+                Model::Physical(b) => {
+                    Some(AodSearch::with_free(target, b, &keys).map_err(CliError::from)?)
+                }
+                _ => None,
+            },
             None => None,
         };
+        let context = |e: skylum::Error| {
+            CliError::input(format!(
+                "{e} (target {}, sun zenith {} deg)",
+                target.name,
+                degrees(target.sun.zenith())
+            ))
+        };
+        let mut fits_json = Vec::new();
+        let mut last: Option<Fit> = None;
         for &m in measures {
-            let f = fit_one(&args, target, m, &search, aod.as_mut()).map_err(|e| {
-                CliError::input(format!(
-                    "{e} (target {}, sun zenith {} deg)",
-                    target.name,
-                    degrees(target.sun.zenith())
-                ))
-            })?;
-            let _ = writeln!(text, "  {}:", label(args.model, m));
-            let _ = writeln!(
-                text,
-                "    best:      {}{}",
-                candidate_text(&f.best, m, target.absolute),
-                if f.at_edge && !args.allow_invalid && f.best.model.name().starts_with("preetham") {
-                    "  (at the edge of the searched domain)"
-                } else {
-                    ""
+            if !all {
+                let fitter = &fitters[0];
+                let f = fit_one(fitter, target, m, &search, aod.as_mut()).map_err(context)?;
+                single_text(&mut text, &args, fitter, &f, m, target.absolute);
+                if let Ok(sky) = f.best.model.sky(target.sun) {
+                    warnings.extend(sky.diagnostics());
                 }
-            );
-            match &f.runner_up {
-                Some(r) => {
-                    let _ = writeln!(
-                        text,
-                        "    runner-up: {}",
-                        candidate_text(r, m, target.absolute)
-                    );
-                }
-                None if args.model == FitModel::Physical
-                    && args.physical_fit.iter().any(|k| k != "aod") =>
-                {
-                    let _ = writeln!(
-                        text,
-                        "    runner-up: not searched ({} fitted together by coordinate descent)",
-                        physical_fit_text(&args)
-                    );
-                }
-                None => {
-                    let _ = writeln!(
-                        text,
-                        "    runner-up: none (no other local minimum of the error{})",
-                        match args.model {
-                            FitModel::Cie => "",
-                            FitModel::Physical => " over aod",
-                            _ => " over T",
-                        }
-                    );
+                fits_json.push(skylum_render::json::fit_json(&f));
+                last = Some(f);
+                continue;
+            }
+            // Every model, ranked; a model that cannot be fitted to this target says why.
+            let mut ranked: Vec<(&Fitter, Fit)> = Vec::new();
+            let mut failed: Vec<(&Fitter, String)> = Vec::new();
+            for f in &fitters {
+                match fit_one(f, target, m, &search, aod.as_mut()) {
+                    Ok(fit) => ranked.push((f, fit)),
+                    Err(e) => failed.push((f, e.to_string())),
                 }
             }
-            if let Some((c, why)) = &f.invalid_better {
+            ranked.sort_by(|a, b| a.1.best.score.error.total_cmp(&b.1.best.score.error));
+            let _ = writeln!(text, "  {}:", all_label(&fitters, m));
+            let mut entries = Vec::new();
+            for (rank, (f, fit)) in ranked.iter().enumerate() {
                 let _ = writeln!(
                     text,
-                    "    note: the invalid region would fit better: {} error {:.6} ({why}); not searched without --allow-invalid",
-                    c.model.spec(),
-                    c.score.error
+                    "    {}  {}",
+                    rank + 1,
+                    candidate_text(&fit.best, f, m, target.absolute)
                 );
+                if let Ok(sky) = fit.best.model.sky(target.sun) {
+                    warnings.extend(sky.diagnostics());
+                }
+                let mut v = skylum_render::json::fit_json(fit);
+                v["rank"] = (rank + 1).into();
+                v["model"] = f.name.into();
+                entries.push(v);
             }
-            if let Ok(sky) = f.best.model.sky(target.sun) {
-                warnings.extend(sky.diagnostics());
+            for (f, why) in &failed {
+                let _ = writeln!(text, "    -  {}: not fitted: {why}", f.name);
+                entries.push(serde_json::json!({"model": f.name, "rank": null, "error": why}));
             }
-            fits.push(f);
+            fits_json.push(serde_json::json!({
+                "measure": m.name(),
+                "ranking": entries,
+            }));
+            last = ranked.into_iter().next().map(|r| r.1);
         }
         json.push(serde_json::json!({
             "target": target.name,
@@ -550,10 +655,11 @@ pub fn run(args: Args) -> Result<(), CliError> {
             "sun_azimuth_deg": degrees(target.sun.azimuth()),
             "samples": target.directions.len(),
             "excluded": target.excluded,
+            "left_out_by_default": info.known_defects,
             "note": note,
-            "fits": fits.iter().map(skylum_render::json::fit_json).collect::<Vec<_>>(),
+            "fits": fits_json,
         }));
-        all_fits.push(fits);
+        drawn.push(last);
     }
     if let Some(b) = &bar {
         b.finish_and_clear();
@@ -562,8 +668,8 @@ pub fn run(args: Args) -> Result<(), CliError> {
     // Every picture of every target, all or nothing.
     let mut set = OutputSet::new();
     let mut written = Vec::new();
-    for (info, fits) in targets.iter().zip(&all_fits) {
-        if let Some(f) = fits.last() {
+    for (info, f) in targets.iter().zip(&drawn) {
+        if let Some(f) = f {
             pictures(&args, info, f, many, &mut set, &mut written)?;
         }
     }
@@ -572,23 +678,103 @@ pub fn run(args: Args) -> Result<(), CliError> {
     for w in written {
         crate::say!("{w}");
     }
+    let mut head = serde_json::json!({
+        "model": args.model,
+        "error": "sqrt(sum w ln^2(L/(k M)) / sum w), w = solid angle; absolute k = 1, relative k free, zenith: L/Lz against M/Mz with k = 1",
+        "allow_invalid": args.allow_invalid,
+        "targets": json,
+    });
+    if all {
+        head["models"] = fitters.iter().map(|f| f.name).collect::<Vec<_>>().into();
+    }
     let out = match args.format {
         Format::Text => text,
-        Format::Json => serde_json::to_string_pretty(&serde_json::json!({
-            "model": match args.model {
-                FitModel::Preetham => "preetham",
-                FitModel::PreethamCie => "preetham-cie",
-                FitModel::Cie => "cie",
-                FitModel::Physical => "physical",
-            },
-            "error": "sqrt(sum w ln^2(L/(k M)) / sum w), w = solid angle; absolute k = 1, relative k free, zenith: L/Lz against M/Mz with k = 1",
-            "allow_invalid": args.allow_invalid,
-            "targets": json,
-        }))
-        .expect("json")
-            + "\n",
+        Format::Json => serde_json::to_string_pretty(&head).expect("json") + "\n",
     };
     crate::commands::print(&out)
+}
+
+/// The heading of one error's ranking with `--model all`.
+fn all_label(fitters: &[Fitter], m: Measure) -> String {
+    let solved: Vec<String> = fitters
+        .iter()
+        .filter_map(|f| match f.space.level {
+            FitLevel::Solved { key } => Some(format!("{}'s {key}", f.name)),
+            FitLevel::Own => None,
+        })
+        .collect();
+    let free = if solved.is_empty() {
+        String::new()
+    } else {
+        format!("; {} by least squares", solved.join(", "))
+    };
+    match m {
+        Measure::Absolute => format!("absolute (k = 1{free}), ranked"),
+        Measure::Relative => "relative (k free), ranked".into(),
+        Measure::Zenith => "zenith-normalised (each sky / its zenith, k = 1), ranked".into(),
+    }
+}
+
+/// The text of one fit of one model: its best candidate, the runner-up, the invalid region.
+fn single_text(
+    text: &mut String,
+    args: &Args,
+    fitter: &Fitter,
+    f: &Fit,
+    m: Measure,
+    absolute: bool,
+) {
+    let _ = writeln!(text, "  {}:", label(fitter, m));
+    let _ = writeln!(
+        text,
+        "    best:      {}{}",
+        candidate_text(&f.best, fitter, m, absolute),
+        if f.at_edge && !args.allow_invalid && f.best.model.name().starts_with("preetham") {
+            "  (at the edge of the searched domain)"
+        } else {
+            ""
+        }
+    );
+    match &f.runner_up {
+        Some(r) => {
+            let _ = writeln!(
+                text,
+                "    runner-up: {}",
+                candidate_text(r, fitter, m, absolute)
+            );
+        }
+        None if fitter.physical() && args.physical_fit.iter().any(|k| k != "aod") => {
+            let _ = writeln!(
+                text,
+                "    runner-up: not searched ({} fitted together by coordinate descent)",
+                physical_fit_text(args)
+            );
+        }
+        None => {
+            let over: Vec<&str> = fitter
+                .space
+                .default_params()
+                .iter()
+                .map(|p| p.key)
+                .collect();
+            let _ = writeln!(
+                text,
+                "    runner-up: none (no other local minimum of the error{})",
+                match fitter.space.params.first().map(|p| p.scan) {
+                    Some(FitScan::Levels(_)) if over.len() == 1 => String::new(),
+                    _ => format!(" over {}", over.join(", ")),
+                }
+            );
+        }
+    }
+    if let Some((c, why)) = &f.invalid_better {
+        let _ = writeln!(
+            text,
+            "    note: the invalid region would fit better: {} error {:.6} ({why}); not searched without --allow-invalid",
+            c.model.spec(),
+            c.score.error
+        );
+    }
 }
 
 fn render_err(e: impl std::fmt::Display) -> CliError {

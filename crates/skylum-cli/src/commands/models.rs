@@ -53,6 +53,9 @@ pub fn run(args: Args) -> Result<(), CliError> {
                 for n in m.notes {
                     out.push_str(&format!("  note: {n}\n"));
                 }
+                if let Some(f) = &m.fit {
+                    out.push_str(&format!("  fit: {}\n", f.describe()));
+                }
                 out.push('\n');
             }
         }

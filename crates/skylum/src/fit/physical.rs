@@ -23,60 +23,31 @@ use crate::models::physical::{Physical, PhysicalSky};
 use crate::models::{Model, Sky};
 
 /// The interval searched.
-pub const AOD_SEARCH: (f64, f64) = (0.0, 2.0);
+pub const AOD_SEARCH: (f64, f64) = (FREE[0].min, FREE[0].max);
 /// The coarse scan.
-pub const AOD_SCAN: [f64; 12] = [
-    0.0, 0.02, 0.05, 0.08, 0.12, 0.17, 0.25, 0.35, 0.5, 0.75, 1.2, 2.0,
-];
+pub use crate::models::physical::AOD_SCAN;
 
-/// A parameter of the atmosphere a fit can free: its name in the spec, the interval searched,
-/// the coarse scan of the first round, and the tolerance of the golden-section search.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Free {
-    /// The spec key ([`Physical::with_param`]).
-    pub key: &'static str,
-    /// The interval searched.
-    pub search: (f64, f64),
-    /// The coarse scan.
-    pub scan: &'static [f64],
-    /// Golden-section tolerance.
-    pub tolerance: f64,
-}
+/// A parameter of the atmosphere a fit can free: its spec key, the interval searched, the
+/// coarse scan of the first round, and the tolerance of the golden-section search (declared by
+/// the model, [`crate::models::physical::FIT`]).
+pub type Free = crate::models::FitParam;
 
-/// The parameters `fit` can free. `aod` is always among them; the others are held at the base
-/// atmosphere's values unless freed. The intervals are those of clear skies (AERONET climatology:
-/// Angstrom exponent 0..2.5, single-scattering albedo 0.6..1; ground albedo in the visible 0..0.5),
-/// narrower than the valid ranges of [`Physical::new`].
-pub const FREE: [Free; 4] = [
-    Free {
-        key: "aod",
-        search: AOD_SEARCH,
-        scan: &AOD_SCAN,
-        tolerance: 1e-3,
-    },
-    Free {
-        key: "alpha",
-        search: (0.0, 2.5),
-        scan: &[0.0, 0.5, 1.0, 1.5, 2.0, 2.5],
-        tolerance: 5e-3,
-    },
-    Free {
-        key: "ssa",
-        search: (0.6, 1.0),
-        scan: &[0.6, 0.7, 0.8, 0.9, 1.0],
-        tolerance: 2e-3,
-    },
-    Free {
-        key: "albedo",
-        search: (0.0, 0.5),
-        scan: &[0.0, 0.05, 0.1, 0.2, 0.35, 0.5],
-        tolerance: 2e-3,
-    },
-];
+/// The parameters `fit` can free, as the physical sky's file declares them. `aod` is always
+/// among them; the others are held at the base atmosphere's values unless freed.
+pub const FREE: &[Free] = crate::models::physical::FIT.params;
 
 /// The entry of [`FREE`] named `key`.
 pub fn free(key: &str) -> Option<&'static Free> {
     FREE.iter().find(|f| f.key == key)
+}
+
+/// The coarse scan of a parameter of [`FREE`].
+fn scan_of(p: &Free) -> &'static [f64] {
+    match p.scan {
+        crate::models::FitScan::Points(s) | crate::models::FitScan::Levels(s) => s,
+        // The physical sky declares its scans as points.
+        crate::models::FitScan::Step { .. } => &[],
+    }
 }
 
 /// Rounds of the coordinate descent at most.
@@ -313,11 +284,12 @@ impl AodSearch<'_> {
             return Ok(at.clone());
         };
         let m = m.clone();
-        let v = m.param(p.key).unwrap_or(p.search.0);
-        let (lo, hi) = p.search;
+        let v = m.param(p.key).unwrap_or(p.min);
+        let (lo, hi) = (p.min, p.max);
+        let scan = scan_of(p);
         let bracket = if first {
             let mut best = (at.score.error, None::<usize>);
-            for (k, &x) in p.scan.iter().enumerate() {
+            for (k, &x) in scan.iter().enumerate() {
                 let c = self.candidate_at(&m, p.key, x, measure, search)?;
                 if p.key == "aod" {
                     curve.push((x, c.score.error));
@@ -327,13 +299,10 @@ impl AodSearch<'_> {
                 }
             }
             match best.1 {
-                Some(k) => (
-                    p.scan[k.saturating_sub(1)],
-                    p.scan[(k + 1).min(p.scan.len() - 1)],
-                ),
+                Some(k) => (scan[k.saturating_sub(1)], scan[(k + 1).min(scan.len() - 1)]),
                 // The held value beats every scan point: search around it.
                 None => {
-                    let step = (hi - lo) / (p.scan.len() - 1) as f64;
+                    let step = (hi - lo) / (scan.len() - 1) as f64;
                     ((v - step).max(lo), (v + step).min(hi))
                 }
             }
@@ -377,9 +346,9 @@ impl AodSearch<'_> {
         let mut t_max: f64 = 4.0;
         for ((p, x), dx) in self.free.iter().zip(&to).zip(&d) {
             if *dx > 0.0 {
-                t_max = t_max.min(1.0 + (p.search.1 - x) / dx);
+                t_max = t_max.min(1.0 + (p.max - x) / dx);
             } else if *dx < 0.0 {
-                t_max = t_max.min(1.0 + (p.search.0 - x) / dx);
+                t_max = t_max.min(1.0 + (p.min - x) / dx);
             }
         }
         if t_max <= 1.0 {
@@ -389,7 +358,7 @@ impl AodSearch<'_> {
         let point = |t: f64| -> Result<Physical, Error> {
             let mut m = m0.clone();
             for ((p, x0), dx) in free.iter().zip(from).zip(&d) {
-                let v = (x0 + t * dx).clamp(p.search.0, p.search.1);
+                let v = (x0 + t * dx).clamp(p.min, p.max);
                 m = m.with_param(p.key, (v * 1e4).round() / 1e4)?;
             }
             Ok(m)
@@ -441,7 +410,7 @@ impl AodSearch<'_> {
         let at_edge = match &best.model {
             Model::Physical(m) => self.free.iter().any(|p| {
                 let v = m.param(p.key).unwrap_or(f64::NAN);
-                v <= p.search.0 || v >= p.search.1
+                v <= p.min || v >= p.max
             }),
             _ => false,
         };

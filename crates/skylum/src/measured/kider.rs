@@ -98,6 +98,19 @@ pub enum AzimuthOffset {
     Peak,
 }
 
+/// Samples (indices as in the file names) that are systematically wrong in every Kider et al.
+/// 2014 capture: sample 0, due north near the horizon, reads far from its neighbours at the
+/// same elevation in every capture (Bruneton, *A Qualitative and Quantitative Evaluation of 8
+/// Clear Sky Models*, IEEE TVCG 2017, and its clear-sky-models code, replace it by the mean of
+/// those two neighbours). The front ends leave these out by default
+/// ([`KiderOptions::known_defects`]).
+pub const KNOWN_BAD_SAMPLES: &[usize] = &[0];
+
+/// Why a sample of [`KNOWN_BAD_SAMPLES`] is left out (the start of its `bad` reason).
+pub const KNOWN_DEFECT: &str = "left out by default: a known defect of the Kider et al. 2014 \
+                                captures (north, near the horizon, systematically wrong; \
+                                Bruneton 2017 replaces it by its neighbours)";
+
 /// Options of the Kider reader.
 #[derive(Debug, Clone)]
 pub struct KiderOptions {
@@ -105,6 +118,10 @@ pub struct KiderOptions {
     pub azimuth: KiderAzimuth,
     /// Indices (as in the file names) of samples to flag bad (e.g. sample 0, which reads low).
     pub bad_samples: Vec<usize>,
+    /// Flag the samples of [`KNOWN_BAD_SAMPLES`] bad too (with [`KNOWN_DEFECT`] as the reason,
+    /// and a note saying so). Off in [`KiderOptions::default`]: the reader gives the capture as
+    /// it is; the command line and Python turn it on unless asked to keep every sample.
+    pub known_defects: bool,
     /// The place (default [`CORNELL`]).
     pub site: Site,
     /// UTC offset of the capture names' local time, seconds (default [`EDT_OFFSET_S`]).
@@ -122,6 +139,7 @@ impl Default for KiderOptions {
         Self {
             azimuth: KiderAzimuth::default(),
             bad_samples: Vec::new(),
+            known_defects: false,
             site: CORNELL,
             utc_offset_s: EDT_OFFSET_S,
             sun: None,

@@ -40,7 +40,10 @@ pub mod sun;
 #[cfg(test)]
 mod tests;
 
-use super::{Domain, ModelInfo, ParamInfo, Spectra};
+use super::{
+    Domain, FitLevel, FitParam, FitScan, FitSearch, FitSpace, ModelInfo, ParamInfo, Spectra,
+    ZenithLevel,
+};
 use crate::angles::{SkyDirection, Sun};
 use crate::diagnostics::{Diagnostic, DiagnosticKind};
 use crate::error::{Error, Range};
@@ -484,6 +487,43 @@ pub const INFO: ModelInfo = ModelInfo {
         source: "the spectral dataset of the reference implementation (11 bands, 320..=720 nm \
                  in 40 nm), linear between bands",
     }),
+    fit: Some(HOSEK_FIT),
+};
+
+/// What `fit` varies: turbidity and ground albedo over the whole of the data's fitted range
+/// (T 1..10, albedo 0..1; the model is linear in albedo between its two datasets and piecewise
+/// linear in T between integers, so a scan every 0.5 in T and 0.1 in albedo brackets every
+/// minimum of a smooth target), refined by Nelder-Mead ([`crate::fit::fit_model`]); the level
+/// is the model's own radiance (683 lm/W x Y).
+const HOSEK_FIT: FitSpace = FitSpace {
+    params: &[
+        FitParam {
+            key: "T",
+            min: 1.0,
+            max: 10.0,
+            scan: FitScan::Step {
+                step: 0.5,
+                log: false,
+            },
+            tolerance: 1e-4,
+            note: "turbidity over the data's fitted range",
+        },
+        FitParam {
+            key: "albedo",
+            min: 0.0,
+            max: 1.0,
+            scan: FitScan::Step {
+                step: 0.1,
+                log: false,
+            },
+            tolerance: 1e-4,
+            note: "ground albedo over the data's range",
+        },
+    ],
+    default_free: 2,
+    level: FitLevel::Own,
+    search: FitSearch::Scan,
+    base: "hosek:T=3,albedo=0.1",
 };
 
 impl super::ModelKind for Hosek {
@@ -504,6 +544,11 @@ impl super::ModelKind for Hosek {
 
     fn at(&self, sun: Sun) -> Result<HosekSky, Error> {
         Hosek::at(self, sun)
+    }
+
+    /// `T` and `albedo` replaced; the dataset kept.
+    fn fitted(&self, values: &[f64], _level: Option<ZenithLevel>) -> Result<Self, Error> {
+        Hosek::with_data(values[0], values[1], self.data)
     }
 }
 

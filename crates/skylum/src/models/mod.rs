@@ -16,7 +16,9 @@
 
 mod info;
 
-pub use info::{Domain, ModelInfo, ParamInfo, Slider, Spectra};
+pub use info::{
+    Domain, FitLevel, FitParam, FitScan, FitSearch, FitSpace, ModelInfo, ParamInfo, Slider, Spectra,
+};
 
 use crate::angles::{SkyDirection, Sun};
 use crate::colour::{Spectrum, White};
@@ -44,6 +46,21 @@ pub(crate) trait ModelKind: Sized {
     fn spec(&self) -> String;
     /// Its sky for `sun`.
     fn at(&self, sun: Sun) -> Result<Self::Sky, Error>;
+    /// This model with the parameters of its [`FitSpace`] (`INFOS`' `fit`) set to `values`
+    /// (one per entry of its `params`, in order; the model's other parameters kept), and with
+    /// the absolute level `level` where its level is [`FitLevel::Solved`] (`None`: relative
+    /// only). Refuses values outside the parameters' valid ranges, naming them.
+    fn fitted(&self, values: &[f64], level: Option<ZenithLevel>) -> Result<Self, Error>;
+}
+
+/// An absolute level found by a fit ([`FitLevel::Solved`]): the zenith luminance that scales
+/// the model's relative distribution at this sun.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ZenithLevel {
+    /// Zenith luminance, cd/m^2.
+    pub luminance: f64,
+    /// The sun it holds for.
+    pub sun: Sun,
 }
 
 /// What a model's file implements for its sky (the sun fixed). The defaults are the answers of
@@ -155,6 +172,39 @@ macro_rules! models {
         }
 
         impl Model {
+            /// This model with its fitted parameters set ([`ModelKind::fitted`]: `values` one
+            /// per parameter of its [`FitSpace`], in order; `level` the zenith luminance where
+            /// the level is solved).
+            ///
+            /// ```
+            /// use skylum::models::Model;
+            /// let m = Model::parse("hosek:T=3,albedo=0.1,data=rgb")?;
+            /// assert_eq!(m.fitted(&[4.5, 0.3], None)?.spec(), "hosek:T=4.5,albedo=0.3,data=rgb");
+            /// assert!(m.fitted(&[11.0, 0.3], None).unwrap_err().to_string().contains("hosek:T"));
+            /// # Ok::<(), skylum::Error>(())
+            /// ```
+            pub fn fitted(&self, values: &[f64], level: Option<ZenithLevel>) -> Result<Model, Error> {
+                let space = self.info().fit.ok_or_else(|| Error::Invalid {
+                    parameter: "fit model".into(),
+                    value: self.name().into(),
+                    expected: format!("a model fit can vary ({})", fittable_names().join(", ")),
+                })?;
+                if values.len() != space.params.len() {
+                    return Err(Error::Invalid {
+                        parameter: format!("{} fitted values", self.name()),
+                        value: values.len().to_string(),
+                        expected: format!(
+                            "{} ({})",
+                            space.params.len(),
+                            space.params.iter().map(|p| p.key).collect::<Vec<_>>().join(", ")
+                        ),
+                    });
+                }
+                match self {
+                    $( $(#[cfg($cfg)])? Model::$model(m) => Ok(Model::$model(ModelKind::fitted(m, values, level)?)), )*
+                }
+            }
+
             /// The sky for one sun.
             pub fn sky(&self, sun: Sun) -> Result<Sky, Error> {
                 match self {
@@ -204,6 +254,21 @@ fn info_named(name: &str) -> &'static ModelInfo {
 /// The names of all models.
 pub fn names() -> Vec<&'static str> {
     catalogue().iter().map(|m| m.name).collect()
+}
+
+/// The names of the models `fit` can vary (those with a [`ModelInfo::fit`]), in catalogue
+/// order.
+///
+/// ```
+/// let names = skylum::models::fittable_names();
+/// assert!(names.contains(&"cie") && names.contains(&"perez"));
+/// ```
+pub fn fittable_names() -> Vec<&'static str> {
+    catalogue()
+        .iter()
+        .filter(|m| m.fit.is_some())
+        .map(|m| m.name)
+        .collect()
 }
 
 impl Model {
@@ -256,6 +321,30 @@ impl Model {
     /// The model's description.
     pub fn info(&self) -> &'static ModelInfo {
         info_named(self.name())
+    }
+
+    /// The model `fit --model NAME` starts from: the base spec of NAME's [`FitSpace`] (whose
+    /// other parameters the fit holds). An error names the fittable models.
+    ///
+    /// ```
+    /// use skylum::models::Model;
+    /// assert_eq!(Model::fit_base("cie")?.name(), "cie");
+    /// assert!(Model::fit_base("sun").unwrap_err().to_string().contains("perez"));
+    /// # Ok::<(), skylum::Error>(())
+    /// ```
+    pub fn fit_base(name: &str) -> Result<Model, Error> {
+        match catalogue()
+            .iter()
+            .find(|m| m.name == name)
+            .and_then(|m| m.fit)
+        {
+            Some(space) => Model::parse(space.base),
+            None => Err(Error::Invalid {
+                parameter: "fit model".into(),
+                value: name.into(),
+                expected: format!("one of {}", fittable_names().join(", ")),
+            }),
+        }
     }
 }
 

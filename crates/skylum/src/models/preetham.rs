@@ -14,7 +14,10 @@
 //! Units: the paper writes zenith luminance in kcd/m^2; skylum converts once, in
 //! [`Preetham::zenith_luminance`], and speaks cd/m^2 everywhere else.
 
-use super::{Domain, ModelInfo, ModelKind, ParamInfo, SkyKind, Slider, Spectra};
+use super::{
+    Domain, FitLevel, FitParam, FitScan, FitSearch, FitSpace, ModelInfo, ModelKind, ParamInfo,
+    SkyKind, Slider, Spectra, ZenithLevel,
+};
 use crate::bulk::BulkSample;
 use crate::kernel::perez::{Gradation, Indicatrix};
 use crate::kernel::{BulkVisitor, Kernel};
@@ -517,6 +520,33 @@ const PREETHAM_NOTES: &[&str] = &[
     "sun zenith 0..=90 deg; view zenith 0..=90 deg",
 ];
 
+/// What `fit` varies: the turbidity over 1..20 (the model's valid range), by a scan every 0.25
+/// and golden section to 1e-5 ([`crate::fit::fit_family`]); the level is the model's own zenith
+/// luminance (Preetham et al. 1999 appendix A.2).
+pub const TURBIDITY_FIT: FitParam = FitParam {
+    key: "T",
+    min: 1.0,
+    max: 20.0,
+    scan: FitScan::Step {
+        step: 0.25,
+        log: false,
+    },
+    tolerance: 1e-5,
+    note: "turbidity over the model's valid range",
+};
+
+const PREETHAM_FIT_PARAMS: &[FitParam] = &[TURBIDITY_FIT];
+
+const fn preetham_fit(base: &'static str) -> FitSpace {
+    FitSpace {
+        params: PREETHAM_FIT_PARAMS,
+        default_free: 1,
+        level: FitLevel::Own,
+        search: FitSearch::Scan,
+        base,
+    }
+}
+
 /// This model in the catalogue ([`crate::models::catalogue`]).
 pub const INFO: ModelInfo = ModelInfo {
     name: "preetham",
@@ -528,6 +558,7 @@ pub const INFO: ModelInfo = ModelInfo {
     params: PREETHAM_PARAMS,
     notes: PREETHAM_NOTES,
     spectra: Some(DAYLIGHT_BASIS_SPECTRA),
+    fit: Some(preetham_fit("preetham:T=3")),
 };
 
 /// The review's variant, eq. (5), in the catalogue ([`crate::models::catalogue`]).
@@ -542,6 +573,7 @@ pub const INFO_CIE: ModelInfo = ModelInfo {
     params: PREETHAM_PARAMS,
     notes: PREETHAM_NOTES,
     spectra: Some(DAYLIGHT_BASIS_SPECTRA),
+    fit: Some(preetham_fit("preetham-cie:T=3")),
 };
 
 impl ModelKind for Preetham {
@@ -567,6 +599,11 @@ impl ModelKind for Preetham {
 
     fn at(&self, sun: Sun) -> Result<PreethamSky, Error> {
         Ok(Preetham::at(self, sun))
+    }
+
+    /// `T` replaced; the coefficient set and the form kept.
+    fn fitted(&self, values: &[f64], _level: Option<ZenithLevel>) -> Result<Self, Error> {
+        Preetham::new(values[0], self.set, self.form)
     }
 }
 

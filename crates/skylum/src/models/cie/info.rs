@@ -168,4 +168,24 @@ pub const INFO: ModelInfo = ModelInfo {
     params: CIE_PARAMS,
     notes: CIE_NOTES,
     spectra: None,
+    fit: Some(CIE_FIT),
+};
+
+/// The 16 types, each one level; for each the zenith luminance `Lz` by least squares in `ln L`
+/// (the relative error's scale `k`, module documentation of [`crate::fit`]).
+const CIE_FIT: FitSpace = FitSpace {
+    params: &[FitParam {
+        key: "type",
+        min: 1.0,
+        max: 16.0,
+        scan: FitScan::Levels(&[
+            1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0, 10.0, 11.0, 12.0, 13.0, 14.0, 15.0, 16.0,
+        ]),
+        tolerance: 0.0,
+        note: "the 16 standard general skies",
+    }],
+    default_free: 1,
+    level: FitLevel::Solved { key: "Lz" },
+    search: FitSearch::Scan,
+    base: "cie:type=1",
 };

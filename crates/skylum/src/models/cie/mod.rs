@@ -29,7 +29,10 @@ mod info;
 
 pub use info::INFO;
 
-use super::{Domain, ModelInfo, ModelKind, ParamInfo, SkyKind, Slider};
+use super::{
+    Domain, FitLevel, FitParam, FitScan, FitSearch, FitSpace, ModelInfo, ModelKind, ParamInfo,
+    SkyKind, Slider, ZenithLevel,
+};
 use crate::bulk::BulkSample;
 use crate::kernel::perez::PerezLuminance;
 use crate::kernel::{BulkVisitor, Kernel};
@@ -712,6 +715,24 @@ impl ModelKind for Cie {
 
     fn at(&self, sun: Sun) -> Result<CieSky, Error> {
         Ok(Cie::at(self, sun))
+    }
+
+    /// The type replaced; the zenith luminance `level` (to 6 significant digits, so that the
+    /// spec reads back the same) or relative only; the solar constant kept.
+    fn fitted(&self, values: &[f64], level: Option<ZenithLevel>) -> Result<Self, Error> {
+        let n = values[0];
+        if !(1.0..=16.0).contains(&n) || n.fract() != 0.0 {
+            return Err(Error::Invalid {
+                parameter: "cie:type".into(),
+                value: spec_number(n),
+                expected: "an integer 1..=16".into(),
+            });
+        }
+        let zenith = match level {
+            Some(l) => ZenithSource::Luminance(crate::spec::round_sig(l.luminance, 6)),
+            None => ZenithSource::Relative,
+        };
+        Cie::new(n as u8, zenith, self.solar_constant_klx)
     }
 }
 

@@ -235,4 +235,40 @@ pub const INFO: ModelInfo = ModelInfo {
     params: PEREZ_PARAMS,
     notes: PEREZ_NOTES,
     spectra: None,
+    fit: Some(PEREZ_FIT),
+};
+
+/// What `fit` varies: the clearness bin and the brightness, with the level `Dv` by least
+/// squares. The coefficients depend on `epsilon` only through its bin (Perez et al. 1993
+/// table 1; [`coefficients`]), so `epsilon` is discrete: one level per bin, named by the bin's
+/// lower bound. `Delta` is searched over 0.01..0.6, the range Radiance gendaylit accepts
+/// ([`TYPICAL_DELTA`]), on a log scan (the coefficients are linear in `Delta` but bin 1's `c`,
+/// `d` are exponential in it, and the gradation turns invalid at small `Delta` in bins 3-6).
+const PEREZ_FIT: FitSpace = FitSpace {
+    params: &[
+        FitParam {
+            key: "epsilon",
+            min: 1.0,
+            max: 6.2,
+            scan: FitScan::Levels(&[1.0, 1.065, 1.230, 1.500, 1.950, 2.800, 4.500, 6.200]),
+            tolerance: 0.0,
+            note: "sky clearness: one level per bin of Perez et al. 1993 table 1, named by its \
+                   lower bound (within a bin the distribution does not depend on epsilon)",
+        },
+        FitParam {
+            key: "delta",
+            min: TYPICAL_DELTA.0,
+            max: TYPICAL_DELTA.1,
+            scan: FitScan::Step {
+                step: 0.05,
+                log: true,
+            },
+            tolerance: 1e-4,
+            note: "sky brightness over the range Radiance gendaylit accepts",
+        },
+    ],
+    default_free: 2,
+    level: FitLevel::Solved { key: "Dv" },
+    search: FitSearch::Scan,
+    base: "perez:epsilon=1,delta=0.1",
 };

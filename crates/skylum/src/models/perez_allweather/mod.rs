@@ -51,7 +51,10 @@ use crate::error::{Error, Range};
 use crate::integrate::Quadrature;
 use crate::kernel::perez::PerezLuminance;
 use crate::kernel::BulkVisitor;
-use crate::models::{Domain, ModelInfo, ModelKind, ParamInfo, SkyKind, Slider};
+use crate::models::{
+    Domain, FitLevel, FitParam, FitScan, FitSearch, FitSpace, ModelInfo, ModelKind, ParamInfo,
+    SkyKind, Slider, ZenithLevel,
+};
 use crate::perez::{PerezCoefficients, PerezForm, PerezFunction};
 use crate::sample::SkySample;
 use crate::spec::SpecParams;
@@ -785,6 +788,36 @@ impl ModelKind for PerezAllWeather {
 
     fn at(&self, sun: Sun) -> Result<PerezAllWeatherSky, Error> {
         Ok(PerezAllWeather::at(self, sun))
+    }
+
+    /// The sky indices `epsilon`, `Delta` (whatever conditions the base had); the clamps kept;
+    /// with a level, `Dv` = the zenith luminance times the distribution's integral
+    /// `int (L / Lz) cos zeta d omega` at the level's sun, to 6 significant digits.
+    fn fitted(&self, values: &[f64], level: Option<ZenithLevel>) -> Result<Self, Error> {
+        let (epsilon, delta) = (values[0], values[1]);
+        let relative = PerezAllWeather::new(
+            Conditions::Indices {
+                epsilon,
+                delta,
+                dv: None,
+            },
+            self.clamps,
+        )?;
+        let Some(l) = level else {
+            return Ok(relative);
+        };
+        let integral = relative
+            .at(l.sun)
+            .relative_illuminance_integral(&Quadrature::default());
+        let dv = crate::spec::round_sig(l.luminance * integral, 6);
+        PerezAllWeather::new(
+            Conditions::Indices {
+                epsilon,
+                delta,
+                dv: Some(dv),
+            },
+            self.clamps,
+        )
     }
 }
 

@@ -194,6 +194,61 @@ pub const INFO: crate::models::ModelInfo = crate::models::ModelInfo {
     params: PARAMS,
     notes: NOTES,
     spectra: Some(SPECTRA),
+    fit: Some(FIT),
+};
+
+/// The coarse scan of the aerosol optical depth: denser at small depths, where clear skies
+/// lie and the sky changes fastest with it.
+pub const AOD_SCAN: [f64; 12] = [
+    0.0, 0.02, 0.05, 0.08, 0.12, 0.17, 0.25, 0.35, 0.5, 0.75, 1.2, 2.0,
+];
+
+/// What `fit` may vary: the aerosol optical depth at 550 nm (free by default), and on request
+/// the Angstrom exponent, the single-scattering albedo and the ground albedo. The intervals are
+/// those of clear skies (AERONET climatology: Angstrom exponent 0..2.5, single-scattering albedo
+/// 0.6..1; ground albedo in the visible 0..0.5), narrower than the valid ranges of
+/// [`Physical::new`]. Each point solves the atmosphere (about 0.4 s of CPU), so the search is
+/// the physical sky's own ([`crate::fit::physical::AodSearch`]); the level is the model's own
+/// (the sun's extraterrestrial spectrum).
+pub const FIT: crate::models::FitSpace = crate::models::FitSpace {
+    params: &[
+        crate::models::FitParam {
+            key: "aod",
+            min: 0.0,
+            max: 2.0,
+            scan: crate::models::FitScan::Points(&AOD_SCAN),
+            tolerance: 1e-3,
+            note: "aerosol optical depth at 550 nm",
+        },
+        crate::models::FitParam {
+            key: "alpha",
+            min: 0.0,
+            max: 2.5,
+            scan: crate::models::FitScan::Points(&[0.0, 0.5, 1.0, 1.5, 2.0, 2.5]),
+            tolerance: 5e-3,
+            note: "Angstrom exponent",
+        },
+        crate::models::FitParam {
+            key: "ssa",
+            min: 0.6,
+            max: 1.0,
+            scan: crate::models::FitScan::Points(&[0.6, 0.7, 0.8, 0.9, 1.0]),
+            tolerance: 2e-3,
+            note: "aerosol single-scattering albedo",
+        },
+        crate::models::FitParam {
+            key: "albedo",
+            min: 0.0,
+            max: 0.5,
+            scan: crate::models::FitScan::Points(&[0.0, 0.05, 0.1, 0.2, 0.35, 0.5]),
+            tolerance: 2e-3,
+            note: "ground albedo",
+        },
+    ],
+    default_free: 1,
+    level: crate::models::FitLevel::Own,
+    search: crate::models::FitSearch::Atmosphere,
+    base: "physical",
 };
 
 /// The physical sky's spectra: its own bands, [`atmosphere::BANDS`].

@@ -776,6 +776,20 @@ impl super::ModelKind for Physical {
     fn at(&self, sun: Sun) -> Result<PhysicalSky, Error> {
         Ok(Physical::at(self, sun))
     }
+
+    /// `aod`, `alpha`, `ssa` and `albedo` ([`FIT`]) set by [`Physical::with_param`]; the rest of
+    /// the atmosphere kept.
+    fn fitted(
+        &self,
+        values: &[f64],
+        _level: Option<super::ZenithLevel>,
+    ) -> Result<Self, Error> {
+        let mut m = self.clone();
+        for (p, &v) in FIT.params.iter().zip(values) {
+            m = m.with_param(p.key, v)?;
+        }
+        Ok(m)
+    }
 }
 
 impl super::SkyKind for PhysicalSky {
