@@ -86,7 +86,8 @@ impl NativeMeasured {
 /// Reads a measured scan (CSV file or Kider et al. 2014 capture directory) through
 /// `skylum_render::measured_io`, as the command line does.
 #[pyfunction]
-#[pyo3(signature = (path, kider_azimuth="ccw", kider_azimuth_offset=None, bad=vec![], sun_zenith=None, sun_azimuth=None, sun_algorithm="spa"))]
+#[pyo3(signature = (path, kider_azimuth="ccw", kider_azimuth_offset=None, bad=vec![], sun_zenith=None, sun_azimuth=None, sun_algorithm="spa", keep_known_defects=false))]
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn _read_measured(
     path: &str,
     kider_azimuth: &str,
@@ -95,6 +96,7 @@ pub(crate) fn _read_measured(
     sun_zenith: Option<f64>,
     sun_azimuth: Option<f64>,
     sun_algorithm: &str,
+    keep_known_defects: bool,
 ) -> PyResult<NativeMeasured> {
     let counter_clockwise = match kider_azimuth.to_ascii_lowercase().as_str() {
         "ccw" => true,
@@ -131,6 +133,7 @@ pub(crate) fn _read_measured(
             offset,
         },
         bad,
+        keep_known_defects,
         sun,
         algorithm: parse_algorithm(sun_algorithm)?,
     };
@@ -256,7 +259,22 @@ pub(crate) fn candidate(py: Python<'_>, c: &Candidate) -> PyResult<Py<PyAny>> {
     Ok(d.into_any().unbind())
 }
 
-/// Fits `model` (preetham, preetham-cie or cie) to a target with one error measure; with
+/// The error measure named `measure`.
+fn measure_of(measure: &str) -> PyResult<Measure> {
+    Ok(match measure {
+        "relative" => Measure::Relative,
+        "absolute" => Measure::Absolute,
+        "zenith" => Measure::Zenith,
+        other => {
+            return Err(value_error(format!(
+                "error {other}: expected relative, absolute or zenith"
+            )))
+        }
+    })
+}
+
+/// Fits `model` (any model the catalogue declares fittable, [`skylum::models::fittable_names`],
+/// from its fit base, as `skylum fit --model MODEL`) to a target with one error measure; with
 /// `allow_invalid` also over parameters whose sky is invalid (as `skylum fit --allow-invalid`).
 #[pyfunction]
 #[pyo3(signature = (model, target, measure, allow_invalid=false))]
@@ -267,16 +285,7 @@ pub(crate) fn _fit(
     measure: &str,
     allow_invalid: bool,
 ) -> PyResult<Py<PyAny>> {
-    let measure = match measure {
-        "relative" => Measure::Relative,
-        "absolute" => Measure::Absolute,
-        "zenith" => Measure::Zenith,
-        other => {
-            return Err(value_error(format!(
-                "error {other}: expected relative, absolute or zenith"
-            )))
-        }
-    };
+    let measure = measure_of(measure)?;
     let search = Search {
         allow_invalid,
         on_evaluation: None,
@@ -288,16 +297,14 @@ pub(crate) fn _fit(
             t.name
         )));
     }
+    let base = Model::fit_base(model).map_err(|_| {
+        value_error(format!(
+            "model {model}: expected one of {}, all",
+            skylum::models::fittable_names().join(", ")
+        ))
+    })?;
     let f = py
-        .detach(|| match model {
-            "preetham" => Ok(fit_preetham(t, PerezForm::Original, measure, &search)),
-            "preetham-cie" => Ok(fit_preetham(t, PerezForm::Cie2003, measure, &search)),
-            "cie" => Ok(fit_cie(t, measure, &search)),
-            other => Err(format!(
-                "model {other}: expected preetham, preetham-cie or cie"
-            )),
-        })
-        .map_err(value_error)?
+        .detach(|| fit_model(t, &base, measure, &search))
         .map_err(value_error)?;
     let mut log = DiagnosticLog::new();
     if let Ok(sky) = f.best.model.sky(t.sun) {

@@ -1198,8 +1198,11 @@
       invalidate(...SUN_DEPENDENT);
     });
     const fb = $("#fit-buttons");
-    for (const model of ["preetham", "preetham-cie", "cie", "physical"]) {
-      const b = el("button", { type: "button", text: model, title: `fit ${model} to the capture (as skylum fit)` });
+    // The models the catalogue declares fittable (its `fit` entries), and all of them ranked.
+    const fittable = catalogue.filter((m) => m.fit).map((m) => m.name);
+    for (const model of [...fittable, "all"]) {
+      const title = model === "all" ? "fit every model to the capture and rank them (as skylum fit --model all; the physical sky takes tens of seconds)" : `fit ${model} to the capture (as skylum fit)`;
+      const b = el("button", { type: "button", text: model, title });
       b.addEventListener("click", () => fit(model, b));
       fb.append(b);
     }
@@ -1224,6 +1227,18 @@
       const cand = (c) => (c ? `${c.spec}  (error ${nice(c.error, 4)}${c.scale !== undefined && c.scale !== null && c.scale !== 1 ? `, k ${nice(c.scale, 4)}` : ""})` : "—");
       let best = null;
       for (const f of fits) {
+        if (f.ranking) {
+          // `all`: one line per model in rank order.
+          const ol = el("ol", { class: "fit-ranking" });
+          for (const e of f.ranking) {
+            if (e.best) {
+              best ??= e.best.spec;
+              ol.append(el("li", {}, el("span", { class: "fspec", text: e.best.spec }), ` error ${nice(e.best.error, 4)}`));
+            } else ol.append(el("li", { class: "err", text: `${e.model}: ${e.error ?? "not fitted"}` }));
+          }
+          dl.append(el("dt", { text: f.measure }), el("dd", {}, ol));
+          continue;
+        }
         best ??= f.best?.spec;
         dl.append(el("dt", { text: f.measure }), el("dd", {}, el("span", { class: "fspec", text: f.best?.spec ?? "?" }), ` error ${nice(f.best?.error, 4)}${f.best?.scale !== undefined && f.best?.scale !== null && f.measure !== "absolute" ? `, k ${nice(f.best.scale, 4)}` : ""}`));
         if (f.runner_up) dl.append(el("dt", { text: "runner-up" }), el("dd", { text: cand(f.runner_up) }));

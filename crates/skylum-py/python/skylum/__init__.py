@@ -55,6 +55,7 @@ __all__ = [
     "sun",
     "compare",
     "fit",
+    "fittable_models",
     "read_measured",
     "envmap",
     "figures",
@@ -390,9 +391,19 @@ def models() -> List[dict]:
     ``default``, ``valid``, ``description``, and typed: ``domain``, a dict with ``kind``
     ``"number"`` (``min``, ``min_open``, ``max``, ``max_open``, ``integer``) or ``"choice"``
     (``choices``); ``slider``, the range a form's slider should span, or ``None``; ``required``),
-    ``notes`` and ``spectra`` (``None``, or a dict
-    with ``first_nm``, ``last_nm`` and ``source`` for models with spectra of their own)."""
+    ``notes``, ``spectra`` (``None``, or a dict
+    with ``first_nm``, ``last_nm`` and ``source`` for models with spectra of their own) and
+    ``fit`` (``None`` for a model :func:`fit` does not take, else what it varies: ``params``,
+    dicts with ``key``, ``min``, ``max``, ``scan``, ``tolerance``, ``note``, ``free``; ``level``,
+    ``{"kind": "own"}`` or ``{"kind": "solved", "key": ...}``; ``search``; ``base``, the spec whose
+    other parameters are held)."""
     return _json.loads(_skylum._models())
+
+
+def fittable_models() -> List[str]:
+    """The names of the models :func:`fit` takes (those of :func:`models` with a ``fit``), in
+    catalogue order: what ``fit(model="all")`` fits."""
+    return [m["name"] for m in models() if m.get("fit")]
 
 
 @_dataclass(frozen=True)
@@ -565,7 +576,7 @@ def read_measured(
     *,
     kider_azimuth: str = "ccw",
     kider_azimuth_offset: Optional[float] = None,
-    bad: Sequence[int] = (),
+    bad: Union[Sequence[int], str, None] = None,
     sun_zenith: Optional[float] = None,
     sun_azimuth: Optional[float] = None,
     sun_algorithm: str = "spa",
@@ -579,12 +590,21 @@ def read_measured(
     direction; luminance by the CIE 1931 ybar function). Kider data: the file azimuth runs
     ``kider_azimuth`` ``"ccw"`` (counter-clockwise, the published data) or ``"cw"``, offset by
     ``kider_azimuth_offset`` degrees (None: estimated so that the circumsolar peak sits at the
-    sun's azimuth); ``bad`` lists sample indices to flag. ``sun_zenith``/``sun_azimuth`` replace
-    the scan's own sun.
+    sun's azimuth); ``bad`` lists sample indices to flag besides sample 0 of every Kider capture
+    (north, near the horizon, systematically wrong), which is left out by default (as
+    ``skylum --bad``); ``bad="none"`` keeps every sample, sample 0 included. CSV files have no
+    known defects. ``sun_zenith``/``sun_azimuth`` replace the scan's own sun.
 
     Raises :class:`OSError` for a missing path, :class:`ValueError` (naming file and line) for a
     bad file.
     """
+    keep = False
+    if bad is None:
+        bad = ()
+    elif isinstance(bad, str):
+        if bad.lower() != "none":
+            raise ValueError(f"bad {bad!r}: expected sample indices or 'none'")
+        bad, keep = (), True
     native = _skylum._read_measured(
         _os.fspath(path),
         kider_azimuth,
@@ -593,6 +613,7 @@ def read_measured(
         _float_or_none("sun_zenith", sun_zenith),
         _float_or_none("sun_azimuth", sun_azimuth),
         sun_algorithm,
+        keep,
     )
     return Measured(native)
 
@@ -610,7 +631,8 @@ class Candidate:
 @_dataclass(frozen=True)
 class FitResult:
     """The result of :func:`fit`: the ``best`` and ``runner_up`` candidates, the ``measure``
-    minimised, the ``curve`` of ``(parameter, error)`` scored on the way (T, or the CIE type),
+    minimised, the ``curve`` of ``(parameter, error)`` scored on the way (T, the CIE type, the
+    Perez clearness level with its best error, Hosek-Wilkie's T with the best error over albedo),
     the target's ``samples`` and ``excluded`` counts, and the best model's findings."""
 
     model: str
@@ -651,9 +673,16 @@ def fit(
 ) -> FitResult:
     """The parameters of ``model`` that fit a sky best, as ``skylum fit``.
 
-    ``model``: ``"preetham"`` (turbidity T over 1..20 by a coarse scan and golden-section
-    search), ``"preetham-cie"`` (the same in the CIE 2003 Perez form), or ``"cie"`` (the best of
-    the 16 CIE 2003 types, Lz by least squares in ln L).
+    ``model``: any of :func:`fittable_models`, each searched over what its catalogue entry
+    declares (``models()[i]["fit"]``), as ``skylum fit --model MODEL``: ``"preetham"``
+    (turbidity T over 1..20 by a coarse scan and golden-section search), ``"preetham-cie"`` (the
+    same in the CIE 2003 Perez form), ``"cie"`` (the best of the 16 CIE 2003 types, Lz by least
+    squares in ln L), ``"perez"`` (the Perez et al. 1993 sky: its clearness bin, ``epsilon``
+    named by the bin's lower bound, and brightness ``delta`` over 0.01..0.6, Dv by least squares
+    in ln L), ``"hosek"`` (Hosek-Wilkie T over 1..10 and albedo over 0..1, by a grid scan and
+    Nelder-Mead), ``"physical"`` (the aerosol optical depth of the default atmosphere; each
+    candidate solves the atmosphere, tens of seconds); or ``"all"``: each of them, returned as a
+    list of :class:`FitResult` ranked by the error (best first), as ``skylum fit --model all``.
 
     The target ``to``: a model spec (evaluated on the equal-area grid of ``grid`` bands at the
     given sun), a path (a measured scan, read by :func:`read_measured` with
@@ -720,6 +749,13 @@ def fit(
         raise ValueError(
             f"fit: {', '.join(sorted(measured_options))} apply to a measured scan read from a path"
         )
+    if model == "all":
+        results = [_fit_one(m, target, error, allow_invalid) for m in fittable_models()]
+        return sorted(results, key=lambda r: r.best.error)
+    return _fit_one(model, target, error, allow_invalid)
+
+
+def _fit_one(model: str, target, error: str, allow_invalid: bool) -> FitResult:
     d = _skylum._fit(model, target, error, bool(allow_invalid))
     diags = _diagnostics(d["diagnostics"])
     _warn(diags)

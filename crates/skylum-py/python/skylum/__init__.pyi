@@ -148,7 +148,7 @@ def read_measured(
     *,
     kider_azimuth: Literal["ccw", "cw"] = "ccw",
     kider_azimuth_offset: Optional[float] = None,
-    bad: Sequence[int] = (),
+    bad: Union[Sequence[int], Literal["none"], None] = None,
     sun_zenith: Optional[float] = None,
     sun_azimuth: Optional[float] = None,
     sun_algorithm: Literal["spa", "preetham"] = "spa",
@@ -174,8 +174,9 @@ class FitResult:
     @property
     def spec(self) -> str: ...
 
+@overload
 def fit(
-    model: Literal["preetham", "preetham-cie", "cie"],
+    model: Literal["preetham", "preetham-cie", "cie", "perez", "hosek", "physical"],
     to: Union[str, "os.PathLike[str]", Measured, None] = None,
     *,
     zenith_deg: Optional[npt.ArrayLike] = None,
@@ -192,6 +193,26 @@ def fit(
     allow_invalid: bool = False,
     **measured_options: object,
 ) -> FitResult: ...
+@overload
+def fit(
+    model: Literal["all"],
+    to: Union[str, "os.PathLike[str]", Measured, None] = None,
+    *,
+    zenith_deg: Optional[npt.ArrayLike] = None,
+    azimuth_deg: Optional[npt.ArrayLike] = None,
+    luminance: Optional[npt.ArrayLike] = None,
+    sun_zenith: Optional[float] = None,
+    sun_azimuth: Optional[float] = None,
+    lat: Optional[float] = None,
+    lon: Optional[float] = None,
+    time: Optional[_Time] = None,
+    sun_algorithm: Literal["spa", "preetham"] = "spa",
+    error: Literal["relative", "absolute", "zenith"] = "relative",
+    grid: int = 90,
+    allow_invalid: bool = False,
+    **measured_options: object,
+) -> List[FitResult]: ...
+def fittable_models() -> List[str]: ...
 
 @overload
 def envmap(

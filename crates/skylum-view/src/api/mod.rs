@@ -340,18 +340,21 @@ impl App {
         })
     }
 
-    /// `/api/fit.json?model=preetham|preetham-cie|cie|physical`: the model fitted to the capture
-    /// (as `skylum fit --to CAPTURE --model M --format json` fits it: absolute and relative
-    /// errors where the capture allows), computed once per model.
+    /// `/api/fit.json?model=NAME|all`: a model the catalogue declares fittable
+    /// ([`skylum::models::fittable_names`]) fitted to the capture as `skylum fit --to CAPTURE
+    /// --model NAME --format json` fits it (absolute and relative errors where the capture
+    /// allows; `fits`, one per error); or `all`: every fittable model, each error's fits ranked
+    /// (`fits`, one per error, each with `ranking` in rank order). Computed once per model.
     fn fit(&self, q: &Query) -> ApiResult {
         let m = self.capture()?;
-        let name = q.need("model", "preetham, preetham-cie, cie or physical")?;
-        if !["preetham", "preetham-cie", "cie", "physical"].contains(&name) {
+        let names = skylum::models::fittable_names();
+        let valid = format!("{}, all", names.join(", "));
+        let name = q.need("model", &valid)?;
+        let all = name == "all";
+        if !all && !names.contains(&name) {
             return Err(ApiError::bad(
                 "model",
-                format!(
-                    "--model {name}: not a model skylum fit fits; valid: preetham, preetham-cie, cie, physical"
-                ),
+                format!("--model {name}: not a model skylum fit fits; valid: {valid}"),
             ));
         }
         {
@@ -362,44 +365,73 @@ impl App {
         }
         let target = skylum::fit::Target::from_measured(m)
             .map_err(|e| ApiError::status(400, format!("--to {}: {e}", m.name)))?;
-        let cie = name == "cie";
+        let chosen: Vec<&'static str> = names
+            .iter()
+            .copied()
+            .filter(|n| all || *n == name)
+            .collect();
+        let mut bases = Vec::new();
+        for n in &chosen {
+            let base = Model::fit_base(n)
+                .map_err(|e| ApiError::status(500, format!("the fit base of {n}: {e}")))?;
+            bases.push((*n, base));
+        }
+        let solved = !all
+            && bases.iter().all(|(_, b)| {
+                matches!(
+                    b.info().fit.map(|f| f.level),
+                    Some(skylum::models::FitLevel::Solved { .. })
+                )
+            });
         let measures = skylum::fit::usable_measures(
             &target,
             &[
                 skylum::fit::Measure::Absolute,
                 skylum::fit::Measure::Relative,
             ],
-            cie,
+            solved,
         );
         let search = skylum::fit::Search::default();
-        let mut fits = Vec::new();
         // The physical sky as `skylum fit --model physical` fits it: one search per target,
         // sharing its solved skies between the measures.
-        let base = match Model::parse("physical") {
-            Ok(Model::Physical(p)) => p,
-            _ => return Err(ApiError::status(500, "the physical model's defaults")),
-        };
-        let mut aod =
-            (name == "physical").then(|| skylum::fit::physical::AodSearch::new(&target, &base));
+        let mut aod = bases.iter().find_map(|(_, b)| match b {
+            Model::Physical(p) => Some(skylum::fit::physical::AodSearch::new(&target, p)),
+            _ => None,
+        });
+        let mut fits = Vec::new();
         for measure in measures {
-            let f = match (name, aod.as_mut()) {
-                ("preetham", _) => skylum::fit::fit_preetham(
-                    &target,
-                    skylum::perez::PerezForm::Original,
-                    measure,
-                    &search,
-                ),
-                ("preetham-cie", _) => skylum::fit::fit_preetham(
-                    &target,
-                    skylum::perez::PerezForm::Cie2003,
-                    measure,
-                    &search,
-                ),
-                ("physical", Some(aod)) => aod.fit(measure, &search),
-                _ => skylum::fit::fit_cie(&target, measure, &search),
+            let mut ranked = Vec::new();
+            let mut failed = Vec::new();
+            for (n, base) in &bases {
+                let f = match (base, aod.as_mut()) {
+                    (Model::Physical(_), Some(a)) => a.fit(measure, &search),
+                    _ => skylum::fit::fit_model(&target, base, measure, &search),
+                };
+                match f {
+                    Ok(f) => ranked.push((*n, f)),
+                    Err(e) if all => failed.push((*n, e.to_string())),
+                    Err(e) => return Err(ApiError::bad("model", format!("--model {n}: {e}"))),
+                }
             }
-            .map_err(|e| ApiError::bad("model", format!("--model {name}: {e}")))?;
-            fits.push(skylum_render::json::fit_json(&f));
+            if !all {
+                fits.extend(ranked.iter().map(|(_, f)| skylum_render::json::fit_json(f)));
+                continue;
+            }
+            ranked.sort_by(|a, b| a.1.best.score.error.total_cmp(&b.1.best.score.error));
+            let mut entries: Vec<serde_json::Value> = ranked
+                .iter()
+                .enumerate()
+                .map(|(k, (n, f))| {
+                    let mut v = skylum_render::json::fit_json(f);
+                    v["rank"] = (k + 1).into();
+                    v["model"] = (*n).into();
+                    v
+                })
+                .collect();
+            for (n, why) in failed {
+                entries.push(json!({"model": n, "rank": null, "error": why}));
+            }
+            fits.push(json!({"measure": measure.name(), "ranking": entries}));
         }
         let v = json!({
             "model": name,

@@ -737,3 +737,7 @@ impl<'a> Grid<'a> {
         })
     }
 }
+
+#[cfg(test)]
+#[path = "space_tests.rs"]
+mod tests;
