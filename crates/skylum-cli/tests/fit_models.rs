@@ -184,19 +184,6 @@ fn an_unknown_model_or_bad_list_is_refused_before_any_work() {
         "40",
     ]);
     assert_bad(&out, &["--model", "sun", "perez", "hosek", "all"]);
-    let out = skylum(&[
-        "fit",
-        "--model",
-        "hosek",
-        "--to",
-        "cie:type=12",
-        "--sun-zenith",
-        "40",
-        "--bad",
-        "x",
-    ]);
-    // (--bad applies to Kider captures; a model target ignores it but the list must parse.)
-    let _ = out;
     let dir = synthetic_capture("bad-list");
     let d = dir.to_str().unwrap();
     let out = skylum(&["fit", "--model", "cie", "--to", d, "--bad", "none,3"]);
