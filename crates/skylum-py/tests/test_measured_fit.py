@@ -54,8 +54,8 @@ def test_fit_refusals(tmp_path):
         skylum.fit("preetham", "cie:type=12", sun_zenith=30, error="absolute")
     with pytest.raises(ValueError, match="sun's position is needed"):
         skylum.fit("preetham", "cie:type=12")
-    with pytest.raises(ValueError, match="expected preetham, preetham-cie or cie"):
-        skylum.fit("hosek", "cie:type=12", sun_zenith=30)
+    with pytest.raises(ValueError, match="model sun: expected one of preetham, .*perez.*, all"):
+        skylum.fit("sun", "cie:type=12", sun_zenith=30)
     with pytest.raises(OSError):
         skylum.read_measured(tmp_path / "missing.csv")
     bad = tmp_path / "bad.csv"

@@ -320,9 +320,10 @@ impl<'a> Grid<'a> {
                 .iter()
                 .map(|&x| axis.scaled(x))
                 .collect();
-            // dx/du at the range's low end (the finest there on a log scale).
+            // The largest dx/du (at the range's high end on a log scale), so that the tolerance
+            // holds in the parameter everywhere.
             let dxdu = if log {
-                p.min * std::f64::consts::LN_10 * (p.max.log10() - p.min.log10())
+                p.max * std::f64::consts::LN_10 * (p.max.log10() - p.min.log10())
             } else {
                 p.max - p.min
             };
