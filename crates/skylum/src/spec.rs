@@ -225,6 +225,21 @@ impl SpecParams {
     }
 }
 
+/// `v` rounded to `n` significant digits (so that specs print short and read back the same:
+/// a fitted `Lz` or `Dv`).
+///
+/// ```
+/// assert_eq!(skylum::spec::round_sig(4321.0004, 6), 4321.0);
+/// ```
+pub fn round_sig(v: f64, n: i32) -> f64 {
+    if v == 0.0 || !v.is_finite() {
+        return v;
+    }
+    let p = n - 1 - v.abs().log10().floor() as i32;
+    let s = 10f64.powi(p);
+    (v * s).round() / s
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -287,19 +302,4 @@ mod tests {
             "unknown parameter 't' (did you mean 'T'?) for model 'm': its parameters are T"
         );
     }
-}
-
-/// `v` rounded to `n` significant digits (so that specs print short and read back the same:
-/// a fitted `Lz` or `Dv`).
-///
-/// ```
-/// assert_eq!(skylum::spec::round_sig(4321.0004, 6), 4321.0);
-/// ```
-pub fn round_sig(v: f64, n: i32) -> f64 {
-    if v == 0.0 || !v.is_finite() {
-        return v;
-    }
-    let p = n - 1 - v.abs().log10().floor() as i32;
-    let s = 10f64.powi(p);
-    (v * s).round() / s
 }

@@ -299,7 +299,9 @@ impl<'a> Grid<'a> {
                 continue;
             }
             let log = p.scan.is_log();
-            if !(p.max > p.min) || (log && p.min <= 0.0) {
+            if p.max.partial_cmp(&p.min) != Some(std::cmp::Ordering::Greater)
+                || (log && p.min <= 0.0)
+            {
                 return Err(Error::Invalid {
                     parameter: format!("{} fit range of {}", base.name(), p.key),
                     value: format!("{}..{}", p.min, p.max),
