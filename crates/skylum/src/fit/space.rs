@@ -59,11 +59,12 @@ pub const NELDER_MEAD_EVALUATIONS: usize = 400;
 /// use skylum::fit::{fit_model, Measure, Search, Target};
 /// use skylum::models::Model;
 /// let sun = Sun::from_degrees(40.0, 0.0)?;
-/// let sky = Model::parse("hosek:T=4,albedo=0.3")?.sky(sun)?;
-/// let target = Target::from_sky("hosek", &sky, 20);
-/// let base = Model::fit_base("hosek")?;
-/// let f = fit_model(&target, &base, Measure::Absolute, &Search::default())?;
-/// assert_eq!(f.best.model.spec(), "hosek:T=4,albedo=0.3");
+/// let sky = Model::parse("perez:epsilon=3,delta=0.2")?.sky(sun)?;
+/// let target = Target::from_sky("perez", &sky, 20);
+/// let base = Model::fit_base("perez")?;
+/// let f = fit_model(&target, &base, Measure::Relative, &Search::default())?;
+/// // Bin 6 (2.8 <= epsilon < 4.5), named by its lower bound; relative target: no Dv.
+/// assert_eq!(f.best.model.spec(), "perez:epsilon=2.8,delta=0.2");
 /// assert!(f.best.score.error < 1e-6);
 /// # Ok::<(), skylum::Error>(())
 /// ```

@@ -178,9 +178,11 @@ macro_rules! models {
             ///
             /// ```
             /// use skylum::models::Model;
-            /// let m = Model::parse("hosek:T=3,albedo=0.1,data=rgb")?;
-            /// assert_eq!(m.fitted(&[4.5, 0.3], None)?.spec(), "hosek:T=4.5,albedo=0.3,data=rgb");
-            /// assert!(m.fitted(&[11.0, 0.3], None).unwrap_err().to_string().contains("hosek:T"));
+            /// let m = Model::parse("perez:epsilon=1,delta=0.1,clamps=radiance")?;
+            /// let f = m.fitted(&[2.8, 0.2], None)?;
+            /// assert_eq!(f.spec(), "perez:epsilon=2.8,delta=0.2,clamps=radiance");
+            /// let e = m.fitted(&[0.5, 0.2], None).unwrap_err().to_string();
+            /// assert!(e.contains("perez:epsilon"));
             /// # Ok::<(), skylum::Error>(())
             /// ```
             pub fn fitted(&self, values: &[f64], level: Option<ZenithLevel>) -> Result<Model, Error> {
