@@ -172,7 +172,7 @@ macro_rules! models {
         }
 
         impl Model {
-            /// This model with its fitted parameters set ([`ModelKind::fitted`]: `values` one
+            /// This model with its fitted parameters set (`ModelKind::fitted`: `values` one
             /// per parameter of its [`FitSpace`], in order; `level` the zenith luminance where
             /// the level is solved).
             ///
