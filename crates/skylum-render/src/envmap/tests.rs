@@ -2,14 +2,14 @@
 use super::*;
 use skylum::models::Model;
 
-fn sky(spec: &str, sz: f64, sa: f64) -> Sky {
+pub(super) fn sky(spec: &str, sz: f64, sa: f64) -> Sky {
     Model::parse(spec)
         .unwrap()
         .sky(Sun::from_degrees(sz, sa).unwrap())
         .unwrap()
 }
 
-fn opts(layout: Layout, w: usize, h: usize) -> EnvMapOptions {
+pub(super) fn opts(layout: Layout, w: usize, h: usize) -> EnvMapOptions {
     EnvMapOptions {
         layout,
         width: w,
@@ -22,7 +22,7 @@ fn opts(layout: Layout, w: usize, h: usize) -> EnvMapOptions {
     }
 }
 
-fn tmp(name: &str) -> std::path::PathBuf {
+pub(super) fn tmp(name: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("skylum-envmap-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     dir.join(name)

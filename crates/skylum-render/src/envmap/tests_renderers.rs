@@ -1,34 +1,8 @@
 //! The tests of what renderers take: pbrt-v4's equal-area layout, the sun as a light, spectral
 //! channels.
+use super::tests::{opts, sky, tmp};
 use super::*;
 use skylum::colour::cmf;
-use skylum::models::Model;
-
-fn sky(spec: &str, sz: f64, sa: f64) -> Sky {
-    Model::parse(spec)
-        .unwrap()
-        .sky(Sun::from_degrees(sz, sa).unwrap())
-        .unwrap()
-}
-
-fn opts(layout: Layout, w: usize, h: usize) -> EnvMapOptions {
-    EnvMapOptions {
-        layout,
-        width: w,
-        height: h,
-        ground: Ground::Black,
-        white: White::D65,
-        units: Units::Radiance,
-        encoding: Encoding::LinearSrgb,
-        include_sky: true,
-    }
-}
-
-fn tmp(name: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("skylum-renderers-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
-}
 
 /// CIE Y of a linear sRGB pixel: the middle row of the inverse of [`XYZ_TO_SRGB`].
 fn y_of(p: [f32; 3]) -> f64 {
