@@ -206,45 +206,11 @@ fn an_unknown_model_or_bad_list_is_refused_before_any_work() {
 /// A Kider capture made from a CIE type 12 sky (flat spectra; azimuth offset 10 deg, counter-
 /// clockwise), with sample 0 reading a third of the sky, as the real sample 0 reads wrong.
 fn synthetic_capture(name: &str) -> PathBuf {
-    use skylum::angles::{SkyDirection, Sun};
-    let cap = "2013-05-27___12.00.00";
     let root =
         std::env::temp_dir().join(format!("skylum-fit-models-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&root);
-    let dir = root.join(cap);
-    std::fs::create_dir_all(&dir).unwrap();
-    let sun = Sun::from_degrees(24.8445, 142.97).unwrap();
-    let sky = skylum::models::Model::parse("cie:type=12,Lz=4000")
-        .unwrap()
-        .sky(sun)
-        .unwrap();
-    let mut idx = 0;
-    for (alt, n) in [
-        (12.1151, 32usize),
-        (33.749, 24),
-        (53.3665, 16),
-        (71.9187, 8),
-        (90.0, 1),
-    ] {
-        for k in 0..n {
-            let file_az = 360.0 * k as f64 / n as f64;
-            let l = sky
-                .sample(&SkyDirection::from_degrees(90.0 - alt, 10.0 - file_az).unwrap())
-                .luminance
-                .unwrap();
-            let c = l / (683.0 * 106.856_426_277_88) * if idx == 0 { 0.3 } else { 1.0 };
-            let mut body = String::from("Wavelength\tx.asd.rad\r\n");
-            for nm in 350..=2500 {
-                body.push_str(&format!("{nm}\t {c:.12E} \r\n"));
-            }
-            std::fs::write(
-                dir.join(format!("{cap}_-_{idx}____{file_az}___{alt}.asd.rad.txt")),
-                body,
-            )
-            .unwrap();
-            idx += 1;
-        }
-    }
+    let dir = root.join("2013-05-27___12.00.00");
+    write_kider_capture(&dir, 24.8445, 0.3);
     dir
 }
 

@@ -312,45 +312,10 @@ fn fit_recovers_a_model_from_a_csv_scan_and_from_a_spec() {
 
 #[test]
 fn fit_reads_a_kider_capture() {
-    // Spectra proportional to a CIE type 12 sky (flat spectrum, so Y = 683 c sum ybar).
-    use skylum::angles::{SkyDirection, Sun};
-    let cap = "2013-05-27___12.00.00";
-    let dir = tmp_dir("kider").join(cap);
-    std::fs::create_dir_all(&dir).unwrap();
-    // The sun at 12:00 EDT at Cornell (SPA): azimuth about 143 deg.
-    let sun = Sun::from_degrees(24.84, 142.97).unwrap();
-    let sky = skylum::models::Model::parse("cie:type=12,Lz=4000")
-        .unwrap()
-        .sky(sun)
-        .unwrap();
-    let mut idx = 0;
-    for (alt, n) in [
-        (12.1151, 32usize),
-        (33.749, 24),
-        (53.3665, 16),
-        (71.9187, 8),
-        (90.0, 1),
-    ] {
-        for k in 0..n {
-            let file_az = 360.0 * k as f64 / n as f64;
-            let az = 10.0 - file_az; // counter-clockwise, offset 10
-            let l = sky
-                .sample(&SkyDirection::from_degrees(90.0 - alt, az).unwrap())
-                .luminance
-                .unwrap();
-            let c = l / (683.0 * 106.856_426_277_88);
-            let mut body = String::from("Wavelength\tx.asd.rad\r\n");
-            for nm in 350..=2500 {
-                body.push_str(&format!("{nm}\t {c:.12E} \r\n"));
-            }
-            std::fs::write(
-                dir.join(format!("{cap}_-_{idx}____{file_az}___{alt}.asd.rad.txt")),
-                body,
-            )
-            .unwrap();
-            idx += 1;
-        }
-    }
+    // Spectra proportional to a CIE type 12 sky (flat spectrum, so Y = 683 c sum ybar), the sun
+    // at 12:00 EDT at Cornell (SPA): azimuth about 143 deg.
+    let dir = tmp_dir("kider").join("2013-05-27___12.00.00");
+    write_kider_capture(&dir, 24.84, 1.0);
     let d = dir.to_str().unwrap();
     let out = skylum(&[
         "fit",

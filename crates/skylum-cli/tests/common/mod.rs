@@ -2,7 +2,7 @@
 #![allow(dead_code)] // each test file uses its own subset
 
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 
 /// Runs `skylum` with `args`, feeding `stdin` (or nothing) to its standard input.
@@ -96,5 +96,50 @@ impl TempDir {
 impl Drop for TempDir {
     fn drop(&mut self) {
         std::fs::remove_dir_all(&self.0).ok();
+    }
+}
+
+/// Writes a synthetic Kider et al. 2014 capture into `dir` (created; its name is the capture's,
+/// e.g. `2013-05-27___12.00.00`): the scanner's 81 directions in its five rings, each a flat
+/// spectrum over 350..=2500 nm scaled so that its luminance (683 lm/W x c x the sum of ybar over
+/// the file's 1 nm samples, 106.856...) is that of `cie:type=12,Lz=4000` with the sun at zenith
+/// `sun_zenith` deg, azimuth 142.97 deg; file azimuths counter-clockwise with an offset of
+/// 10 deg; sample 0 (north, near the horizon) scaled by `sample0`.
+pub fn write_kider_capture(dir: &Path, sun_zenith: f64, sample0: f64) {
+    use skylum::angles::{SkyDirection, Sun};
+    let cap = dir.file_name().unwrap().to_str().unwrap();
+    std::fs::create_dir_all(dir).unwrap();
+    let sun = Sun::from_degrees(sun_zenith, 142.97).unwrap();
+    let sky = skylum::models::Model::parse("cie:type=12,Lz=4000")
+        .unwrap()
+        .sky(sun)
+        .unwrap();
+    let mut idx = 0;
+    for (alt, n) in [
+        (12.1151, 32usize),
+        (33.749, 24),
+        (53.3665, 16),
+        (71.9187, 8),
+        (90.0, 1),
+    ] {
+        for k in 0..n {
+            let file_az = 360.0 * k as f64 / n as f64;
+            let az = 10.0 - file_az; // counter-clockwise, offset 10
+            let l = sky
+                .sample(&SkyDirection::from_degrees(90.0 - alt, az).unwrap())
+                .luminance
+                .unwrap();
+            let c = l / (683.0 * 106.856_426_277_88) * if idx == 0 { sample0 } else { 1.0 };
+            let mut body = String::from("Wavelength\tx.asd.rad\r\n");
+            for nm in 350..=2500 {
+                body.push_str(&format!("{nm}\t {c:.12E} \r\n"));
+            }
+            std::fs::write(
+                dir.join(format!("{cap}_-_{idx}____{file_az}___{alt}.asd.rad.txt")),
+                body,
+            )
+            .unwrap();
+            idx += 1;
+        }
     }
 }
