@@ -31,9 +31,10 @@ pub struct Args {
     /// unless freed by --physical-fit).
     #[arg(long, value_name = "SPEC", default_value = "physical")]
     physical_base: String,
-    /// With --model physical: the parameters fitted, aod always among them: aod, alpha (over
-    /// 0..2.5), ssa (0.6..1), albedo (0..0.5). More than aod: a coordinate descent, each about
-    /// 30 solves of the atmosphere (0.4 s of CPU each) per round.
+    /// With --model physical or physical-fast: the parameters fitted, aod always among them:
+    /// aod, alpha (over 0..2.5), ssa (0.6..1; physical-fast 0.75..1), albedo (0..0.5). More than
+    /// aod: a coordinate descent, each about 30 solves of the atmosphere (0.4 s of CPU each; a
+    /// fraction of a millisecond for physical-fast) per round.
     #[arg(
         long,
         value_name = "KEY,...",
@@ -413,10 +414,10 @@ fn fit_one(
 /// The base atmosphere of `--model physical` (checked before any work), and `--physical-fit`
 /// checked too.
 fn physical_base(args: &Args) -> Result<Option<Physical>, CliError> {
-    if args.model != "physical" && args.model != ALL {
+    if args.model != "physical" && args.model != "physical-fast" && args.model != ALL {
         if args.physical_fit != ["aod"] {
             return Err(CliError::input(format!(
-                "--physical-fit {}: only with --model physical",
+                "--physical-fit {}: only with --model physical or physical-fast",
                 args.physical_fit.join(",")
             )));
         }
@@ -582,15 +583,19 @@ pub fn run(args: Args) -> Result<(), CliError> {
             degrees(target.sun.azimuth())
         );
         let keys: Vec<&str> = args.physical_fit.iter().map(String::as_str).collect();
-        let mut aod = match fitters.iter().find(|f| f.physical()) {
-            Some(f) => match &f.base {
-                Model::Physical(b) => {
-                    Some(AodSearch::with_free(target, b, &keys).map_err(CliError::from)?)
+        // Each atmosphere model's own search of this target, its skies shared between measures.
+        let mut aods: Vec<Option<AodSearch<'_>>> = fitters
+            .iter()
+            .map(|f| {
+                if f.physical() {
+                    AodSearch::for_model_with_free(target, &f.base, &keys)
+                        .map(Some)
+                        .map_err(CliError::from)
+                } else {
+                    Ok(None)
                 }
-                _ => None,
-            },
-            None => None,
-        };
+            })
+            .collect::<Result<_, _>>()?;
         let context = |e: skylum::Error| {
             CliError::input(format!(
                 "{e} (target {}, sun zenith {} deg)",
@@ -603,7 +608,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
         for &m in measures {
             if !all {
                 let fitter = &fitters[0];
-                let f = fit_one(fitter, target, m, &search, aod.as_mut()).map_err(context)?;
+                let f = fit_one(fitter, target, m, &search, aods[0].as_mut()).map_err(context)?;
                 single_text(&mut text, &args, fitter, &f, m, target.absolute);
                 if let Ok(sky) = f.best.model.sky(target.sun) {
                     warnings.extend(sky.diagnostics());
@@ -615,7 +620,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
             // Every model, ranked; a model that cannot be fitted to this target says why.
             let mut ranked: Vec<(&Fitter, Fit)> = Vec::new();
             let mut failed: Vec<(&Fitter, String)> = Vec::new();
-            for f in &fitters {
+            for (f, aod) in fitters.iter().zip(aods.iter_mut()) {
                 match fit_one(f, target, m, &search, aod.as_mut()) {
                     Ok(fit) => ranked.push((f, fit)),
                     Err(e) => failed.push((f, e.to_string())),

@@ -68,6 +68,25 @@ enum Command {
         /// List this shard's jobs and exit.
         #[arg(long)]
         dry_run: bool,
+        /// The sweep `physical-fast` is made from instead: one binary block per sun zenith node
+        /// of its grid, every atmosphere node of its grid in each (`--model`, `--sun-zenith`,
+        /// `--aod`, `--albedo` and the steps do not apply).
+        #[arg(long, conflicts_with_all = ["model", "sun_zenith", "aod", "albedo", "view_step", "azimuth_step"])]
+        fast: bool,
+    },
+    /// Makes physical-fast's data from its sweep (`sweep --fast`), deterministically: the same
+    /// sweep gives the same bytes. With --check, compares each block the sweep folder holds
+    /// with that block of a data file instead (exit status 1 on a difference).
+    FastData {
+        /// The sweep folder (`skylum physical sweep --fast --out DIR`).
+        #[arg(long, value_name = "DIR")]
+        sweep: PathBuf,
+        /// The data file to write (every block of the sweep needed).
+        #[arg(long, short, value_name = "FILE", required_unless_present = "check")]
+        output: Option<PathBuf>,
+        /// A data file to check the sweep's blocks against.
+        #[arg(long, value_name = "FILE", conflicts_with = "output")]
+        check: Option<PathBuf>,
     },
 }
 
@@ -106,6 +125,11 @@ fn range(flag: &str, text: &str) -> Result<Vec<f64>, CliError> {
 
 pub fn run(args: Args) -> Result<(), CliError> {
     match args.command {
+        Command::FastData {
+            sweep,
+            output,
+            check,
+        } => fast_data(&sweep, output.as_deref(), check.as_deref()),
         Command::Precompute { model, cache_dir } => {
             let m = parse_model(&model)?;
             let Model::Physical(p) = &m else {
@@ -153,6 +177,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
             view_step,
             azimuth_step,
             dry_run,
+            fast,
         } => {
             let bad_shard = || {
                 CliError::input(format!(
@@ -166,6 +191,9 @@ pub fn run(args: Args) -> Result<(), CliError> {
             );
             if n == 0 || i == 0 || i > n {
                 return Err(bad_shard());
+            }
+            if fast {
+                return fast_sweep(i, n, &out, dry_run);
             }
             let base = match parse_model(&model)? {
                 Model::Physical(p) => p,
@@ -290,4 +318,161 @@ pub fn run(args: Args) -> Result<(), CliError> {
             Ok(())
         }
     }
+}
+
+/// `skylum physical sweep --fast`: this shard's blocks of the `physical-fast` sweep (block k
+/// goes to shard k mod N + 1), each written whole to a temporary name and renamed, so that an
+/// interrupted shard leaves no partial block; existing blocks are skipped.
+fn fast_sweep(i: usize, n: usize, out: &std::path::Path, dry_run: bool) -> Result<(), CliError> {
+    use skylum::models::physical_fast::{grid::Grid, sweep::SweepBlock};
+    let grid = Grid::get();
+    let mine: Vec<usize> = (0..grid.sun_zeniths_deg.len())
+        .filter(|k| k % n == i - 1)
+        .collect();
+    if dry_run {
+        let mut s = String::new();
+        for &k in &mine {
+            let _ = writeln!(
+                s,
+                "{}	sun zenith {} deg",
+                SweepBlock::file_name(k),
+                grid.sun_zeniths_deg[k]
+            );
+        }
+        return print(&s);
+    }
+    if out.exists() && !out.is_dir() {
+        return Err(CliError::input(format!(
+            "--out {}: is a file; give a folder (it is created when missing)",
+            out.display()
+        )));
+    }
+    std::fs::create_dir_all(out)
+        .map_err(|e| CliError::io(&format!("creating --out {}", out.display()), e))?;
+    for k in mine {
+        let path = out.join(SweepBlock::file_name(k));
+        if path.exists() {
+            continue;
+        }
+        let t0 = std::time::Instant::now();
+        let bar = indicatif::ProgressBar::new(0);
+        let block = SweepBlock::compute(k, &mut |d, t| {
+            bar.set_length(t as u64);
+            bar.set_position(d as u64);
+        })?;
+        bar.finish_and_clear();
+        let tmp = out.join(format!(".{}.partial", SweepBlock::file_name(k)));
+        std::fs::write(&tmp, block.to_bytes())
+            .and_then(|_| std::fs::rename(&tmp, &path))
+            .map_err(|e| {
+                let _ = std::fs::remove_file(&tmp);
+                CliError::io(&format!("writing {}", path.display()), e)
+            })?;
+        eprintln!(
+            "{}: sun zenith {} deg, {:.1} s, at most {} orders, converged {}",
+            path.display(),
+            grid.sun_zeniths_deg[k],
+            t0.elapsed().as_secs_f64(),
+            block.orders,
+            block.converged
+        );
+    }
+    Ok(())
+}
+
+/// `skylum physical fast-data`.
+fn fast_data(
+    sweep: &std::path::Path,
+    output: Option<&std::path::Path>,
+    check: Option<&std::path::Path>,
+) -> Result<(), CliError> {
+    use skylum::models::physical_fast::{data::FastData, grid::Grid, make, sweep::SweepBlock};
+    let n = Grid::get().sun_zeniths_deg.len();
+    let read_block = |k: usize| -> Result<Option<make::DataBlock>, CliError> {
+        let path = sweep.join(SweepBlock::file_name(k));
+        if !path.exists() {
+            return Ok(None);
+        }
+        let bytes = std::fs::read(&path)
+            .map_err(|e| CliError::io(&format!("reading {}", path.display()), e))?;
+        let b = SweepBlock::from_bytes(&bytes, &path.display().to_string())?;
+        if b.sun != k {
+            return Err(CliError::input(format!(
+                "{}: holds block {}, not {k}",
+                path.display(),
+                b.sun
+            )));
+        }
+        Ok(Some(make::DataBlock::from_sweep(&b)))
+    };
+    if !sweep.is_dir() {
+        return Err(CliError::input(format!(
+            "--sweep {}: not a folder",
+            sweep.display()
+        )));
+    }
+    if let Some(file) = check {
+        let bytes = std::fs::read(file)
+            .map_err(|e| CliError::io(&format!("reading --check {}", file.display()), e))?;
+        let (header, ranges) = FastData::sections(&bytes, &file.display().to_string())?;
+        let mut checked = 0;
+        let mut report = String::new();
+        for k in 0..n {
+            let Some(b) = read_block(k)? else { continue };
+            let same = FastData::block_section(&b) == bytes[ranges[k].clone()];
+            let line = FastData::fit_line(k, &b);
+            let same_line = header.lines().any(|l| l == line);
+            let _ = writeln!(
+                report,
+                "block {k}: {} ({line})",
+                if same && same_line {
+                    "identical"
+                } else {
+                    "DIFFERENT"
+                }
+            );
+            if !(same && same_line) {
+                print(&report)?;
+                return Err(CliError::write(format!(
+                    "block {k} of {} differs from the block made from {}",
+                    file.display(),
+                    sweep.display()
+                )));
+            }
+            checked += 1;
+        }
+        if checked == 0 {
+            return Err(CliError::input(format!(
+                "--sweep {}: no physical-fast sweep blocks in it",
+                sweep.display()
+            )));
+        }
+        return print(&report);
+    }
+    let output = output.expect("clap requires --output without --check");
+    let mut blocks = Vec::with_capacity(n);
+    for k in 0..n {
+        match read_block(k)? {
+            Some(b) => blocks.push(b),
+            None => {
+                return Err(CliError::input(format!(
+                    "--sweep {}: block {k} ({}) is missing; run `skylum physical sweep --fast` \
+                     for every shard first",
+                    sweep.display(),
+                    SweepBlock::file_name(k)
+                )))
+            }
+        }
+        eprintln!("{}", FastData::fit_line(k, &blocks[k]));
+    }
+    let bytes = make::data_from_blocks(&blocks)?;
+    FastData::decode(&bytes, "the data just made")?;
+    let tmp = output.with_extension("partial");
+    std::fs::write(&tmp, &bytes)
+        .and_then(|_| std::fs::rename(&tmp, output))
+        .map_err(|e| {
+            let _ = std::fs::remove_file(&tmp);
+            CliError::io(&format!("writing {}", output.display()), e)
+        })?;
+    print(&format!("{}: {} bytes\n", output.display(), bytes.len()))
 }

@@ -19,7 +19,7 @@
 
 use crate::error::Error;
 use crate::fit::{score, Candidate, Fit, Measure, Search, Target};
-use crate::models::physical::{Physical, PhysicalSky};
+use crate::models::physical::Physical;
 use crate::models::{Model, Sky};
 
 /// The interval searched.
@@ -59,7 +59,10 @@ pub const DESCENT_TOLERANCE: f64 = 1e-4;
 /// next fit (a different [`Measure`] of the same target).
 pub struct AodSearch<'a> {
     target: &'a Target,
-    base: Physical,
+    /// A physical or physical-fast atmosphere.
+    base: Model,
+    /// The parameters the base model's file declares ([`crate::models::FitSpace`]).
+    space: &'static [Free],
     free: Vec<&'static Free>,
     /// `(spec, its sky)` for every atmosphere solved so far.
     solved: Vec<(String, Sky)>,
@@ -68,27 +71,59 @@ pub struct AodSearch<'a> {
 impl<'a> AodSearch<'a> {
     /// A search of `base`'s aod against `target`.
     pub fn new(target: &'a Target, base: &Physical) -> Self {
-        Self {
+        Self::for_model(target, &Model::Physical(base.clone()))
+            .expect("the physical sky is an atmosphere")
+    }
+
+    /// A search of the aod of `base` (a `physical` or `physical-fast` atmosphere, each with the
+    /// intervals its file declares) against `target`.
+    pub fn for_model(target: &'a Target, base: &Model) -> Result<Self, Error> {
+        let space = match base {
+            Model::Physical(_) | Model::PhysicalFast(_) => base.info().fit.map(|f| f.params),
+            _ => None,
+        };
+        let Some(space) = space else {
+            return Err(Error::Invalid {
+                parameter: "atmosphere fit".into(),
+                value: base.name().into(),
+                expected: "physical or physical-fast".into(),
+            });
+        };
+        Ok(Self {
             target,
             base: base.clone(),
-            free: vec![&FREE[0]],
+            space,
+            free: vec![&space[0]],
             solved: Vec::new(),
-        }
+        })
     }
 
     /// A search of `base`'s aod and the further parameters `keys` (names of [`FREE`]) against
     /// `target`. Unknown names are refused with the list of those that can be freed.
     pub fn with_free(target: &'a Target, base: &Physical, keys: &[&str]) -> Result<Self, Error> {
-        let mut s = Self::new(target, base);
+        Self::for_model_with_free(target, &Model::Physical(base.clone()), keys)
+    }
+
+    /// [`AodSearch::with_free`] of a `physical` or `physical-fast` atmosphere.
+    pub fn for_model_with_free(
+        target: &'a Target,
+        base: &Model,
+        keys: &[&str],
+    ) -> Result<Self, Error> {
+        let mut s = Self::for_model(target, base)?;
         for k in keys {
-            let f = free(k).ok_or_else(|| Error::Invalid {
-                parameter: "physical fit parameter".into(),
-                value: (*k).into(),
-                expected: format!(
-                    "one of {}",
-                    FREE.iter().map(|f| f.key).collect::<Vec<_>>().join(", ")
-                ),
-            })?;
+            let space = s.space;
+            let f = space
+                .iter()
+                .find(|f| f.key == *k)
+                .ok_or_else(|| Error::Invalid {
+                    parameter: "physical fit parameter".into(),
+                    value: (*k).into(),
+                    expected: format!(
+                        "one of {}",
+                        space.iter().map(|f| f.key).collect::<Vec<_>>().join(", ")
+                    ),
+                })?;
             if !s.free.contains(&f) {
                 s.free.push(f);
             }
@@ -106,43 +141,52 @@ impl<'a> AodSearch<'a> {
         self.solved.len()
     }
 
-    fn sky(&mut self, m: Physical, search: &Search<'_>) -> (Model, &Sky) {
+    fn sky(&mut self, m: Model, search: &Search<'_>) -> Result<(Model, &Sky), Error> {
         let key = m.spec();
         let k = match self.solved.iter().position(|(s, _)| *s == key) {
             Some(k) => k,
             None => {
-                let sky: PhysicalSky = m.at_exact(self.target.sun);
+                // The physical sky solved for this very sun; physical-fast as it is.
+                let sky = match &m {
+                    Model::Physical(p) => Sky::Physical(p.at_exact(self.target.sun)),
+                    other => other.sky(self.target.sun)?,
+                };
                 if let Some(tick) = search.on_evaluation {
                     tick();
                 }
-                self.solved.push((key, Sky::Physical(sky)));
+                self.solved.push((key, sky));
                 self.solved.len() - 1
             }
         };
-        (Model::Physical(m), &self.solved[k].1)
+        Ok((m, &self.solved[k].1))
     }
 
     /// The atmosphere `m` scored against the target (solved once, kept for later).
-    fn scored(&mut self, m: Physical, measure: Measure, search: &Search<'_>) -> Candidate {
+    fn scored(
+        &mut self,
+        m: Model,
+        measure: Measure,
+        search: &Search<'_>,
+    ) -> Result<Candidate, Error> {
         let target = self.target;
-        let (model, sky) = self.sky(m, search);
-        Candidate {
+        let (model, sky) = self.sky(m, search)?;
+        Ok(Candidate {
             score: score(target, sky, measure),
             model,
-        }
+        })
     }
 
     /// The candidate of `at` with parameter `key` set to `v`.
     fn candidate_at(
         &mut self,
-        at: &Physical,
+        at: &Model,
         key: &str,
         v: f64,
         measure: Measure,
         search: &Search<'_>,
     ) -> Result<Candidate, Error> {
-        let m = at.clone().with_param(key, v)?;
-        Ok(self.scored(m, measure, search))
+        let m = with_param(at, key, v)?;
+        self.scored(m, measure, search)
     }
 
     fn candidate(
@@ -155,12 +199,22 @@ impl<'a> AodSearch<'a> {
         self.candidate_at(&base, "aod", aod, measure, search)
     }
 
+    /// The interval of `aod` searched (the model's).
+    fn aod_interval(&self) -> (f64, f64) {
+        (self.space[0].min, self.space[0].max)
+    }
+
+    /// The aod scan (the model's).
+    fn aod_scan(&self) -> &'static [f64] {
+        scan_of(&self.space[0])
+    }
+
     /// Golden-section refinement of parameter `p` of `at` on `[a, b]`; returns the better of the
     /// refined point and `seed`.
     #[allow(clippy::too_many_arguments)]
     fn refine_param(
         &mut self,
-        at: &Physical,
+        at: &Model,
         p: &Free,
         (a, b): (f64, f64),
         seed: Candidate,
@@ -196,7 +250,8 @@ impl<'a> AodSearch<'a> {
         curve: &mut Vec<(f64, f64)>,
     ) -> Result<Candidate, Error> {
         let base = self.base.clone();
-        self.refine_param(&base, &FREE[0], bracket, seed, measure, search, curve)
+        let aod = self.space[0];
+        self.refine_param(&base, &aod, bracket, seed, measure, search, curve)
     }
 
     /// The atmosphere that fits the target best by `measure`. With aod alone free: the best aod,
@@ -211,7 +266,8 @@ impl<'a> AodSearch<'a> {
         }
         let mut curve = Vec::new();
         let mut scan = Vec::new();
-        for &a in &AOD_SCAN {
+        let aod_scan = self.aod_scan();
+        for &a in aod_scan {
             let c = self.candidate(a, measure, search)?;
             curve.push((a, c.score.error));
             scan.push(c);
@@ -237,7 +293,7 @@ impl<'a> AodSearch<'a> {
             })
             .collect();
         minima.sort_by(|&i, &j| err(i).total_cmp(&err(j)));
-        let bracket = |k: usize| (AOD_SCAN[k.saturating_sub(1)], AOD_SCAN[(k + 1).min(n - 1)]);
+        let bracket = |k: usize| (aod_scan[k.saturating_sub(1)], aod_scan[(k + 1).min(n - 1)]);
         let best_c = self.refine(
             bracket(best),
             scan[best].clone(),
@@ -253,17 +309,15 @@ impl<'a> AodSearch<'a> {
         };
         curve.sort_by(|p, q| p.0.total_cmp(&q.0));
         curve.dedup_by(|p, q| p.0 == q.0);
-        let aod = match &best_c.model {
-            Model::Physical(p) => p.params().aod,
-            _ => f64::NAN,
-        };
+        let aod = param(&best_c.model, "aod").unwrap_or(f64::NAN);
+        let (lo, hi) = self.aod_interval();
         Ok(Fit {
             measure,
             best: best_c,
             runner_up,
             curve,
             invalid_better: None,
-            at_edge: aod <= AOD_SEARCH.0 || aod >= AOD_SEARCH.1,
+            at_edge: aod <= lo || aod >= hi,
         })
     }
 }
@@ -280,11 +334,8 @@ impl AodSearch<'_> {
         search: &Search<'_>,
         curve: &mut Vec<(f64, f64)>,
     ) -> Result<Candidate, Error> {
-        let Model::Physical(m) = &at.model else {
-            return Ok(at.clone());
-        };
-        let m = m.clone();
-        let v = m.param(p.key).unwrap_or(p.min);
+        let m = at.model.clone();
+        let v = param(&m, p.key).unwrap_or(p.min);
         let (lo, hi) = (p.min, p.max);
         let scan = scan_of(p);
         let bracket = if first {
@@ -315,12 +366,9 @@ impl AodSearch<'_> {
 
     /// The free parameters' values of a candidate.
     fn values(&self, c: &Candidate) -> Vec<f64> {
-        let Model::Physical(m) = &c.model else {
-            return Vec::new();
-        };
         self.free
             .iter()
-            .map(|p| m.param(p.key).unwrap_or(f64::NAN))
+            .map(|p| param(&c.model, p.key).unwrap_or(f64::NAN))
             .collect()
     }
 
@@ -334,10 +382,7 @@ impl AodSearch<'_> {
         search: &Search<'_>,
     ) -> Result<Candidate, Error> {
         let to = self.values(at);
-        let Model::Physical(m0) = &at.model else {
-            return Ok(at.clone());
-        };
-        let m0 = m0.clone();
+        let m0 = at.model.clone();
         let d: Vec<f64> = to.iter().zip(from).map(|(a, b)| a - b).collect();
         if d.iter().all(|v| *v == 0.0) || from.len() != to.len() {
             return Ok(at.clone());
@@ -355,17 +400,17 @@ impl AodSearch<'_> {
             return Ok(at.clone());
         }
         let free = self.free.clone();
-        let point = |t: f64| -> Result<Physical, Error> {
+        let point = |t: f64| -> Result<Model, Error> {
             let mut m = m0.clone();
             for ((p, x0), dx) in free.iter().zip(from).zip(&d) {
                 let v = (x0 + t * dx).clamp(p.min, p.max);
-                m = m.with_param(p.key, (v * 1e4).round() / 1e4)?;
+                m = with_param(&m, p.key, (v * 1e4).round() / 1e4)?;
             }
             Ok(m)
         };
         let mut eval = |t: f64| -> Result<Candidate, Error> {
             let m = point(t)?;
-            Ok(self.scored(m, measure, search))
+            self.scored(m, measure, search)
         };
         let t = crate::fit::golden_try(1.0, t_max, 0.05, |t| Ok::<_, Error>(eval(t)?.score.error))?;
         let c = eval(t)?;
@@ -378,7 +423,7 @@ impl AodSearch<'_> {
 
     fn descend(&mut self, measure: Measure, search: &Search<'_>) -> Result<Fit, Error> {
         let base = self.base.clone();
-        let start = base.param("aod").unwrap_or(0.1);
+        let start = param(&base, "aod").unwrap_or(0.1);
         let mut best = self.candidate_at(&base, "aod", start, measure, search)?;
         let mut curve = Vec::new();
         for round in 0..DESCENT_ROUNDS {
@@ -407,13 +452,10 @@ impl AodSearch<'_> {
         }
         curve.sort_by(|p, q| p.0.total_cmp(&q.0));
         curve.dedup_by(|p, q| p.0 == q.0);
-        let at_edge = match &best.model {
-            Model::Physical(m) => self.free.iter().any(|p| {
-                let v = m.param(p.key).unwrap_or(f64::NAN);
-                v <= p.min || v >= p.max
-            }),
-            _ => false,
-        };
+        let at_edge = self.free.iter().any(|p| {
+            let v = param(&best.model, p.key).unwrap_or(f64::NAN);
+            v <= p.min || v >= p.max
+        });
         Ok(Fit {
             measure,
             best,
@@ -435,4 +477,36 @@ pub fn fit_aod(target: &Target, base: &Physical, measure: Measure) -> Result<Fit
             on_evaluation: None,
         },
     )
+}
+
+/// A parameter of a `physical` or `physical-fast` atmosphere by its spec key.
+fn param(m: &Model, key: &str) -> Option<f64> {
+    match m {
+        Model::Physical(p) => p.param(key),
+        Model::PhysicalFast(p) => {
+            let a = p.params();
+            Some(match key {
+                "aod" => a.aod,
+                "alpha" => a.alpha,
+                "ssa" => a.ssa,
+                "ozone" => a.ozone,
+                "albedo" => a.albedo,
+                _ => return None,
+            })
+        }
+        _ => None,
+    }
+}
+
+/// The atmosphere `m` with one parameter changed.
+fn with_param(m: &Model, key: &str, v: f64) -> Result<Model, Error> {
+    match m {
+        Model::Physical(p) => Ok(Model::Physical(p.clone().with_param(key, v)?)),
+        Model::PhysicalFast(p) => Ok(Model::PhysicalFast(p.clone().with_param(key, v)?)),
+        other => Err(Error::Invalid {
+            parameter: "atmosphere fit".into(),
+            value: other.name().into(),
+            expected: "physical or physical-fast".into(),
+        }),
+    }
 }

@@ -84,14 +84,7 @@ pub fn fit_model(
     })?;
     check_measure(target, measure)?;
     if space.search == FitSearch::Atmosphere {
-        return match base {
-            Model::Physical(p) => super::physical::AodSearch::new(target, p).fit(measure, search),
-            _ => Err(Error::Invalid {
-                parameter: "fit search".into(),
-                value: base.name().into(),
-                expected: "the physical sky for an atmosphere search".into(),
-            }),
-        };
+        return super::physical::AodSearch::for_model(target, base)?.fit(measure, search);
     }
     if space.default_free != space.params.len() {
         return Err(Error::Invalid {

@@ -237,6 +237,8 @@ models! {
     hosek::{Hosek, HosekSky},
     /// skylum's physically based sky.
     physical::{Physical, PhysicalSky},
+    /// The physical sky fitted: its accuracy at the analytic skies' speed.
+    physical_fast::{PhysicalFast, PhysicalFastSky},
 }
 
 /// Every model skylum knows: each model's file describes it ([`ModelInfo`]); the list of

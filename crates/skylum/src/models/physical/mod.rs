@@ -34,6 +34,7 @@ mod bulk;
 mod info;
 pub mod solver;
 mod sunlight;
+mod table;
 pub mod tables;
 
 pub use info::*;
@@ -51,6 +52,8 @@ use atmosphere::{
 use solver::{GroundField, Resolution};
 use std::f64::consts::{FRAC_PI_2, PI};
 use std::sync::Arc;
+pub(crate) use bulk::PhysicalBulk;
+pub(crate) use table::ScatterTable;
 use tables::Tables;
 
 const NAME: &str = "physical";
@@ -389,16 +392,10 @@ impl PhysicalSky {
 pub struct PhysicalSky {
     model: Physical,
     optics: Optics,
-    sun: Sun,
-    sun_vec: [f64; 3],
     ms: GroundField,
-    nv: usize,
-    na: usize,
-    /// `[v][a]`: XYZ (cd/m^2 per unit phase function) of single scattering by air and by
-    /// aerosol, and XYZ of multiple scattering; `v` uniform in the view zenith angle 0..=90
-    /// deg, `a` uniform in the azimuth from the sun, 0..=180 deg.
-    tab: Vec<[f64; 9]>,
-    zenith_luminance: f64,
+    /// The sky's XYZ tables over the view zenith angle and the azimuth from the sun, and their
+    /// evaluation.
+    table: ScatterTable,
     cmf: [[f64; 3]; N_BANDS],
 }
 
@@ -406,24 +403,17 @@ impl std::fmt::Debug for PhysicalSky {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("PhysicalSky")
             .field("model", &self.model)
-            .field("sun", &self.sun)
+            .field("sun", &self.table.sun)
             .finish()
     }
 }
 
 impl PartialEq for PhysicalSky {
     fn eq(&self, other: &Self) -> bool {
-        self.model == other.model && self.sun == other.sun
+        self.model == other.model && self.table.sun == other.table.sun
     }
 }
 
-/// Azimuth nodes a row of the tables holds on the stack in the bulk path (more: on the heap).
-const MAX_ROW: usize = 256;
-
-/// The sun's unit vector with the view frame's x axis toward the sun's azimuth.
-fn sun_vector(theta_s: f64) -> [f64; 3] {
-    [theta_s.sin(), 0.0, theta_s.cos()]
-}
 
 /// Unit vector of a view zenith angle and azimuth from the sun.
 fn view_vector(theta: f64, phi: f64) -> [f64; 3] {
@@ -436,7 +426,7 @@ impl PhysicalSky {
     fn build(model: Physical, optics: Optics, sun: Sun, ms: GroundField) -> Self {
         let res = model.resolution;
         let (nv, na) = (res.view_zeniths, res.view_azimuths);
-        let sun_vec = sun_vector(sun.zenith());
+        let sun_vec = table::sun_vector(sun.zenith());
         let cmf = band_cmf();
         let columns = atmosphere::ColumnTable::shared(&optics);
         let scale = LUMINOUS_EFFICACY * BAND_WIDTH_NM;
@@ -476,23 +466,18 @@ impl PhysicalSky {
         };
         #[cfg(not(feature = "parallel"))]
         let vals: Vec<_> = cells.iter().map(compute).collect();
-        let mut sky = Self {
+        let tab = vals
+            .iter()
+            .map(|(a, m, u)| [a[0], a[1], a[2], m[0], m[1], m[2], u[0], u[1], u[2]])
+            .collect();
+        let table = ScatterTable::new(sun, optics.g, nv, na, tab);
+        Self {
             model,
             optics,
-            sun,
-            sun_vec,
             ms,
-            nv,
-            na,
-            tab: vals
-                .iter()
-                .map(|(a, m, u)| [a[0], a[1], a[2], m[0], m[1], m[2], u[0], u[1], u[2]])
-                .collect(),
-            zenith_luminance: 1.0,
+            table,
             cmf,
-        };
-        sky.zenith_luminance = sky.xyz(&SkyDirection::ZENITH)[1];
-        sky
+        }
     }
 
     /// The model.
@@ -502,12 +487,12 @@ impl PhysicalSky {
 
     /// The sun.
     pub fn sun(&self) -> Sun {
-        self.sun
+        self.table.sun
     }
 
     /// Zenith luminance, cd/m^2.
     pub fn zenith_luminance(&self) -> f64 {
-        self.zenith_luminance
+        self.table.zenith_luminance
     }
 
     /// The multiple-scattering field at the ground (per band, view node, Fourier mode).
@@ -515,131 +500,34 @@ impl PhysicalSky {
         &self.ms
     }
 
-    /// View zenith angle, azimuth from the sun in `0..=pi` (the sky is symmetric about the
-    /// solar meridian), and the cosine of the angle to the sun.
-    #[inline]
-    fn angles(&self, dir: &SkyDirection) -> (f64, f64, f64) {
-        let th = dir.zenith();
-        let mut ph = (dir.azimuth() - self.sun.azimuth()).rem_euclid(2.0 * PI);
-        if ph > PI {
-            ph = 2.0 * PI - ph;
-        }
-        let (st, ct) = th.sin_cos();
-        let cg = ct * self.sun_vec[2] + st * self.sun_vec[0] * ph.cos();
-        (th, ph, cg.clamp(-1.0, 1.0))
-    }
-
-    /// The view zenith node and fraction of `theta`.
-    #[inline]
-    fn zenith_node(&self, theta: f64) -> (usize, f64) {
-        let fv = (theta / FRAC_PI_2 * (self.nv - 1) as f64).clamp(0.0, (self.nv - 1) as f64 - 1e-9);
-        let v0 = fv as usize;
-        (v0, fv - v0 as f64)
-    }
-
-    /// The table's row at a view zenith angle, linear between the nodes.
-    #[inline]
-    fn row(&self, theta: f64, out: &mut [[f64; 9]]) {
-        let (v0, tv) = self.zenith_node(theta);
-        let (r0, r1) = (
-            &self.tab[v0 * self.na..(v0 + 1) * self.na],
-            &self.tab[(v0 + 1) * self.na..(v0 + 2) * self.na],
-        );
-        for (o, (a, b)) in out.iter_mut().zip(r0.iter().zip(r1)) {
-            for j in 0..9 {
-                o[j] = a[j] + tv * (b[j] - a[j]);
-            }
-        }
-    }
-
-    /// The azimuth node and fraction of an azimuth from the sun (any angle; folded to
-    /// `0..=pi`).
-    #[inline]
-    fn azimuth_node(&self, dphi: f64) -> (usize, f64) {
-        let mut ph = dphi.rem_euclid(2.0 * PI);
-        if ph > PI {
-            ph = 2.0 * PI - ph;
-        }
-        let fa = (ph / PI * (self.na - 1) as f64).clamp(0.0, (self.na - 1) as f64 - 1e-9);
-        let a0 = fa as usize;
-        (a0, fa - a0 as f64)
-    }
-
-    /// CIE 1931 XYZ in one direction, `Y` in cd/m^2: linear in the tables of the smooth
-    /// factors (view zenith angle, azimuth from the sun), the phase functions of
-    /// the scattering angle exact.
+    /// CIE 1931 XYZ in one direction, `Y` in cd/m^2 ([`ScatterTable::xyz`]).
     #[inline]
     pub fn xyz(&self, dir: &SkyDirection) -> [f64; 3] {
-        let th = dir.zenith();
-        let cphi = (dir.azimuth() - self.sun.azimuth()).cos();
-        let (st, ct) = th.sin_cos();
-        let cg = (ct * self.sun_vec[2] + st * self.sun_vec[0] * cphi).clamp(-1.0, 1.0);
-        // The two table entries of the row that the azimuth needs, then as in the bulk path.
-        let (v0, tv) = self.zenith_node(th);
-        let (a0, ta) = self.azimuth_node(dir.azimuth() - self.sun.azimuth());
-        let mut row = [[0.0; 9]; 2];
-        for (k, o) in row.iter_mut().enumerate() {
-            let (a, b) = (
-                &self.tab[v0 * self.na + a0 + k],
-                &self.tab[(v0 + 1) * self.na + a0 + k],
-            );
-            for j in 0..9 {
-                o[j] = a[j] + tv * (b[j] - a[j]);
-            }
-        }
-        self.xyz_in_pair(&row, ta, cg)
-    }
-
-    /// XYZ from two neighbouring table entries at fraction `ta` between them.
-    #[inline(always)]
-    fn xyz_in_pair(&self, pq: &[[f64; 9]; 2], ta: f64, cos_gamma: f64) -> [f64; 3] {
-        let pr = rayleigh_phase(cos_gamma);
-        let pa = hg_phase(self.optics.g, cos_gamma);
-        Self::xyz_with_phases(pq, ta, pr, pa)
-    }
-
-    /// [`PhysicalSky::xyz_in_pair`] with the phase functions given: Rayleigh `pr`, aerosol `pa`.
-    #[inline(always)]
-    fn xyz_with_phases(pq: &[[f64; 9]; 2], ta: f64, pr: f64, pa: f64) -> [f64; 3] {
-        let (p, q) = (&pq[0], &pq[1]);
-        let mut out = [0.0; 3];
-        for j in 0..3 {
-            let air = p[j] + ta * (q[j] - p[j]);
-            let aer = p[3 + j] + ta * (q[3 + j] - p[3 + j]);
-            let ms = p[6 + j] + ta * (q[6 + j] - p[6 + j]);
-            out[j] = pr * air + pa * aer + ms;
-        }
-        out
+        self.table.xyz(dir)
     }
 
     /// The sky in one direction.
     #[inline]
     pub fn sample(&self, dir: &SkyDirection) -> SkySample {
-        let xyz = self.xyz(dir);
-        let sum = xyz[0] + xyz[1] + xyz[2];
-        SkySample {
-            luminance: Some(xyz[1]),
-            relative: xyz[1] / self.zenith_luminance,
-            chromaticity: Some([xyz[0] / sum, xyz[1] / sum]),
-        }
+        self.table.sample(dir)
     }
 
     /// Spectral radiance (W m^-2 sr^-1 nm^-1) in each band of [`atmosphere::BANDS`] in one
     /// direction, computed for that direction (single scattering marched along its own ray;
     /// multiple scattering linear between the view zenith nodes).
     pub fn spectral_radiance(&self, dir: &SkyDirection) -> [f64; N_BANDS] {
-        let (th, ph, cg) = self.angles(dir);
+        let (th, ph, cg) = self.table.angles(dir);
         let res = &self.model.resolution;
         let ss = solver::single_scattering(
             &self.optics,
             None,
             view_vector(th, ph),
-            self.sun_vec,
+            self.table.sun_vec,
             res.path_steps,
         );
         let pr = rayleigh_phase(cg);
         let pa = hg_phase(self.optics.g, cg);
-        let (v0, tv) = self.zenith_node(th);
+        let (v0, tv) = self.table.zenith_node(th);
         let cos_m: Vec<f64> = (0..self.ms.modes).map(|m| (m as f64 * ph).cos()).collect();
         std::array::from_fn(|b| {
             let mut l_ms = 0.0;
@@ -677,7 +565,7 @@ impl PhysicalSky {
     pub fn direct_normal(&self) -> [f64; N_BANDS] {
         let c = self
             .optics
-            .columns_to_top(self.optics.ground_altitude, self.sun_vec[2]);
+            .columns_to_top(self.optics.ground_altitude, self.table.sun_vec[2]);
         std::array::from_fn(|b| {
             c.map_or(0.0, |c| {
                 self.optics.solar[b] * (-self.optics.tau(b, &c)).exp()
@@ -712,7 +600,7 @@ impl PhysicalSky {
             crate::colour::Spectrum::new(atmosphere::FIRST_BAND_NM, BAND_WIDTH_NM, l.to_vec())?;
         let xyz = self.spectrum_xyz(&l);
         crate::sunlight::SunDisc::from_model(
-            self.sun,
+            self.table.sun,
             radius,
             spectrum,
             xyz,
@@ -736,14 +624,14 @@ impl PhysicalSky {
                 direction: None,
             });
         }
-        if self.sun.zenith().to_degrees() > 85.0 {
+        if self.table.sun.zenith().to_degrees() > 85.0 {
             out.push(Diagnostic {
                 kind: DiagnosticKind::SunNearHorizon,
                 model: NAME,
                 message: format!(
                     "sun zenith {:.2} deg: within 5 deg of the horizon the pseudo-spherical \
                      multiple-scattering field is least accurate",
-                    self.sun.zenith().to_degrees()
+                    self.table.sun.zenith().to_degrees()
                 ),
                 direction: None,
             });
@@ -841,6 +729,6 @@ impl super::SkyKind for PhysicalSky {
     }
 
     fn bulk<'a, V: crate::kernel::BulkVisitor<'a>>(&'a self, v: V) -> V::Out {
-        v.own(bulk::PhysicalBulk(self))
+        v.own(bulk::PhysicalBulk(&self.table))
     }
 }

@@ -635,6 +635,19 @@ pub fn multiple_scattering_with(
     mu_s: f64,
     beam: Beam,
 ) -> GroundField {
+    multiple_scattering_and_irradiance(optics, res, mu_s, beam).0
+}
+
+/// [`multiple_scattering_with`] and, per band, the global (direct plus diffuse) irradiance on
+/// the ground that the solver's Lambertian ground reflects, W m^-2 nm^-1: the direct beam
+/// `mu_s E0 T` plus the downward flux of the plane-parallel field (all orders) at the ground.
+/// With a black ground it is the `E(0)` of the rational albedo law that `physical-fast` uses.
+pub fn multiple_scattering_and_irradiance(
+    optics: &Optics,
+    res: &Resolution,
+    mu_s: f64,
+    beam: Beam,
+) -> (GroundField, [f64; N_BANDS]) {
     let s = setup(optics, res, mu_s, beam);
     let nv = res.view_zeniths;
     let no = res.source_zeniths;
@@ -690,21 +703,27 @@ pub fn multiple_scattering_with(
                 }
             }
         }
-        (out, f.orders, f.converged)
+        let down: f64 = (0..s.n)
+            .map(|a| 2.0 * PI * s.w[a] * s.mu[a] * f.sum[a])
+            .sum();
+        (out, f.orders, f.converged, f.direct_ground + down)
     });
     let mut values = Vec::with_capacity(N_BANDS * nv * res.modes);
     let mut orders = 0;
     let mut converged = true;
-    for (o, n, c) in per_band {
+    let mut irradiance = [0.0; N_BANDS];
+    for (b, (o, n, c, e)) in per_band.into_iter().enumerate() {
         values.extend(o);
         orders = orders.max(n);
         converged &= c;
+        irradiance[b] = e;
     }
-    GroundField {
+    let field = GroundField {
         values,
         views: nv,
         modes: res.modes,
         orders,
         converged,
-    }
+    };
+    (field, irradiance)
 }

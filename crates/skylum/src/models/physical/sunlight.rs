@@ -73,7 +73,7 @@ pub fn sunlight(sky: &PhysicalSky) -> Sunlight {
         }
         *d = ss[b] + 2.0 * PI * m0;
     }
-    let cz = sky.sun_vec[2];
+    let cz = sky.table.sun_vec[2];
     let global_horizontal = std::array::from_fn(|b| direct_normal[b] * cz + diffuse[b]);
     Sunlight {
         direct_normal,
@@ -88,7 +88,7 @@ pub(super) fn single_scattering_irradiance(
     q: &crate::integrate::Quadrature,
 ) -> [f64; N_BANDS] {
     let mut out = [0.0; N_BANDS];
-    let sun_az = sky.sun.azimuth();
+    let sun_az = sky.table.sun.azimuth();
     let res = sky.model.resolution;
     // The quadrature's nodes, then every band's integral over the same ray marches.
     let mut nodes: Vec<(f64, f64)> = Vec::new();
@@ -100,10 +100,10 @@ pub(super) fn single_scattering_irradiance(
         .iter()
         .map(|&(z, a)| {
             let v = view_vector(z, a - sun_az);
-            let cg = v[0] * sky.sun_vec[0] + v[2] * sky.sun_vec[2];
+            let cg = v[0] * sky.table.sun_vec[0] + v[2] * sky.table.sun_vec[2];
             let pr = rayleigh_phase(cg);
             let pa = hg_phase(sky.optics.g, cg);
-            let s = solver::single_scattering(&sky.optics, None, v, sky.sun_vec, res.path_steps);
+            let s = solver::single_scattering(&sky.optics, None, v, sky.table.sun_vec, res.path_steps);
             std::array::from_fn(|b| sky.optics.solar[b] * (pr * s[b][0] + pa * s[b][1]))
         })
         .collect();
