@@ -223,7 +223,11 @@ impl PhysicalFast {
     /// [`crate::models::physical::Physical::with_turbidity`] (`aod = (T - 1) tau_R(550 nm)`),
     /// within the domain (T up to about 11.3, aod 1).
     pub fn with_turbidity(mut self, t: f64) -> Result<Self, Error> {
-        let phys = self.physical().with_turbidity(t)?;
+        let p = &self.params;
+        let phys =
+            crate::models::physical::Physical::new(p.aod, p.alpha, p.ssa, p.g, p.ozone, p.albedo, 0.0)
+                .expect("the domain lies within the physical sky's ranges")
+                .with_turbidity(t)?;
         let aod = phys.params().aod;
         if !AOD_DOMAIN.contains(aod) {
             let t_max = 1.0 + 1.0 / (aod / (t - 1.0));
@@ -277,8 +281,13 @@ impl PhysicalFast {
     /// The physical sky of the same parameters (what this model is fitted to).
     pub fn physical(&self) -> crate::models::physical::Physical {
         let p = &self.params;
-        crate::models::physical::Physical::new(p.aod, p.alpha, p.ssa, p.g, p.ozone, p.albedo, 0.0)
-            .expect("the domain lies within the physical sky's ranges")
+        let m =
+            crate::models::physical::Physical::new(p.aod, p.alpha, p.ssa, p.g, p.ozone, p.albedo, 0.0)
+                .expect("the domain lies within the physical sky's ranges");
+        match self.turbidity {
+            Some(t) => m.with_turbidity(t).expect("T of the domain is a valid T"),
+            None => m,
+        }
     }
 
     /// The canonical spec.
