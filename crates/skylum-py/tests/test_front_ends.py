@@ -26,6 +26,7 @@ SPECS = {
     "perez": "perez:dni=600,dhi=150,doy=172",
     "hosek": "hosek:T=3,albedo=0.1",
     "physical": "physical:aod=0.1",
+    "physical-fast": "physical-fast:aod=0.1",
 }
 SUN = (40.0, 0.0)
 DIRS = [(30.0, 180.0), (0.0, 0.0), (75.0, 40.0), (89.5, 300.0)]

@@ -368,7 +368,7 @@ fn fast_sweep(i: usize, n: usize, out: &std::path::Path, dry_run: bool) -> Resul
                 let _ = std::fs::remove_file(&tmp);
                 CliError::io(&format!("writing {}", path.display()), e)
             })?;
-        eprintln!(
+        crate::say!(
             "{}: sun zenith {} deg, {:.1} s, at most {} orders, converged {}",
             path.display(),
             grid.sun_zeniths_deg[k],
@@ -463,7 +463,7 @@ fn fast_data(
                 )))
             }
         }
-        eprintln!("{}", FastData::fit_line(k, &blocks[k]));
+        crate::say!("{}", FastData::fit_line(k, &blocks[k]));
     }
     let bytes = make::data_from_blocks(&blocks)?;
     FastData::decode(&bytes, "the data just made")?;

@@ -682,7 +682,8 @@ def fit(
     named by the bin's lower bound, and brightness ``delta`` over 0.01..0.6, Dv by least squares
     in ln L), ``"hosek"`` (Hosek-Wilkie T over 1..10 and albedo over 0..1, by a grid scan and
     Nelder-Mead), ``"physical"`` (the aerosol optical depth of the default atmosphere; each
-    candidate solves the atmosphere, tens of seconds); or ``"all"``: each of them, returned as a
+    candidate solves the atmosphere, tens of seconds), ``"physical-fast"`` (the same search of
+    the model fitted to the physical sky, well under a second); or ``"all"``: each of them, returned as a
     list of :class:`FitResult` ranked by the error (best first), as ``skylum fit --model all``.
 
     The target ``to``: a model spec (evaluated on the equal-area grid of ``grid`` bands at the

@@ -176,7 +176,7 @@ class FitResult:
 
 @overload
 def fit(
-    model: Literal["preetham", "preetham-cie", "cie", "perez", "hosek", "physical"],
+    model: Literal["preetham", "preetham-cie", "cie", "perez", "hosek", "physical", "physical-fast"],
     to: Union[str, "os.PathLike[str]", Measured, None] = None,
     *,
     zenith_deg: Optional[npt.ArrayLike] = None,

@@ -25,6 +25,12 @@ pub(super) fn fig3(out: &Path, opts: &FigureOptions) -> Result<Figure, RenderErr
         .map_err(|e| RenderError {
             message: format!("fig3 ({phys_label}): {e}"),
         })?;
+    let fast_label = format!("physical-fast T = {t}");
+    let fast = Model::parse(&format!("physical-fast:T={t},albedo={al}"))
+        .and_then(|m| m.sky(s))
+        .map_err(|e| RenderError {
+            message: format!("fig3 ({fast_label}): {e}"),
+        })?;
     let mut table = CsvTable::new(&[
         "angle_deg",
         "zenith_deg",
@@ -35,12 +41,15 @@ pub(super) fn fig3(out: &Path, opts: &FigureOptions) -> Result<Figure, RenderErr
         "preetham_over_cie12_max_ratio",
         "preetham_over_cie12_min_ratio",
         "physical_cd_m2",
+        "physical_fast_cd_m2",
     ]);
-    let mut lines: [Vec<(f64, f64)>; 6] = Default::default();
+    let mut lines: [Vec<(f64, f64)>; 7] = Default::default();
     let mut log = DiagnosticLog::new();
     log.extend(pr.diagnostics());
     let mut phys_log = DiagnosticLog::new();
     phys_log.extend(phys.diagnostics());
+    let mut fast_log = DiagnosticLog::new();
+    fast_log.extend(fast.diagnostics());
     let mut cie_log = DiagnosticLog::new();
     for dv_ev in [hi, lo] {
         if let Ok(sky) = Model::Cie(cie(12, ZenithSource::DiffuseRatio(dv_ev))).sky(s) {
@@ -55,6 +64,9 @@ pub(super) fn fig3(out: &Path, opts: &FigureOptions) -> Result<Figure, RenderErr
         let mn = cmin.sample(&d).luminance.unwrap_or(f64::NAN);
         let ps = phys.sample(&d);
         let ph = ps.luminance.unwrap_or(f64::NAN);
+        let fs = fast.sample(&d);
+        let fa = fs.luminance.unwrap_or(f64::NAN);
+        fast_log.extend(skylum::diagnostics::check_sample("physical-fast", &d, &fs));
         log.extend(skylum::diagnostics::check_sample(
             "preetham",
             &d,
@@ -71,15 +83,16 @@ pub(super) fn fig3(out: &Path, opts: &FigureOptions) -> Result<Figure, RenderErr
             V::F(p / mx),
             V::F(p / mn),
             V::F(ph),
+            V::F(fa),
         ]);
         for (l, v) in lines
             .iter_mut()
-            .zip([p, mx, mn, 10.0 * p / mx, 10.0 * p / mn, ph])
+            .zip([p, mx, mn, 10.0 * p / mx, 10.0 * p / mn, ph, fa])
         {
             l.push((a, v));
         }
     }
-    let [lp, lmax, lmin, rmax, rmin, lphys] = lines;
+    let [lp, lmax, lmin, rmax, rmin, lphys, lfast] = lines;
     let plot = LinePlot {
         title: format!(
             "Fig. 3: solar vertical, Preetham T = {t} vs CIE type 12 and the physical sky, sun \
@@ -115,6 +128,12 @@ pub(super) fn fig3(out: &Path, opts: &FigureOptions) -> Result<Figure, RenderErr
                 points: lphys,
                 colour: [150, 60, 200],
                 dashed: false,
+            },
+            Series {
+                name: fast_label.clone(),
+                points: lfast,
+                colour: [230, 140, 20],
+                dashed: true,
             },
             Series {
                 name: "Preetham / CIE max x 10".into(),
@@ -166,6 +185,7 @@ pub(super) fn fig3(out: &Path, opts: &FigureOptions) -> Result<Figure, RenderErr
     diags.add(&format!("Preetham T = {t}"), sz, &log);
     diags.add("CIE 12", sz, &cie_log);
     diags.add(&phys_label, sz, &phys_log);
+    diags.add(&fast_label, sz, &fast_log);
     Ok(Figure {
         id: "fig3".into(),
         title: "Fig. 3: a cut through the solar vertical".into(),

@@ -304,6 +304,10 @@ pub(super) fn models_rows(opts: &FigureOptions, absolute: bool) -> (Vec<(String,
         Ok(m) => rows.push((format!("physical T = {t}"), m)),
         Err(e) => note.push_str(&format!(" The physical sky is not shown: {e}.")),
     }
+    match Model::parse(&format!("physical-fast:T={t},albedo={al}")) {
+        Ok(m) => rows.push((format!("physical-fast T = {t}"), m)),
+        Err(e) => note.push_str(&format!(" physical-fast is not shown: {e}.")),
+    }
     if absolute {
         rows.push((
             format!("CIE 12, Dv/Ev {hi}"),
@@ -390,16 +394,19 @@ pub(super) fn models_spec(opts: &FigureOptions, absolute: bool) -> SheetSpec {
     SheetSpec {
         id,
         stem,
-        title: format!("Preetham, Hosek-Wilkie, the physical sky and the CIE clear skies, {what}"),
+        title: format!(
+            "Preetham, Hosek-Wilkie, the physical sky, physical-fast and the CIE clear skies, {what}"
+        ),
         caption: format!(
             "Beyond the review: the model that replaced Preetham's in rendering (Hosek & \
              Wilkie 2012, built to answer the review's findings; the CIE XYZ data of its \
              reference implementation v1.4a, luminance = 683 Y) and skylum's physically based spectral sky \
              (multiple scattering solved to convergence, its aerosol optical depth at 550 nm \
              (T - 1) times Rayleigh's, other parameters at their defaults, its tables \
-             precomputed once for all suns) next to Preetham at the same turbidity T = {t} \
-             (option --models-turbidity; ground albedo {al} for Hosek-Wilkie and the physical \
-             sky, --hosek-albedo) and the CIE clear skies 12 and 13{}.{note}",
+             precomputed once for all suns) and physical-fast (the model fitted to it, the same \
+             parameters) next to Preetham at the same turbidity T = {t} (option \
+             --models-turbidity; ground albedo {al} for Hosek-Wilkie and the physical skies, \
+             --hosek-albedo) and the CIE clear skies 12 and 13{}.{note}",
             if absolute {
                 format!(" with Kittler & Darula eq. 12 at Dv/Ev = {lo}..{hi}")
             } else {

@@ -500,7 +500,9 @@ impl PhysicalSky {
         &self.ms
     }
 
-    /// CIE 1931 XYZ in one direction, `Y` in cd/m^2 ([`ScatterTable::xyz`]).
+    /// CIE 1931 XYZ in one direction, `Y` in cd/m^2: linear in the tables of the smooth
+    /// factors (view zenith angle, azimuth from the sun), the phase functions of the scattering
+    /// angle exact.
     #[inline]
     pub fn xyz(&self, dir: &SkyDirection) -> [f64; 3] {
         self.table.xyz(dir)

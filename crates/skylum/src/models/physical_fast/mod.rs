@@ -38,7 +38,7 @@
 //!   ([`crate::models::physical::PhysicalSky::direct_normal`]), exact through the same
 //!   atmosphere, one column integral per sky.
 //!
-//! The data (`crates/skylum/data/physical-fast/physical-fast.bin`, [`data`]) is made by
+//! The data (`crates/skylum/data/physical-fast/physical-fast.bin`, [`mod@data`]) is made by
 //! `skylum physical sweep --fast` (the sweep, [`sweep`]) and `skylum physical fast-data` (the
 //! fit, [`make`]); its header records the grid, the physical sky's version and the fit's error.
 //!
@@ -533,13 +533,18 @@ impl PhysicalFastSky {
         // with the extraterrestrial irradiance for single scattering and ssa for the aerosol's.
         let cmf = band_cmf();
         let scale = LUMINOUS_EFFICACY * BAND_WIDTH_NM;
-        let mut tab = vec![[0.0f64; 9]; NV * NA];
-        for ((n, wn), c) in nodes.iter().zip(coefficients.iter()) {
-            if *wn == 0.0 {
-                continue;
-            }
-            let block = &data.blocks[*n];
-            for q in 0..3 {
+        // Per quantity, its three channels (X, Y, Z) over the cells: the basis skies of each sun
+        // node weighed by the coefficients' sums over the bands (the quantities in parallel;
+        // each writes its own channels, so the bits do not depend on the threads).
+        let channels = |q: usize| -> [Vec<f32>; 3] {
+            let cells = NV * NA;
+            // In f32 (the basis skies' own precision; sums of at most 4 x 32 terms), which the
+            // vector units take twice as wide as f64.
+            let mut out: [Vec<f32>; 3] = std::array::from_fn(|_| vec![0.0f32; cells]);
+            for ((n, wn), c) in nodes.iter().zip(coefficients.iter()) {
+                if *wn == 0.0 {
+                    continue;
+                }
                 let r = c.ranks[q];
                 let mut cq = vec![[0.0f64; 3]; r];
                 for b in 0..N_BANDS {
@@ -557,20 +562,33 @@ impl PhysicalFastSky {
                         }
                     }
                 }
-                let v = &block.v[q];
-                let cells = NV * NA;
+                let v = &data.blocks[*n].v[q];
+                let [o0, o1, o2] = &mut out;
                 for k in 0..r {
                     let vk = &v[k * cells..(k + 1) * cells];
-                    let ck = cq[k];
-                    for (cell, t) in tab.iter_mut().enumerate() {
-                        let x = vk[cell] as f64;
-                        t[3 * q] += ck[0] * x;
-                        t[3 * q + 1] += ck[1] * x;
-                        t[3 * q + 2] += ck[2] * x;
+                    let [c0, c1, c2] = cq[k].map(|v| v as f32);
+                    for (((x, a), b), d) in vk.iter().zip(o0.iter_mut()).zip(o1.iter_mut()).zip(o2.iter_mut()) {
+                        *a += c0 * x;
+                        *b += c1 * x;
+                        *d += c2 * x;
                     }
                 }
             }
-        }
+            out
+        };
+        #[cfg(feature = "parallel")]
+        let (air, (aer, ms)) = rayon::join(|| channels(0), || rayon::join(|| channels(1), || channels(2)));
+        #[cfg(not(feature = "parallel"))]
+        let (air, aer, ms) = (channels(0), channels(1), channels(2));
+        let mut tab: Vec<[f64; 9]> = (0..NV * NA)
+            .map(|c| {
+                [
+                    air[0][c], air[1][c], air[2][c], aer[0][c], aer[1][c], aer[2][c], ms[0][c],
+                    ms[1][c], ms[2][c],
+                ]
+                .map(f64::from)
+            })
+            .collect();
         if rho > 0.0 {
             for v in 0..NV {
                 let mut xyz = [0.0; 3];
@@ -693,7 +711,7 @@ impl PhysicalFastSky {
         })
     }
 
-    /// Spectral radiance at wavelengths `nms` (nm, within [`SPECTRA`]), linear between the
+    /// Spectral radiance at wavelengths `nms` (nm, within [`crate::models::physical::SPECTRA`]), linear between the
     /// band centres.
     pub fn spectral_radiance_at(&self, dir: &SkyDirection, nms: &[f64]) -> Vec<f64> {
         let l = self.spectral_radiance(dir);

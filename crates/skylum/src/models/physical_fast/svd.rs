@@ -147,7 +147,7 @@ fn jacobi(mut a: Vec<f64>, k: usize) -> (Vec<f64>, Vec<f64>) {
 /// `rows x rank`, `V` `rank x cols` (rows of `V` orthonormal).
 pub fn truncated(x: &[f64], rows: usize, cols: usize, rank: usize) -> (Vec<f64>, Vec<f64>) {
     let k = (rank + 10).min(rows).min(cols);
-    let mut state = 0x5EED_0F_5C1E_u64;
+    let mut state = 0x005E_ED0F_5C1E_u64;
     let omega: Vec<f64> = (0..cols * k).map(|_| uniform(&mut state)).collect();
     let mut q = mul(x, rows, cols, &omega, k);
     orthonormalise(&mut q, rows, k);
