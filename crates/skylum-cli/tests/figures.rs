@@ -341,8 +341,8 @@ fn fig3_svg_legend_text_fits_its_box() {
         );
     }
     assert_eq!(
-        inside, 6,
-        "six legend entries (the physical sky is the sixth)"
+        inside, 7,
+        "seven legend entries (the physical sky and physical-fast are the sixth and seventh)"
     );
 }
 

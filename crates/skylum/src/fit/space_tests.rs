@@ -33,7 +33,8 @@ fn every_declared_space_is_inside_its_models_valid_ranges() {
             "cie",
             "perez",
             "hosek",
-            "physical"
+            "physical",
+            "physical-fast"
         ]
         .into_iter()
         .filter(|n| cfg!(feature = "hosek") || *n != "hosek")

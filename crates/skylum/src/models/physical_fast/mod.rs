@@ -95,6 +95,8 @@ pub const SSA_DOMAIN: Range = Range::closed(0.75, 1.0, "");
 pub const OZONE_DOMAIN: Range = Range::closed(200.0, 450.0, "DU");
 /// The domain: ground albedo.
 pub const ALBEDO_DOMAIN: Range = Range::closed(0.0, 1.0, "");
+/// The domain: Preetham's turbidity for `T=` (aod 0..=1: `1 + 1 / tau_R(550 nm)` is 11.30..11.31).
+pub const TURBIDITY_DOMAIN: Range = Range::closed(1.0, 11.3, "");
 /// The domain: sun zenith angle, degrees (the sun at the horizon included).
 pub const SUN_ZENITH_DOMAIN: Range = Range::closed(0.0, 90.0, "deg");
 
@@ -223,6 +225,14 @@ impl PhysicalFast {
     /// [`crate::models::physical::Physical::with_turbidity`] (`aod = (T - 1) tau_R(550 nm)`),
     /// within the domain (T up to about 11.3, aod 1).
     pub fn with_turbidity(mut self, t: f64) -> Result<Self, Error> {
+        if !TURBIDITY_DOMAIN.contains(t) {
+            return Err(out_of_domain(
+                "T",
+                t,
+                &TURBIDITY_DOMAIN,
+                &crate::models::physical::TURBIDITY_RANGE,
+            ));
+        }
         let p = &self.params;
         let phys =
             crate::models::physical::Physical::new(p.aod, p.alpha, p.ssa, p.g, p.ozone, p.albedo, 0.0)
