@@ -49,7 +49,7 @@ pub struct Args {
     #[command(flatten)]
     precision: PrecisionArg,
     /// Add spectral radiance columns L_<nm> (W m^-2 sr^-1 nm^-1) at these wavelengths:
-    /// 450,550,650 or 380..780:10 (models with spectra: physical, preetham, hosek).
+    /// 450,550,650 or 380..780:10 (models with spectra: physical, physical-fast, preetham, hosek).
     #[arg(long, value_name = "NM")]
     spectral: Option<String>,
 }

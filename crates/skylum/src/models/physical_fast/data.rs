@@ -10,7 +10,7 @@
 //! irradiance, and (block 0) the albedo law's response and the spherical albedo (`u32` count,
 //! `f32` values). All numbers little-endian.
 
-use super::grid::{Grid, NA, NV};
+use super::grid::{Grid, GROUPS, NA, NV};
 use super::make::DataBlock;
 use super::sweep::SweepBlock;
 use crate::error::Error;
@@ -24,7 +24,7 @@ pub const DATA_VERSION: u32 = 1;
 /// (the sun's long path), chosen so that every node's fit leaves about 1e-3 RMS or less.
 pub fn ranks(sun_zenith_deg: f64) -> [usize; 3] {
     match sun_zenith_deg {
-        z if z <= 70.0 => [12, 12, 16],
+        z if z <= 45.0 => [12, 12, 16],
         z if z <= 78.0 => [16, 16, 16],
         z if z <= 84.0 => [24, 24, 24],
         _ => [32, 32, 24],
@@ -143,10 +143,12 @@ impl<'a> Reader<'a> {
 pub struct Block {
     /// Ranks of the three quantities.
     pub ranks: [usize; 3],
-    /// The aerosol air mass `M` of each quantity: the stored coefficients of aerosol node `t`
-    /// are the values times `exp(tau_t M)` (the ground's irradiance takes multiple
-    /// scattering's).
-    pub airmass: [f64; 3],
+    /// The aerosol air mass `M` of each quantity and group of view cells
+    /// ([`super::grid::VIEW_GROUPS`]): the stored values of aerosol node `t` in a cell of group
+    /// `g` are the sweep's times `exp(tau_t M[g])`.
+    pub airmass: [[f64; GROUPS]; 3],
+    /// The same for the ground's irradiance.
+    pub irradiance_airmass: f64,
     /// `U` of each quantity, `rows x rank`.
     pub u: [Vec<f32>; 3],
     /// `V` of each quantity, `rank x cells`.
@@ -178,7 +180,7 @@ impl FastData {
             f.u.write(&mut out);
             f.v.write(&mut out);
         }
-        for m in b.airmass {
+        for m in b.airmass.iter().flatten().chain([&b.irradiance_airmass]) {
             out.extend(m.to_le_bytes());
         }
         b.irradiance.write(&mut out);
@@ -200,7 +202,7 @@ impl FastData {
             .zip(names)
             .zip(b.airmass)
             .map(|((f, n), m)| {
-                format!("{n} rank {} M {m} rms {:.2e} max {:.2e}", f.u.cols, f.rms, f.max)
+                format!("{n} rank {} M {m:?} rms {:.2e} max {:.2e}", f.u.cols, f.rms, f.max)
             })
             .collect();
         format!("fit block {k} sun {}: {}", g.sun_zeniths_deg[k], parts.join("; "))
@@ -290,7 +292,13 @@ impl FastData {
                 us.push(u.values());
                 vs.push(v.values());
             }
-            let airmass = [r.f32()?, r.f32()?, r.f32()?];
+            let mut airmass = [[0.0; GROUPS]; 3];
+            for q in airmass.iter_mut() {
+                for m in q.iter_mut() {
+                    *m = r.f32()? as f64;
+                }
+            }
+            let irradiance_airmass = r.f32()? as f64;
             let irr = QMatrix::read(&mut r)?;
             let resp = QMatrix::read(&mut r)?;
             let n = r.u32()? as usize;
@@ -309,7 +317,8 @@ impl FastData {
             let [v0, v1, v2]: [Vec<f32>; 3] = vs.try_into().expect("three quantities");
             blocks.push(Block {
                 ranks,
-                airmass: airmass.map(|m| m as f64),
+                airmass,
+                irradiance_airmass,
                 u: [u0, u1, u2],
                 v: [v0, v1, v2],
                 irradiance: irr.values(),

@@ -13,7 +13,7 @@
 //! per row ([`QMatrix`]).
 
 use super::data::{ranks, FastData, QMatrix};
-use super::grid::{Grid, NA, NV};
+use super::grid::{group_cells, Grid, GROUPS, NA, NV};
 use super::svd;
 use super::sweep::SweepBlock;
 use crate::models::physical::atmosphere::N_BANDS;
@@ -90,10 +90,11 @@ pub fn fit(x: &[f32], rows: usize, cols: usize, rank: usize) -> Fitted {
 pub struct DataBlock {
     /// Single scattering by air, by aerosol (per unit ssa), multiple scattering.
     pub fits: [Fitted; 3],
-    /// The aerosol air mass taken out of each quantity's values before they are interpolated
-    /// over the aerosol nodes ([`best_airmass`]); the ground's irradiance takes multiple
-    /// scattering's.
-    pub airmass: [f32; 3],
+    /// The aerosol air mass taken out of each quantity's values, per group of view cells
+    /// ([`GROUPS`]), before they are interpolated over the aerosol nodes ([`best_airmass`]).
+    pub airmass: [[f32; GROUPS]; 3],
+    /// The same for the ground's irradiance.
+    pub irradiance_airmass: f32,
     /// Global irradiance on a black ground.
     pub irradiance: QMatrix,
     /// The albedo law's response `r` (block 0 only, else empty).
@@ -111,20 +112,25 @@ impl DataBlock {
         let ss_rows = nt * no * N_BANDS;
         let ms_rows = nt * ns * no * N_BANDS;
         let r = ranks(g.sun_zeniths_deg[b.sun]);
-        // Rows of tau node t scaled by exp(tau_t M) (t is the slowest index of every layout).
+        // Rows of tau node t scaled by exp(tau_t M), M per quantity and group of view cells
+        // (t is the slowest index of every layout).
         let per_tau = |rows: usize| rows / nt;
-        let airmass = [
-            best_airmass(&b.air, per_tau(ss_rows), cells, &g.taus),
-            best_airmass(&b.aer, per_tau(ss_rows), cells, &g.taus),
-            best_airmass(&b.ms, per_tau(ms_rows), cells, &g.taus),
-        ];
-        let fits = [
-            fit(&scaled(&b.air, per_tau(ss_rows) * cells, &g.taus, airmass[0]), ss_rows, cells, r[0]),
-            fit(&scaled(&b.aer, per_tau(ss_rows) * cells, &g.taus, airmass[1]), ss_rows, cells, r[1]),
-            fit(&scaled(&b.ms, per_tau(ms_rows) * cells, &g.taus, airmass[2]), ms_rows, cells, r[2]),
-        ];
+        let rows = [ss_rows, ss_rows, ms_rows];
+        let data = [&b.air, &b.aer, &b.ms];
+        let airmass: [[f64; GROUPS]; 3] = std::array::from_fn(|q| {
+            std::array::from_fn(|gr| {
+                best_airmass(data[q], per_tau(rows[q]), cells, group_cells(gr), &g.taus)
+            })
+        });
+        let fits: [Fitted; 3] = std::array::from_fn(|q| {
+            let x = scaled(data[q], per_tau(rows[q]), cells, &g.taus, &airmass[q]);
+            fit(&x, rows[q], cells, r[q])
+        });
         let f64s = |a: &[f32]| a.iter().map(|&v| v as f64).collect::<Vec<f64>>();
-        let irr = scaled(&b.irradiance, ns * no * N_BANDS, &g.taus, airmass[2]);
+        // The ground's irradiance: one value per row, its own air mass.
+        let e_rows = ns * no * N_BANDS;
+        let e_airmass = best_airmass(&b.irradiance, e_rows, 1, 0..1, &g.taus);
+        let irr = scaled(&b.irradiance, e_rows, 1, &g.taus, &[e_airmass; GROUPS]);
         let irradiance = QMatrix::quantise(&f64s(&irr), nt * ns * no, N_BANDS);
         let response = if b.response.is_empty() {
             QMatrix::quantise(&[], 0, NV)
@@ -133,7 +139,8 @@ impl DataBlock {
         };
         Self {
             fits,
-            airmass: airmass.map(|m| m as f32),
+            airmass: airmass.map(|q| q.map(|m| m as f32)),
+            irradiance_airmass: e_airmass as f32,
             irradiance,
             response,
             spherical: b.spherical.clone(),
@@ -142,29 +149,51 @@ impl DataBlock {
 }
 
 /// The candidates of [`best_airmass`].
-pub const AIRMASS_CANDIDATES: [f64; 12] =
-    [0.0, 0.5, 1.0, 1.5, 2.0, 3.0, 4.5, 7.0, 10.0, 15.0, 22.0, 32.0];
+pub const AIRMASS_CANDIDATES: [f64; 16] = [
+    0.0, 0.5, 1.0, 1.5, 2.0, 3.0, 4.5, 7.0, 10.0, 15.0, 22.0, 32.0, 45.0, 64.0, 90.0, 128.0,
+];
 
-/// `x` (`[tau][stride]`) with the values of aerosol node `t` times `exp(tau_t M)`.
-fn scaled(x: &[f32], stride: usize, taus: &[f64], m: f64) -> Vec<f32> {
+/// `x` (`[tau][rows_per_tau][cols]`) with the values of aerosol node `t` in a cell of group `g`
+/// times `exp(tau_t M[g])` (with `cols` 1: one group).
+fn scaled(x: &[f32], rows_per_tau: usize, cols: usize, taus: &[f64], m: &[f64; GROUPS]) -> Vec<f32> {
+    let stride = rows_per_tau * cols;
+    let group_of: Vec<usize> = (0..cols)
+        .map(|c| {
+            if cols == 1 {
+                0
+            } else {
+                (0..GROUPS).find(|&g| group_cells(g).contains(&c)).unwrap_or(0)
+            }
+        })
+        .collect();
     x.iter()
         .enumerate()
-        .map(|(k, &v)| (v as f64 * (taus[k / stride] * m).exp()) as f32)
+        .map(|(k, &v)| (v as f64 * (taus[k / stride] * m[group_of[k % cols]]).exp()) as f32)
         .collect()
 }
 
 /// The aerosol air mass `M` whose factor `exp(-tau M)`, taken out of the sweep before the
 /// values are interpolated over the aerosol nodes (and put back per band at evaluation),
 /// leaves the smoothest function of `tau`: the candidate of [`AIRMASS_CANDIDATES`] with the
-/// least RMS relative error of cubic interpolation (in `sqrt(tau)`) of each interior node from
-/// its neighbours, node left out, over the entries above 1e-3 of their row's largest. Near the
+/// least RMS relative error of cubic interpolation (in `tau^(1/2.5)`, as the model) of each interior node from
+/// its neighbours, node left out, over the entries of the columns `within` above 1e-3 of their
+/// row's largest. Near the
 /// horizon a sky falls with the aerosol as `exp(-tau m)` with `m` the sun path's air mass (tens),
 /// which no polynomial in `tau` follows between nodes; with it divided out the remainder is
 /// smooth.
-pub fn best_airmass(x: &[f32], rows_per_tau: usize, cols: usize, taus: &[f64]) -> f64 {
+pub fn best_airmass(
+    x: &[f32],
+    rows_per_tau: usize,
+    cols: usize,
+    within: std::ops::Range<usize>,
+    taus: &[f64],
+) -> f64 {
     let nt = taus.len();
     let top = taus[nt - 1];
-    let u: Vec<f64> = taus.iter().map(|t| (t / top).sqrt()).collect();
+    let u: Vec<f64> = taus
+        .iter()
+        .map(|t| (t / top).powf(1.0 / super::grid::TAU_POWER))
+        .collect();
     let stride = rows_per_tau * cols;
     // Per row, its largest value (over every tau node), for the threshold.
     let big: Vec<f64> = (0..rows_per_tau)
@@ -188,7 +217,7 @@ pub fn best_airmass(x: &[f32], rows_per_tau: usize, cols: usize, taus: &[f64]) -
             let f: Vec<f64> = nodes.iter().map(|&j| ((taus[j] - taus[i]) * m).exp()).collect();
             for r in 0..rows_per_tau {
                 let thr = 1e-3 * big[r];
-                for c in 0..cols {
+                for c in within.clone() {
                     let truth = x[i * stride + r * cols + c] as f64;
                     if truth.abs() <= thr || thr == 0.0 {
                         continue;

@@ -30,7 +30,7 @@
 //!   coefficients' sums over the bands with the colour-matching weights, so a sky from a new spec
 //!   costs a few hundred thousand multiply-adds; the bands themselves are made on the first
 //!   spectral request.
-//! - **Interpolated:** cubic (Lagrange, 4 nodes) in `sqrt(tau_a)` and in ssa, quadratic in the
+//! - **Interpolated:** cubic (Lagrange, 4 nodes) in `tau_a^(1/2.5)` and in ssa, quadratic in the
 //!   ozone column (200, 300, 450 DU; ozone stays in the fit, not analytic: a slant-column factor
 //!   would miss the ozone seen by light scattered above the ozone peak), linear in the sun's
 //!   zenith angle between nodes 5 deg apart to 70 deg and 1-4 deg apart below.
@@ -75,7 +75,7 @@ use crate::models::physical::ScatterTable;
 use crate::sample::SkySample;
 use crate::spec::SpecParams;
 use data::FastData;
-use grid::{Grid, NA, NV};
+use grid::{group_cells, Grid, GROUPS, NA, NV};
 use std::sync::OnceLock;
 
 const NAME: &str = "physical-fast";
@@ -387,7 +387,7 @@ impl Weights {
         let tau = band_tau
             .iter()
             .map(|&t| {
-                let u = (t / top).sqrt() * (nt - 1) as f64;
+                let u = (t / top).powf(1.0 / grid::TAU_POWER) * (nt - 1) as f64;
                 lagrange_uniform(u, nt, 3)
             })
             .collect();
@@ -408,6 +408,9 @@ impl Weights {
 /// irradiance per band.
 struct NodeCoefficients {
     coef: [Vec<f64>; 3],
+    /// Per quantity, group of view cells and band: `exp(-tau_a M)`, the air mass the stored
+    /// values carry put back ([`data::Block::airmass`]).
+    back: [[[f64; N_BANDS]; GROUPS]; 3],
     ranks: [usize; 3],
     irradiance: [f64; N_BANDS],
 }
@@ -421,8 +424,6 @@ fn node_coefficients(block: &data::Block, w: &Weights, g: &Grid) -> NodeCoeffici
     let mut irradiance = [0.0; N_BANDS];
     for b in 0..N_BANDS {
         let (t0, tw) = &w.tau[b];
-        // The stored values of node t carry exp(tau_t M): put back exp(-tau_b M).
-        let back = block.airmass.map(|m| (-w.band_tau[b] * m).exp());
         for (i, &wt) in tw.iter().enumerate() {
             let t = t0 + i;
             for (o, &wo) in w.ozone.iter().enumerate() {
@@ -432,7 +433,7 @@ fn node_coefficients(block: &data::Block, w: &Weights, g: &Grid) -> NodeCoeffici
                     let r = block.ranks[q];
                     let u = &block.u[q][row * r..(row + 1) * r];
                     let c = &mut coef[q][b * r..(b + 1) * r];
-                    let wgt = wt * wo * back[q];
+                    let wgt = wt * wo;
                     for k in 0..r {
                         c[k] += wgt * u[k] as f64;
                     }
@@ -444,7 +445,7 @@ fn node_coefficients(block: &data::Block, w: &Weights, g: &Grid) -> NodeCoeffici
                     let r = block.ranks[2];
                     let u = &block.u[2][row * r..(row + 1) * r];
                     let c = &mut coef[2][b * r..(b + 1) * r];
-                    let wgt = wt * wo * ws * back[2];
+                    let wgt = wt * wo * ws;
                     for k in 0..r {
                         c[k] += wgt * u[k] as f64;
                     }
@@ -453,8 +454,16 @@ fn node_coefficients(block: &data::Block, w: &Weights, g: &Grid) -> NodeCoeffici
             }
         }
     }
+    // The stored values of aerosol node t carry exp(tau_t M): each band's exp(-tau_b M) back.
+    let back = block
+        .airmass
+        .map(|q| q.map(|m| std::array::from_fn(|b| (-w.band_tau[b] * m).exp())));
+    for b in 0..N_BANDS {
+        irradiance[b] *= (-w.band_tau[b] * block.irradiance_airmass).exp();
+    }
     NodeCoefficients {
         coef,
+        back,
         ranks: block.ranks,
         irradiance,
     }
@@ -556,31 +565,40 @@ impl PhysicalFastSky {
                     continue;
                 }
                 let r = c.ranks[q];
-                let mut cq = vec![[0.0f64; 3]; r];
-                for b in 0..N_BANDS {
-                    let f = match q {
-                        0 => optics.solar[b],
-                        1 => optics.solar[b] * p.ssa,
-                        _ => 1.0,
-                    } * scale
-                        * wn;
-                    let u = &c.coef[q][b * r..(b + 1) * r];
-                    for j in 0..3 {
-                        let fj = f * cmf[b][j];
-                        for k in 0..r {
-                            cq[k][j] += fj * u[k];
-                        }
-                    }
-                }
                 let v = &data.blocks[*n].v[q];
                 let [o0, o1, o2] = &mut out;
-                for k in 0..r {
-                    let vk = &v[k * cells..(k + 1) * cells];
-                    let [c0, c1, c2] = cq[k].map(|v| v as f32);
-                    for (((x, a), b), d) in vk.iter().zip(o0.iter_mut()).zip(o1.iter_mut()).zip(o2.iter_mut()) {
-                        *a += c0 * x;
-                        *b += c1 * x;
-                        *d += c2 * x;
+                for gr in 0..GROUPS {
+                    let cells_g = group_cells(gr);
+                    let mut cq = vec![[0.0f64; 3]; r];
+                    for b in 0..N_BANDS {
+                        let f = match q {
+                            0 => optics.solar[b],
+                            1 => optics.solar[b] * p.ssa,
+                            _ => 1.0,
+                        } * scale
+                            * wn
+                            * c.back[q][gr][b];
+                        let u = &c.coef[q][b * r..(b + 1) * r];
+                        for j in 0..3 {
+                            let fj = f * cmf[b][j];
+                            for k in 0..r {
+                                cq[k][j] += fj * u[k];
+                            }
+                        }
+                    }
+                    let (o0, o1, o2) = (
+                        &mut o0[cells_g.clone()],
+                        &mut o1[cells_g.clone()],
+                        &mut o2[cells_g.clone()],
+                    );
+                    for k in 0..r {
+                        let vk = &v[k * cells + cells_g.start..k * cells + cells_g.end];
+                        let [c0, c1, c2] = cq[k].map(|v| v as f32);
+                        for (((x, a), b), d) in vk.iter().zip(o0.iter_mut()).zip(o1.iter_mut()).zip(o2.iter_mut()) {
+                            *a += c0 * x;
+                            *b += c1 * x;
+                            *d += c2 * x;
+                        }
                     }
                 }
             }
@@ -675,11 +693,14 @@ impl PhysicalFastSky {
                             _ => 1.0,
                         } * wn;
                         let u = &c.coef[q][b * r..(b + 1) * r];
-                        for k in 0..r {
-                            let fk = f * u[k];
-                            let vk = &v[k * cells..(k + 1) * cells];
-                            for cell in 0..cells {
-                                out[(cell * N_BANDS + b) * 3 + q] += fk * vk[cell] as f64;
+                        for gr in 0..GROUPS {
+                            let fg = f * c.back[q][gr][b];
+                            for k in 0..r {
+                                let fk = fg * u[k];
+                                let vk = &v[k * cells..(k + 1) * cells];
+                                for cell in group_cells(gr) {
+                                    out[(cell * N_BANDS + b) * 3 + q] += fk * vk[cell] as f64;
+                                }
                             }
                         }
                     }
