@@ -215,28 +215,6 @@ try {
   const zen2 = await page.locator("#sun-zenith").inputValue();
   check(JSON.stringify(specs) === JSON.stringify(specs2) && zen2 === "68", `a reload restores the view from the URL (${specs2.join(" | ")}, sun zenith ${zen2})`);
 
-  // --- physical-fast (issue 20) redraws as fast as Preetham: a view of the two, the sun moved,
-  // each panel's map requests timed (Resource Timing, by the spec in the request)
-  await page.goto(`${url}#sky=preetham:T=2.4&sky=physical-fast:T=2.4&sun=40,0&scale=relative`);
-  await page.waitForFunction(() => window.skylumView && window.skylumView.rounds.length >= 1 && window.skylumView.idle(), null, { timeout: 60000 });
-  await page.evaluate(() => performance.clearResourceTimings());
-  for (const z of [45, 55, 65, 75, 85, 60, 50, 35]) await move("#sun-zenith", z);
-  const perModel = await page.evaluate(() => {
-    const by = {};
-    for (const e of performance.getEntriesByType("resource")) {
-      const u = new URL(e.name);
-      if (u.pathname !== "/api/map.png" || e.responseStatus !== 200) continue;
-      const name = (u.searchParams.get("spec") || "").split(":")[0];
-      (by[name] ||= []).push(e.duration);
-    }
-    return by;
-  });
-  const pre = median(perModel["preetham"] || []);
-  const fast = median(perModel["physical-fast"] || []);
-  console.log(`     map requests while the sun moves: preetham median ${pre.toFixed(0)} ms (${(perModel["preetham"] || []).length}), physical-fast median ${fast.toFixed(0)} ms (${(perModel["physical-fast"] || []).length})`);
-  check(Number.isFinite(pre) && Number.isFinite(fast) && fast <= 2 * pre + 25, `a physical-fast panel redraws about as fast as a Preetham panel (${fast.toFixed(0)} vs ${pre.toFixed(0)} ms)`);
-  await page.goBack().catch(() => {});
-
   // --- the download links answer with the files they name
   const hrefs = await page.evaluate(() =>
     [...document.querySelectorAll(".sky:first-of-type a.dl, #cut-dl, #ratio-dl")].map((a) => ({ text: a.textContent.trim(), href: a.href })),
@@ -317,6 +295,27 @@ try {
   check(await card.locator('.param.bad[data-key="T"]').count() === 1, "the T slider is marked as the wrong parameter");
   const other = errors.slice(e0).filter((e) => !/status of 400/.test(e));
   check(other.length === 0, `no console error other than the 400 itself${other.length ? `: ${summary(other)}` : ""}`);
+
+  // --- physical-fast (issue 20) redraws as fast as Preetham: a view of the two, the sun moved,
+  // each panel's map requests timed (Resource Timing, by the spec in the request)
+  await page.goto(`${url}#sky=preetham:T=2.4&sky=physical-fast:T=2.4&sun=40,0&scale=relative`);
+  await page.waitForFunction(() => window.skylumView && window.skylumView.rounds.length >= 1 && window.skylumView.idle(), null, { timeout: 60000 });
+  await page.evaluate(() => performance.clearResourceTimings());
+  for (const z of [45, 55, 65, 75, 85, 60, 50, 35]) await move("#sun-zenith", z);
+  const perModel = await page.evaluate(() => {
+    const by = {};
+    for (const e of performance.getEntriesByType("resource")) {
+      const u = new URL(e.name);
+      if (u.pathname !== "/api/map.png" || e.responseStatus !== 200) continue;
+      const name = (u.searchParams.get("spec") || "").split(":")[0];
+      (by[name] ||= []).push(e.duration);
+    }
+    return by;
+  });
+  const pre = median(perModel["preetham"] || []);
+  const fast = median(perModel["physical-fast"] || []);
+  console.log(`     map requests while the sun moves: preetham median ${pre.toFixed(0)} ms (${(perModel["preetham"] || []).length}), physical-fast median ${fast.toFixed(0)} ms (${(perModel["physical-fast"] || []).length})`);
+  check(Number.isFinite(pre) && Number.isFinite(fast) && fast <= 2 * pre + 25, `a physical-fast panel redraws about as fast as a Preetham panel (${fast.toFixed(0)} vs ${pre.toFixed(0)} ms)`);
 } finally {
   await browser.close();
   const code = await stopServer(server.child);
