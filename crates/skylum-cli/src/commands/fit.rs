@@ -440,10 +440,12 @@ fn physical_base(args: &Args) -> Result<Option<Physical>, CliError> {
 }
 
 /// The physical parameters fitted, aod first, for the text output.
-fn physical_fit_text(args: &Args) -> String {
-    let mut keys = vec!["aod at 550 nm over 0..2".to_string()];
+fn physical_fit_text(args: &Args, f: &Fitter) -> String {
+    let p = |key: &str| f.space.param(key);
+    let aod = p("aod").map_or((0.0, 2.0), |a| (a.min, a.max));
+    let mut keys = vec![format!("aod at 550 nm over {}..{}", aod.0, aod.1)];
     for k in &args.physical_fit {
-        if let Some(f) = skylum::fit::physical::free(k) {
+        if let Some(f) = p(k) {
             if f.key != "aod" {
                 keys.push(format!("{} over {}..{}", f.key, f.min, f.max));
             }
@@ -461,11 +463,14 @@ fn evaluations_per_fit(f: &Fitter) -> u64 {
 /// What `--model` searches, for the text output's header.
 fn search_text(args: &Args, f: &Fitter) -> String {
     if f.physical() {
+        let base = match f.base {
+            Model::Physical(_) => args.physical_base.clone(),
+            _ => f.base.spec(),
+        };
         format!(
-            "{} ({} searched; the rest of {})",
+            "{} ({} searched; the rest of {base})",
             f.name,
-            physical_fit_text(args),
-            args.physical_base
+            physical_fit_text(args, f),
         )
     } else {
         format!("{} ({})", f.name, f.space.describe())
@@ -752,7 +757,7 @@ fn single_text(
             let _ = writeln!(
                 text,
                 "    runner-up: not searched ({} fitted together by coordinate descent)",
-                physical_fit_text(args)
+                physical_fit_text(args, fitter)
             );
         }
         None => {
