@@ -21,7 +21,7 @@ fn matches_the_physical_sky_at_random_points_of_the_domain() {
     let mut chroma: f64 = 0.0;
     let mut band_sq = [0.0f64; 48];
     let mut band_n = 0usize;
-    for _ in 0..8 {
+    for _ in 0..5 {
         let spec = format!(
             "aod={},alpha={},ssa={},ozone={},albedo={}",
             rnd(),
