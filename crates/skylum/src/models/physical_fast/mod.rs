@@ -100,22 +100,28 @@ pub const TURBIDITY_DOMAIN: Range = Range::closed(1.0, 11.3, "");
 /// The domain: sun zenith angle, degrees (the sun at the horizon included).
 pub const SUN_ZENITH_DOMAIN: Range = Range::closed(0.0, 90.0, "deg");
 
-static DATA_BYTES: &[u8] = include_bytes!(concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/data/physical-fast/physical-fast.bin"
-));
+/// The data file's bytes, built in. (A function that is never inlined rather than a `static`:
+/// the bytes then live in this crate's object code alone, not in the metadata every crate and
+/// doctest that uses skylum loads.)
+#[inline(never)]
+fn built_in() -> &'static [u8] {
+    include_bytes!(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/data/physical-fast/physical-fast.bin"
+    ))
+}
 
 /// The model's data, decoded once.
 pub fn data() -> Result<&'static FastData, Error> {
     static DATA: OnceLock<Result<FastData, Error>> = OnceLock::new();
-    DATA.get_or_init(|| FastData::decode(DATA_BYTES, "physical-fast data (built in)"))
+    DATA.get_or_init(|| FastData::decode(built_in(), "physical-fast data (built in)"))
         .as_ref()
         .map_err(Clone::clone)
 }
 
 /// The bytes of the model's data as built in.
 pub fn data_bytes() -> &'static [u8] {
-    DATA_BYTES
+    built_in()
 }
 
 /// The `physical-fast` model: one atmosphere of its domain.
