@@ -553,26 +553,13 @@ impl PhysicalSky {
 
     /// XYZ of a spectrum of [`PhysicalSky::spectral_radiance`].
     pub fn spectrum_xyz(&self, l: &[f64; N_BANDS]) -> [f64; 3] {
-        let mut out = [0.0; 3];
-        for b in 0..N_BANDS {
-            for j in 0..3 {
-                out[j] += LUMINOUS_EFFICACY * BAND_WIDTH_NM * self.cmf[b][j] * l[b];
-            }
-        }
-        out
+        band_xyz(&self.cmf, l)
     }
 
     /// Direct normal spectral irradiance of the sun at the ground, W m^-2 nm^-1 per band
     /// (`E0 T` along the sun's spherical path; zero below the horizon).
     pub fn direct_normal(&self) -> [f64; N_BANDS] {
-        let c = self
-            .optics
-            .columns_to_top(self.optics.ground_altitude, self.table.sun_vec[2]);
-        std::array::from_fn(|b| {
-            c.map_or(0.0, |c| {
-                self.optics.solar[b] * (-self.optics.tau(b, &c)).exp()
-            })
-        })
+        direct_beam(&self.optics, self.table.sun_vec[2])
     }
 
     /// The solar disc seen from the ground, for envmaps: the direct normal irradiance
@@ -594,18 +581,9 @@ impl PhysicalSky {
     /// # Ok::<(), skylum::Error>(())
     /// ```
     pub fn sun_disc(&self) -> Result<crate::sunlight::SunDisc, Error> {
-        let radius = crate::sunlight::SOLAR_RADIUS;
-        let omega = crate::sunlight::disc_solid_angle(radius);
-        let e = self.direct_normal();
-        let l: [f64; N_BANDS] = std::array::from_fn(|b| e[b] / omega);
-        let spectrum =
-            crate::colour::Spectrum::new(atmosphere::FIRST_BAND_NM, BAND_WIDTH_NM, l.to_vec())?;
-        let xyz = self.spectrum_xyz(&l);
-        crate::sunlight::SunDisc::from_model(
+        beam_disc(
             self.table.sun,
-            radius,
-            spectrum,
-            xyz,
+            &self.direct_normal(),
             "the physical sky's direct beam through its own atmosphere",
         )
     }
@@ -651,6 +629,43 @@ impl PhysicalSky {
         }
         out
     }
+}
+
+/// XYZ of a spectrum in the bands, `Y` in cd/m^2 for radiance: `683 lm/W x 10 nm x sum cmf_b
+/// L_b` with the bands' colour-matching weights `cmf` ([`atmosphere::band_cmf`]).
+pub(crate) fn band_xyz(cmf: &[[f64; 3]; N_BANDS], l: &[f64; N_BANDS]) -> [f64; 3] {
+    let mut out = [0.0; 3];
+    for b in 0..N_BANDS {
+        for j in 0..3 {
+            out[j] += LUMINOUS_EFFICACY * BAND_WIDTH_NM * cmf[b][j] * l[b];
+        }
+    }
+    out
+}
+
+/// The direct normal spectral irradiance at the ground of `optics` for a sun at zenith-angle
+/// cosine `mu_s`, W m^-2 nm^-1 per band: `E0 exp(-tau)` along the sun's spherical path (Beer's
+/// law), zero when the path meets the ground.
+pub(crate) fn direct_beam(optics: &Optics, mu_s: f64) -> [f64; N_BANDS] {
+    let c = optics.columns_to_top(optics.ground_altitude, mu_s);
+    std::array::from_fn(|b| c.map_or(0.0, |c| optics.solar[b] * (-optics.tau(b, &c)).exp()))
+}
+
+/// The solar disc of a direct beam `e` (W m^-2 nm^-1 per band) for envmaps: spread evenly over a
+/// disc of radius [`crate::sunlight::SOLAR_RADIUS`], `L = E_n / (2 pi (1 - cos r))` per band,
+/// its XYZ from the bands' colour-matching weights; `source` says where the beam comes from.
+pub(crate) fn beam_disc(
+    sun: Sun,
+    e: &[f64; N_BANDS],
+    source: &'static str,
+) -> Result<crate::sunlight::SunDisc, Error> {
+    let radius = crate::sunlight::SOLAR_RADIUS;
+    let omega = crate::sunlight::disc_solid_angle(radius);
+    let l: [f64; N_BANDS] = std::array::from_fn(|b| e[b] / omega);
+    let spectrum =
+        crate::colour::Spectrum::new(atmosphere::FIRST_BAND_NM, BAND_WIDTH_NM, l.to_vec())?;
+    let xyz = band_xyz(&band_cmf(), &l);
+    crate::sunlight::SunDisc::from_model(sun, radius, spectrum, xyz, source)
 }
 
 impl super::ModelKind for Physical {

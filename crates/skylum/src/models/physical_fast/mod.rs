@@ -761,43 +761,15 @@ impl PhysicalFastSky {
     /// physical sky's own beam through the same atmosphere (`E0 T` along the sun's spherical
     /// path; not fitted).
     pub fn direct_normal(&self) -> [f64; N_BANDS] {
-        let c = self
-            .optics
-            .columns_to_top(self.optics.ground_altitude, self.table.sun_vec[2]);
-        std::array::from_fn(|b| {
-            c.map_or(0.0, |c| {
-                self.optics.solar[b] * (-self.optics.tau(b, &c)).exp()
-            })
-        })
-    }
-
-    /// XYZ of a spectrum in the bands.
-    fn spectrum_xyz(l: &[f64; N_BANDS]) -> [f64; 3] {
-        let cmf = band_cmf();
-        let mut out = [0.0; 3];
-        for b in 0..N_BANDS {
-            for j in 0..3 {
-                out[j] += LUMINOUS_EFFICACY * BAND_WIDTH_NM * cmf[b][j] * l[b];
-            }
-        }
-        out
+        crate::models::physical::direct_beam(&self.optics, self.table.sun_vec[2])
     }
 
     /// The solar disc for envmaps: the direct beam ([`Self::direct_normal`]) spread evenly over
     /// a disc of [`crate::sunlight::SOLAR_RADIUS`], as the physical sky's.
     pub fn sun_disc(&self) -> Result<crate::sunlight::SunDisc, Error> {
-        let radius = crate::sunlight::SOLAR_RADIUS;
-        let omega = crate::sunlight::disc_solid_angle(radius);
-        let e = self.direct_normal();
-        let l: [f64; N_BANDS] = std::array::from_fn(|b| e[b] / omega);
-        let spectrum =
-            crate::colour::Spectrum::new(atmosphere::FIRST_BAND_NM, BAND_WIDTH_NM, l.to_vec())?;
-        let xyz = Self::spectrum_xyz(&l);
-        crate::sunlight::SunDisc::from_model(
+        crate::models::physical::beam_disc(
             self.table.sun,
-            radius,
-            spectrum,
-            xyz,
+            &self.direct_normal(),
             "the physical sky's direct beam through the same atmosphere",
         )
     }
