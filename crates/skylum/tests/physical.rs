@@ -513,3 +513,35 @@ fn coordinate_descent_recovers_aod_and_ssa() {
     // Coordinate steps and pattern moves: 165 solves when written.
     assert!(search.solves() < 200, "{} solves", search.solves());
 }
+
+/// The aod fit of a base physical-fast covers starts from physical-fast's answer: a physical sky
+/// solved for its sun at aod 0.15 is fitted back to it with a handful of solves of the physical
+/// sky (three around physical-fast's minimum and the parabola's vertex), not the ~30 of the full
+/// scan, and the answer is physical's own.
+#[test]
+fn the_seeded_aod_fit_recovers_the_aod_in_a_few_solves() {
+    use skylum::fit::physical::AodSearch;
+    use skylum::fit::{Measure, Search, Target};
+    let Model::Physical(base) = Model::parse("physical").unwrap() else {
+        unreachable!()
+    };
+    let truth = base.clone().with_aod(0.15).unwrap();
+    let sky = Sky::Physical(truth.at_exact(Sun::from_degrees(40.0, 120.0).unwrap()));
+    let target = Target::from_sky("physical aod 0.15", &sky, 8);
+    let none = Search {
+        allow_invalid: false,
+        on_evaluation: None,
+    };
+    let mut search = AodSearch::new(&target, &base);
+    assert!(search.is_seeded());
+    let f = search.fit(Measure::Absolute, &none).unwrap();
+    let Model::Physical(m) = &f.best.model else {
+        unreachable!()
+    };
+    assert!((m.params().aod - 0.15).abs() < 5e-4, "{}", m.spec());
+    assert!(f.best.score.error < 1e-3, "{}", f.best.score.error);
+    assert!(search.solves() <= 6, "{} solves", search.solves());
+    // A base physical-fast does not cover (another g) is searched by the full scan.
+    let other = base.with_param("g", 0.8).unwrap();
+    assert!(!AodSearch::new(&target, &other).is_seeded());
+}

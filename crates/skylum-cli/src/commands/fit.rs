@@ -456,8 +456,15 @@ fn physical_fit_text(args: &Args, f: &Fitter) -> String {
 
 /// Models scored per fit, for the progress bar (the model's estimate, [`FitSpace::evaluations`]:
 /// its scan and refinements; for the physical sky, solves).
-fn evaluations_per_fit(f: &Fitter) -> u64 {
-    f.space.evaluations()
+fn evaluations_per_fit(args: &Args, f: &Fitter) -> u64 {
+    let seeded =
+        args.physical_fit == ["aod"] && skylum::fit::physical::fast_twin(&f.base).is_some();
+    if seeded {
+        // Three solves and the vertex per minimum, seeded by physical-fast (rarely two minima).
+        4
+    } else {
+        f.space.evaluations()
+    }
 }
 
 /// What `--model` searches, for the text output's header.
@@ -508,7 +515,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
     for info in &targets {
         plan.push(measures_for(&args, &info.target, solved)?);
     }
-    let per_fit: u64 = fitters.iter().map(evaluations_per_fit).sum();
+    let per_fit: u64 = fitters.iter().map(|f| evaluations_per_fit(&args, f)).sum();
     let work: f64 = targets
         .iter()
         .zip(&plan)

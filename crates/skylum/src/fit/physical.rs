@@ -9,6 +9,18 @@
 //! sun (about 0.4 s of CPU), so [`AodSearch`] keeps every solved sky: the absolute, relative and
 //! zenith fits of one target share the scan and any point they both visit.
 //!
+//! **Seeded by physical-fast.** When the base atmosphere is one physical-fast covers (its `g`,
+//! altitude, aerosol height and solver resolution at physical-fast's, the other parameters and
+//! the sun inside its domain), the scan and the golden-section search above are run on
+//! physical-fast (a fraction of a millisecond per candidate), and physical's own error is then
+//! solved at three points `a - h, a, a + h` around each minimum `a` it found ([`SEED_STEP`]), and
+//! at the vertex of the parabola through them: four solves per minimum instead of about 30. The
+//! answer is physical's error at physical's best point, not physical-fast's; physical-fast only
+//! says where to look (it is within about 0.1 % of physical, so its minimum lies within a few
+//! thousandths of physical's). When physical's three solves do not confirm a minimum there (the
+//! middle one not the lowest, short of the interval's end), or physical-fast's answer is at the
+//! end of its narrower aod domain, the full scan is run on physical as before.
+//!
 //! More parameters may be freed ([`FREE`]: `alpha`, `ssa`, `albedo` besides `aod`): then the fit
 //! is a coordinate descent (each parameter in turn by scan and golden section, the others held;
 //! later rounds search a narrow bracket around the current value) until a round improves the
@@ -264,6 +276,11 @@ impl<'a> AodSearch<'a> {
         if self.free.len() > 1 {
             return self.descend(measure, search);
         }
+        if let Some(twin) = self.fast_twin() {
+            if let Some(f) = self.seeded(&twin, measure, search)? {
+                return Ok(f);
+            }
+        }
         let mut curve = Vec::new();
         let mut scan = Vec::new();
         let aod_scan = self.aod_scan();
@@ -322,7 +339,180 @@ impl<'a> AodSearch<'a> {
     }
 }
 
+/// Half the spacing of the three solves around physical-fast's answer ([`AodSearch::fit`]).
+pub const SEED_STEP: f64 = 0.003;
+
+/// Most further steps of [`SEED_STEP`] when physical's error falls on past the three solves.
+pub const SEED_WALK: usize = 6;
+
+/// The physical-fast atmosphere of `base`'s parameters (its aod cut to physical-fast's domain)
+/// when `base` is a `physical` atmosphere physical-fast covers: its `g`, altitude, aerosol
+/// height and resolution at physical-fast's, the other parameters inside its domain. An aod fit
+/// of such a base is seeded by physical-fast ([`AodSearch::fit`], the module documentation).
+pub fn fast_twin(base: &Model) -> Option<crate::models::physical_fast::PhysicalFast> {
+    let Model::Physical(p) = base else {
+        return None;
+    };
+    let a = p.params();
+    let aod = a.aod.min(fast_aod_max());
+    let twin =
+        crate::models::physical_fast::PhysicalFast::new(aod, a.alpha, a.ssa, a.ozone, a.albedo)
+            .ok()?;
+    let same = p.clone().with_aod(aod).ok()?;
+    (twin.physical() == same).then_some(twin)
+}
+
+/// The largest aod of physical-fast's domain.
+fn fast_aod_max() -> f64 {
+    crate::models::physical_fast::AOD_DOMAIN
+        .max
+        .unwrap_or(f64::INFINITY)
+}
+
 impl AodSearch<'_> {
+    /// The physical-fast atmosphere of the same parameters as the base, when the base is a
+    /// `physical` atmosphere that physical-fast covers (its `g`, altitude, aerosol height and
+    /// resolution at physical-fast's, the others inside its domain) and the sun lies in it.
+    fn fast_twin(&self) -> Option<crate::models::physical_fast::PhysicalFast> {
+        use crate::models::physical_fast::SUN_ZENITH_DOMAIN;
+        if !SUN_ZENITH_DOMAIN.contains(self.target.sun.zenith().to_degrees()) {
+            return None;
+        }
+        fast_twin(&self.base)
+    }
+
+    /// Whether the aod fit of this search starts from physical-fast's answer (see
+    /// [`AodSearch::fit`]): about 4 solves per minimum instead of about 30.
+    pub fn is_seeded(&self) -> bool {
+        self.free.len() == 1 && self.fast_twin().is_some()
+    }
+
+    /// The aod fit seeded by physical-fast (the module documentation): `None` when physical's
+    /// own error does not confirm the seed (no minimum between the three solves, or the seed at
+    /// the edge of physical-fast's narrower aod domain), and the full scan is to be run.
+    fn seeded(
+        &mut self,
+        twin: &crate::models::physical_fast::PhysicalFast,
+        measure: Measure,
+        search: &Search<'_>,
+    ) -> Result<Option<Fit>, Error> {
+        let quiet = Search {
+            allow_invalid: search.allow_invalid,
+            on_evaluation: None,
+        };
+        let fast = AodSearch::for_model(self.target, &Model::PhysicalFast(twin.clone()))?
+            .fit(measure, &quiet)?;
+        let fast_max = fast_aod_max();
+        let (lo, hi) = self.aod_interval();
+        let mut curve = Vec::new();
+        let mut polish = |s: &mut Self, c: &Candidate| -> Result<Option<Candidate>, Error> {
+            let a0 = param(&c.model, "aod").unwrap_or(f64::NAN);
+            if !(a0.is_finite() && a0 < fast_max) {
+                return Ok(None);
+            }
+            s.polish(a0, (lo, hi), measure, search, &mut curve)
+        };
+        let Some(best) = polish(self, &fast.best)? else {
+            return Ok(None);
+        };
+        let runner_up = match &fast.runner_up {
+            Some(r) => polish(self, r)?,
+            None => None,
+        };
+        curve.sort_by(|p, q| p.0.total_cmp(&q.0));
+        curve.dedup_by(|p, q| p.0 == q.0);
+        let aod = param(&best.model, "aod").unwrap_or(f64::NAN);
+        Ok(Some(Fit {
+            measure,
+            best,
+            runner_up,
+            curve,
+            invalid_better: None,
+            at_edge: aod <= lo || aod >= hi,
+        }))
+    }
+
+    /// Physical's minimum near `a0`: three solves `a0 - h, a0, a0 + h` ([`SEED_STEP`], the
+    /// triple moved inside `[lo, hi]` at an end); while the lowest is the outermost, one more
+    /// step of `h` beyond it (at most [`SEED_WALK`], for a flat error whose minimum physical-fast
+    /// places a little off); then the vertex of the parabola through the lowest and its two
+    /// neighbours (rounded to 1e-4, as the golden search's answer is) solved, and the best of all.
+    /// `None` when the walk ends without the lowest solve between two higher ones, short of the
+    /// interval's end.
+    fn polish(
+        &mut self,
+        a0: f64,
+        (lo, hi): (f64, f64),
+        measure: Measure,
+        search: &Search<'_>,
+        curve: &mut Vec<(f64, f64)>,
+    ) -> Result<Option<Candidate>, Error> {
+        let h = SEED_STEP;
+        let mid = ((a0 * 1e4).round() / 1e4).clamp(lo + h, hi - h);
+        // Solves on the lattice mid + k h, in order of k.
+        let mut pts: Vec<(i32, Candidate)> = Vec::new();
+        let x = |k: i32| mid + f64::from(k) * h;
+        for k in -1..=1 {
+            pts.push((k, self.candidate(x(k), measure, search)?));
+        }
+        let err = |c: &Candidate| c.score.error;
+        for _ in 0..SEED_WALK {
+            let lowest = (0..pts.len())
+                .min_by(|&i, &j| err(&pts[i].1).total_cmp(&err(&pts[j].1)))
+                .expect("solves");
+            let next = if lowest == 0 {
+                pts[0].0 - 1
+            } else if lowest + 1 == pts.len() {
+                pts[lowest].0 + 1
+            } else {
+                break;
+            };
+            if !(lo..=hi).contains(&x(next)) || !err(&pts[lowest].1).is_finite() {
+                break;
+            }
+            let c = self.candidate(x(next), measure, search)?;
+            if next < pts[0].0 {
+                pts.insert(0, (next, c));
+            } else {
+                pts.push((next, c));
+            }
+        }
+        for (k, c) in &pts {
+            curve.push((x(*k), err(c)));
+        }
+        let lowest = (0..pts.len())
+            .min_by(|&i, &j| err(&pts[i].1).total_cmp(&err(&pts[j].1)))
+            .expect("solves");
+        let e0 = err(&pts[lowest].1);
+        if !e0.is_finite() {
+            return Ok(None);
+        }
+        let inside = lowest > 0 && lowest + 1 < pts.len();
+        let at_end = (lowest == 0 && x(pts[0].0) - h < lo)
+            || (lowest + 1 == pts.len() && x(pts[lowest].0) + h > hi);
+        if !inside && !at_end {
+            return Ok(None);
+        }
+        let mut best = pts[lowest].1.clone();
+        if inside {
+            let (em, ep) = (err(&pts[lowest - 1].1), err(&pts[lowest + 1].1));
+            let curvature = em - 2.0 * e0 + ep;
+            let xm = x(pts[lowest].0);
+            if curvature > 0.0 {
+                let v = xm - 0.5 * h * (ep - em) / curvature;
+                let v = ((v * 1e4).round() / 1e4).clamp(xm - h, xm + h);
+                if (v - xm).abs() > 1e-9 {
+                    let c = self.candidate(v, measure, search)?;
+                    curve.push((v, err(&c)));
+                    if err(&c) < err(&best) {
+                        best = c;
+                    }
+                }
+            }
+        }
+        Ok(Some(best))
+    }
+
     /// One parameter by scan (the first round) or a narrow bracket around its value (later
     /// rounds), then golden section; the others held at `at`'s values.
     fn search_param(
