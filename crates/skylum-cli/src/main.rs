@@ -57,6 +57,8 @@ enum Command {
     Compare(commands::compare::Args),
     /// Fit a model (Preetham T, or the CIE type and Lz) to a measured scan or to another model.
     Fit(commands::fit::Args),
+    /// Which model fits these skies: every model fitted to every capture, as an HTML report.
+    Report(commands::report::Args),
     /// The physical sky: precompute and cache its tables, clear the cache, sweep atmospheres.
     Physical(commands::physical::Args),
     /// Direct normal, diffuse and global horizontal irradiance and illuminance (physical).
@@ -80,6 +82,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
         Command::Sun(a) => commands::sun::run(a),
         Command::Compare(a) => commands::compare::run(a),
         Command::Fit(a) => commands::fit::run(a),
+        Command::Report(a) => commands::report::run(a),
         Command::Map(a) => commands::map::run(a),
         Command::Figures(a) => commands::figures::run(a),
         Command::Physical(a) => commands::physical::run(a),

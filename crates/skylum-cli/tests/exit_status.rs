@@ -57,6 +57,13 @@ fn cases(d: &Path) -> Vec<Case> {
     let missing = d.join("no/such/folder");
     let m = |name: &str| missing.join(name).to_str().unwrap().to_string();
     let ok = |name: &str| d.join(name).to_str().unwrap().to_string();
+    let scan = ok("scan.csv");
+    std::fs::write(
+        &scan,
+        "# sun_zenith: 30\n# sun_azimuth: 0\nzenith_deg,azimuth_deg,luminance\n0,0,5000\n\
+         45,0,9000\n45,180,4000\n80,90,6000\n",
+    )
+    .unwrap();
     vec![
         Case {
             name: "models",
@@ -310,6 +317,14 @@ fn cases(d: &Path) -> Vec<Case> {
             good_stdout: None,
             bad: v(&["view", "--bind", "not-an-address"]),
             missing_folder: None,
+            good_file: None,
+        },
+        Case {
+            name: "report",
+            good_stdout: None,
+            bad: v(&["report", "--measured", &m("scan.csv"), "--out", &ok("rep")]),
+            // A file, not a folder.
+            missing_folder: Some(v(&["report", "--measured", &scan, "--out", &dirs])),
             good_file: None,
         },
         Case {

@@ -158,3 +158,21 @@ pub fn fit_json(f: &skylum::fit::Fit) -> Value {
         }),
     })
 }
+
+/// A model's spectral errors ([`skylum::spectral_error::SpectralErrors`]) as JSON: the measure,
+/// the error and scale over all bands, Bruneton's RMSE (mW m^-2 sr^-1 nm^-1), the directions
+/// compared and left out, and each band's.
+pub fn spectral_errors_json(e: &skylum::spectral_error::SpectralErrors) -> Value {
+    serde_json::json!({
+        "measure": e.measure.name(),
+        "error": e.error,
+        "scale": e.scale,
+        "rmse_mw": e.rmse_mw,
+        "directions": e.directions,
+        "excluded": e.excluded,
+        "non_positive": e.non_positive,
+        "bands": e.bands.iter().map(|b| serde_json::json!({
+            "nm": b.nm, "error": b.error, "scale": b.scale, "rmse_mw": b.rmse_mw,
+        })).collect::<Vec<_>>(),
+    })
+}

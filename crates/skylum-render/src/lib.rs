@@ -28,6 +28,7 @@ pub mod measured_maps;
 pub mod options;
 pub mod output;
 pub mod plot;
+pub mod report;
 pub mod scale;
 pub mod sheet;
 pub mod skymap;

@@ -417,9 +417,18 @@ pub fn residual_map(
         .filter(|d| !d.bad && d.value > 0.0 && d.value.is_finite())
         .map(|d| d.value.log10().abs())
         .fold(0.0, f64::max);
-    let scale = DivergingScale {
-        span: span_for(max_abs),
-    };
+    residual_map_on(grid, dots, sun, title, span_for(max_abs))
+}
+
+/// [`residual_map`] on a given diverging scale, `10^-span..10^span` (one scale for many maps).
+pub fn residual_map_on(
+    grid: PixelGrid,
+    dots: &[Dot],
+    sun: Option<(f64, f64)>,
+    title: &str,
+    span: f64,
+) -> (Canvas, DivergingScale) {
+    let scale = DivergingScale { span };
     let (mut c, x0, y0) = frame(grid, title);
     outline(&mut c, grid, x0, y0);
     draw_dots(&mut c, grid, x0, y0, dots, &|v| scale.rgb(v), sun);

@@ -372,6 +372,17 @@ pub struct Fit {
     pub at_edge: bool,
 }
 
+/// The sky a fit scores for a model and a sun: the physical sky solved for that very sun
+/// ([`crate::models::physical::Physical::at_exact`], no tables interpolated over sun angles),
+/// every other model's [`Model::sky`]. A fitted spec evaluated through this gives the error the
+/// fit reported.
+pub fn fitted_sky(model: &Model, sun: Sun) -> Result<Sky, Error> {
+    match model {
+        Model::Physical(p) => Ok(Sky::Physical(p.at_exact(sun))),
+        other => other.sky(sun),
+    }
+}
+
 /// The measures of `wanted` that a fit to `target` can use: absolute only for an absolute target,
 /// zenith only when the target has a usable zenith sample; for the CIE fit (`cie`, where `Lz` is
 /// fitted in both) absolute is dropped when relative is there too, since the two errors then

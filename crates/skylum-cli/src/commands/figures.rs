@@ -106,13 +106,22 @@ fn typed(v: &[f64]) -> String {
 
 /// Every scan named by `--measured`: a CSV, a capture directory, or a directory of captures.
 fn load_measured(a: &Args) -> Result<Vec<skylum::measured::MeasuredSky>, CliError> {
+    load_scans(&a.measured, &a.measured_args)
+}
+
+/// Every scan of `paths` (CSV files, capture directories, directories of captures), read with
+/// `args`'s options; the figures' and the report's `--measured`.
+pub(crate) fn load_scans(
+    paths: &[String],
+    args: &crate::measured_io::MeasuredArgs,
+) -> Result<Vec<skylum::measured::MeasuredSky>, CliError> {
     let place = crate::sun_args::PlaceTimeArgs {
         sun_algorithm: "spa".into(),
         ..Default::default()
     };
-    let opts = crate::measured_io::options(&a.measured_args, None, &place)?;
+    let opts = crate::measured_io::options(args, None, &place)?;
     let mut out = Vec::new();
-    for path in &a.measured {
+    for path in paths {
         let p = std::path::Path::new(path);
         if p.is_dir() && !skylum_render::measured_io::is_capture(p) {
             out.extend(
@@ -120,12 +129,7 @@ fn load_measured(a: &Args) -> Result<Vec<skylum::measured::MeasuredSky>, CliErro
                     .map_err(|e| CliError::input(format!("--measured {e}")))?,
             );
         } else {
-            out.push(crate::measured_io::load(
-                path,
-                &a.measured_args,
-                None,
-                &place,
-            )?);
+            out.push(crate::measured_io::load(path, args, None, &place)?);
         }
     }
     Ok(out)
@@ -220,7 +224,7 @@ fn options(a: &Args) -> Result<FigureOptions, CliError> {
 }
 
 /// Checks `--out` before any work: a folder (created if missing) that takes new files.
-fn check_out_folder(out: &std::path::Path) -> Result<(), CliError> {
+pub(crate) fn check_out_folder(out: &std::path::Path) -> Result<(), CliError> {
     if out.exists() && !out.is_dir() {
         return Err(CliError::input(format!(
             "--out {}: exists and is not a folder",

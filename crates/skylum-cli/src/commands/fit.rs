@@ -89,6 +89,14 @@ pub struct Args {
     /// Diameter of the residual map, pixels.
     #[arg(long = "map-size", value_name = "PX", default_value_t = 400)]
     map_size: usize,
+    /// Also hold each best fit's spectra against the target's at these wavelengths (nm), e.g.
+    /// 400..700:10 or 450,550,650 (increasing, each once): a measured capture's spectra read in
+    /// full, or a model target's; the log-RMS error of the fit's own error per band and over
+    /// all bands, with Bruneton's (2017) spectral RMSE in mW m^-2 sr^-1 nm^-1 beside it (see
+    /// `compare --spectral`). For models with spectra (physical, physical-fast, preetham,
+    /// preetham-cie, hosek); with --model all the others are listed without.
+    #[arg(long, value_name = "RANGE")]
+    spectral: Option<String>,
 }
 
 /// Default of `--max-sun-angles`.
@@ -497,7 +505,15 @@ pub fn run(args: Args) -> Result<(), CliError> {
     let base = physical_base(&args)?;
     let fitters = fitters(&args, base.as_ref())?;
     let all = args.model == ALL;
+    let nms = spectral_grid(&args, &fitters)?;
     let targets = targets(&args)?;
+    let spectral_targets = match &nms {
+        Some(nms) => targets
+            .iter()
+            .map(|t| spectral_target(&args, t, nms).map(Some))
+            .collect::<Result<Vec<_>, _>>()?,
+        None => targets.iter().map(|_| None).collect(),
+    };
     // Every numbered picture name too (e.g. FILE-z90.png must not be a folder).
     let many = targets.len() > 1;
     for info in &targets {
@@ -585,7 +601,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
     // Per target, the fit drawn by --residual-map and --cut: the last error's (best) fit.
     let mut drawn: Vec<Option<Fit>> = Vec::new();
     let mut warnings = skylum::diagnostics::DiagnosticLog::new();
-    for (info, measures) in targets.iter().zip(&plan) {
+    for ((info, measures), st) in targets.iter().zip(&plan).zip(&spectral_targets) {
         let (target, note) = (&info.target, &info.note);
         let _ = writeln!(
             text,
@@ -622,10 +638,15 @@ pub fn run(args: Args) -> Result<(), CliError> {
                 let fitter = &fitters[0];
                 let f = fit_one(fitter, target, m, &search, aods[0].as_mut()).map_err(context)?;
                 single_text(&mut text, &args, fitter, &f, m, target.absolute);
-                if let Ok(sky) = f.best.model.sky(target.sun) {
+                if let Ok(sky) = skylum::fit::fitted_sky(&f.best.model, target.sun) {
                     warnings.extend(sky.diagnostics());
                 }
-                fits_json.push(skylum_render::json::fit_json(&f));
+                let mut v = skylum_render::json::fit_json(&f);
+                if let Some(e) = st.as_ref().and_then(|st| spectral_of(st, &f, target.sun)) {
+                    let _ = writeln!(text, "    {}", spectral_text(&e));
+                    v["spectral"] = spectral_value(&e);
+                }
+                fits_json.push(v);
                 last = Some(f);
                 continue;
             }
@@ -642,16 +663,24 @@ pub fn run(args: Args) -> Result<(), CliError> {
             let _ = writeln!(text, "  {}:", all_label(&fitters, m));
             let mut entries = Vec::new();
             for (rank, (f, fit)) in ranked.iter().enumerate() {
+                let spectral = st.as_ref().and_then(|st| spectral_of(st, fit, target.sun));
                 let _ = writeln!(
                     text,
-                    "    {}  {}",
+                    "    {}  {}{}",
                     rank + 1,
-                    candidate_text(&fit.best, f, m, target.absolute)
+                    candidate_text(&fit.best, f, m, target.absolute),
+                    spectral
+                        .as_ref()
+                        .map(|e| format!("  {}", spectral_text(e)))
+                        .unwrap_or_default()
                 );
-                if let Ok(sky) = fit.best.model.sky(target.sun) {
+                if let Ok(sky) = skylum::fit::fitted_sky(&fit.best.model, target.sun) {
                     warnings.extend(sky.diagnostics());
                 }
                 let mut v = skylum_render::json::fit_json(fit);
+                if let Some(e) = &spectral {
+                    v["spectral"] = spectral_value(e);
+                }
                 v["rank"] = (rank + 1).into();
                 v["model"] = f.name.into();
                 entries.push(v);
@@ -709,6 +738,88 @@ pub fn run(args: Args) -> Result<(), CliError> {
         Format::Json => serde_json::to_string_pretty(&head).expect("json") + "\n",
     };
     crate::commands::print(&out)
+}
+
+/// `--spectral`: the wavelengths, checked before any work: parsed, increasing, inside the data
+/// of every model fitted that has spectra; with one model, that it has spectra. `None` without
+/// the option.
+fn spectral_grid(args: &Args, fitters: &[Fitter]) -> Result<Option<Vec<f64>>, CliError> {
+    let Some(text) = &args.spectral else {
+        return Ok(None);
+    };
+    let nms = crate::spectral_args::parse(text)?;
+    skylum::spectral_error::check_wavelengths(&nms)
+        .map_err(|e| CliError::input(format!("--spectral {text}: {e}")))?;
+    for f in fitters {
+        if f.base.info().spectra.is_some() || args.model != ALL {
+            crate::spectral_args::check(f.name, &nms).map_err(|e| {
+                CliError::input(format!("--model {} with --spectral {text}: {e}", f.name))
+            })?;
+        }
+    }
+    Ok(Some(nms))
+}
+
+/// The spectral target of a fit target at `nms`: a capture's measured spectra, or a model
+/// target's on its grid (which needs spectra); checked before any fit.
+fn spectral_target(
+    args: &Args,
+    info: &TargetInfo,
+    nms: &[f64],
+) -> Result<skylum::spectral_error::SpectralTarget, CliError> {
+    use skylum::spectral_error::SpectralTarget;
+    let text = args.spectral.as_deref().unwrap_or("");
+    match (&info.measured, &info.sky) {
+        (Some(m), _) => SpectralTarget::from_measured(m, nms)
+            .map_err(|e| CliError::input(format!("--spectral {text}: {}: {e}", info.target.name))),
+        (None, Some(sky)) => {
+            crate::spectral_args::check(sky.name(), nms).map_err(|e| {
+                CliError::input(format!("--to {} with --spectral {text}: {e}", args.to))
+            })?;
+            SpectralTarget::from_sky(info.target.name.clone(), sky, nms, args.grid).map_err(|e| {
+                CliError::input(format!("--spectral {text}: {}: {e}", info.target.name))
+            })
+        }
+        (None, None) => Err(CliError::input("--spectral: a target without spectra")),
+    }
+}
+
+/// The spectral errors of a fit's best sky against the target's spectra, by the fit's own
+/// measure; `None` for a model without spectra.
+fn spectral_of(
+    st: &skylum::spectral_error::SpectralTarget,
+    f: &Fit,
+    sun: Sun,
+) -> Option<Result<skylum::spectral_error::SpectralErrors, String>> {
+    f.best.model.info().spectra?;
+    Some(
+        skylum::fit::fitted_sky(&f.best.model, sun)
+            .and_then(|sky| skylum::spectral_error::spectral_errors(st, &sky, f.measure))
+            .map_err(|e| e.to_string()),
+    )
+}
+
+/// The spectral errors in words, for the text output.
+fn spectral_text(e: &Result<skylum::spectral_error::SpectralErrors, String>) -> String {
+    match e {
+        Ok(e) => {
+            let (lo, hi) = e.bands.iter().fold((f64::INFINITY, 0f64), |(a, b), x| {
+                (a.min(x.error), b.max(x.error))
+            });
+            format!(
+                "spectral {:.6} (bands {lo:.4}..{hi:.4}), RMSE {:.2} mW m^-2 sr^-1 nm^-1",
+                e.error, e.rmse_mw
+            )
+        }
+        Err(why) => format!("spectral: not compared: {why}"),
+    }
+}
+
+fn spectral_value(e: &Result<skylum::spectral_error::SpectralErrors, String>) -> serde_json::Value {
+    match e {
+        Ok(e) => skylum_render::json::spectral_errors_json(e),
+        Err(why) => serde_json::json!({ "none": why }),
+    }
 }
 
 /// The heading of one error's ranking with `--model all`.
@@ -815,7 +926,7 @@ fn pictures(
     }
     let t = &info.target;
     let z = degrees(t.sun.zenith());
-    let model_sky = f.best.model.sky(t.sun)?;
+    let model_sky = skylum::fit::fitted_sky(&f.best.model, t.sun)?;
     let zenith = f.measure == Measure::Zenith;
     let k = f.best.score.scale;
     // Relative luminance is compared when the target is relative only, and for the zenith error.

@@ -11,6 +11,7 @@ pub mod map;
 pub mod models;
 pub mod physical;
 pub mod radiance;
+pub mod report;
 pub mod sun;
 pub mod sunlight;
 pub mod view;

@@ -165,7 +165,7 @@ pub fn render_all(
     progress: &(dyn Fn(usize, usize, &str) + Sync),
 ) -> Result<Vec<Figure>, RenderError> {
     opts.check().map_err(|e| RenderError { message: e })?;
-    let stage = Stage::new(out)?;
+    let stage = new_stage(out)?;
     let dir = stage.dir.clone();
     let n_sun = opts.sun_zeniths_deg.len();
     let (rel, abs) = opts.circles_per_scale();
@@ -234,96 +234,12 @@ pub fn render_all(
 // ---------------------------------------------------------------------------------------------
 // Writing: the staging folder and the CSV writer.
 
-/// The folder a run writes into before its files are moved to the output folder.
-struct Stage {
-    out: PathBuf,
-    dir: PathBuf,
-    committed: bool,
-}
-
-/// Prefix of staging folders inside the output folder.
+/// Prefix of the figures' staging folders inside the output folder ([`crate::output::Stage`]).
 pub const STAGE_PREFIX: &str = ".skylum-figures-";
 
-impl Stage {
-    fn new(out: &Path) -> Result<Self, RenderError> {
-        remove_stale_stages(out);
-        let nanos = std::time::SystemTime::now()
-            .duration_since(std::time::UNIX_EPOCH)
-            .map(|d| d.as_nanos())
-            .unwrap_or(0);
-        let pid = std::process::id();
-        for k in 0..100u32 {
-            let dir = out.join(format!("{STAGE_PREFIX}{pid}-{nanos}-{k}.partial"));
-            match std::fs::create_dir(&dir) {
-                Ok(()) => {
-                    return Ok(Self {
-                        out: out.to_path_buf(),
-                        dir,
-                        committed: false,
-                    })
-                }
-                Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => continue,
-                Err(e) => return Err(RenderError::at(out, format!("cannot write: {e}"))),
-            }
-        }
-        Err(RenderError::at(
-            out,
-            "cannot create a unique staging folder",
-        ))
-    }
-
-    /// Moves `files` (inside the staging folder) into the output folder in order; the caller
-    /// puts index.html last.
-    fn commit(mut self, files: &[PathBuf]) -> Result<(), RenderError> {
-        for f in files {
-            let name = f.file_name().unwrap_or_default();
-            let target = self.out.join(name);
-            std::fs::rename(f, &target)
-                .map_err(|e| RenderError::at(&target, format!("cannot write: {e}")))?;
-        }
-        self.committed = true;
-        let _ = std::fs::remove_dir_all(&self.dir);
-        Ok(())
-    }
-}
-
-impl Drop for Stage {
-    fn drop(&mut self) {
-        if !self.committed {
-            let _ = std::fs::remove_dir_all(&self.dir);
-        }
-    }
-}
-
-/// Removes staging folders that killed runs left in `out`: those whose process no longer runs
-/// (checked through /proc where there is one; elsewhere those older than a day).
-fn remove_stale_stages(out: &Path) {
-    let Ok(entries) = std::fs::read_dir(out) else {
-        return;
-    };
-    let proc = Path::new("/proc/self").exists();
-    for e in entries.flatten() {
-        let name = e.file_name().to_string_lossy().into_owned();
-        let Some(rest) = name.strip_prefix(STAGE_PREFIX) else {
-            continue;
-        };
-        if !name.ends_with(".partial") {
-            continue;
-        }
-        let pid = rest.split('-').next().unwrap_or("");
-        let stale = if proc {
-            pid != std::process::id().to_string() && !Path::new("/proc").join(pid).exists()
-        } else {
-            e.metadata()
-                .and_then(|m| m.modified())
-                .ok()
-                .and_then(|t| t.elapsed().ok())
-                .is_some_and(|age| age.as_secs() > 86_400)
-        };
-        if stale {
-            let _ = std::fs::remove_dir_all(e.path());
-        }
-    }
+/// The figures' staging folder in `out`.
+fn new_stage(out: &Path) -> Result<crate::output::Stage, RenderError> {
+    crate::output::Stage::new(out, STAGE_PREFIX)
 }
 
 fn sun(z: f64) -> Sun {

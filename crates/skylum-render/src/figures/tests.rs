@@ -106,7 +106,7 @@ fn a_stage_shows_nothing_until_committed_and_cleans_up() {
     let d = scratch("stage");
     std::fs::write(d.join("index.html"), "old").unwrap();
     {
-        let s = Stage::new(&d).unwrap();
+        let s = new_stage(&d).unwrap();
         save_text(&s.dir.join("index.html"), "new").unwrap();
         assert_eq!(
             std::fs::read_to_string(d.join("index.html")).unwrap(),
@@ -123,7 +123,7 @@ fn a_stage_shows_nothing_until_committed_and_cleans_up() {
         v
     };
     assert_eq!(names(&d), ["index.html"]);
-    let s = Stage::new(&d).unwrap();
+    let s = new_stage(&d).unwrap();
     let a = s.dir.join("a.csv");
     let i = s.dir.join("index.html");
     save_text(&a, "a").unwrap();
@@ -138,7 +138,7 @@ fn a_stage_shows_nothing_until_committed_and_cleans_up() {
     if Path::new("/proc/self").exists() {
         let stale = d.join(format!("{STAGE_PREFIX}4294967-1-0.partial"));
         std::fs::create_dir(&stale).unwrap();
-        drop(Stage::new(&d).unwrap());
+        drop(new_stage(&d).unwrap());
         assert!(!stale.exists());
     }
     std::fs::remove_dir_all(d).unwrap();

@@ -159,10 +159,7 @@ impl<'a> AodSearch<'a> {
             Some(k) => k,
             None => {
                 // The physical sky solved for this very sun; physical-fast as it is.
-                let sky = match &m {
-                    Model::Physical(p) => Sky::Physical(p.at_exact(self.target.sun)),
-                    other => other.sky(self.target.sun)?,
-                };
+                let sky = crate::fit::fitted_sky(&m, self.target.sun)?;
                 if let Some(tick) = search.on_evaluation {
                     tick();
                 }
