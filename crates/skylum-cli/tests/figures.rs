@@ -595,8 +595,9 @@ fn readme_images_are_current() {
     for (page, prefix) in &pages {
         for part in page.split(prefix).skip(1) {
             let name = &part[..part.find(')').unwrap()];
-            if !name.ends_with(".png") || name == "view.png" {
-                // Links to pages, and the viewer's screenshot (written by the browser test).
+            if !name.ends_with(".png") || name == "view.png" || name.starts_with("report-") {
+                // Links to pages, the viewer's screenshot (written by the browser test) and the
+                // report's picture (`report` output, checked by tests/report.rs).
                 continue;
             }
             let fresh = std::fs::read(dir.join(name)).unwrap_or_else(|e| panic!("{name}: {e}"));

@@ -392,21 +392,14 @@ impl App {
             solved,
         );
         let search = skylum::fit::Search::default();
-        // The physical sky as `skylum fit --model physical` fits it: one search per target,
-        // sharing its solved skies between the measures.
-        let mut aod = bases.iter().find_map(|(_, b)| match b {
-            Model::Physical(p) => Some(skylum::fit::physical::AodSearch::new(&target, p)),
-            _ => None,
-        });
         let mut fits = Vec::new();
         for measure in measures {
             let mut ranked = Vec::new();
             let mut failed = Vec::new();
             for (n, base) in &bases {
-                let f = match (base, aod.as_mut()) {
-                    (Model::Physical(_), Some(a)) => a.fit(measure, &search),
-                    _ => skylum::fit::fit_model(&target, base, measure, &search),
-                };
+                // Every model as `skylum fit --model NAME` fits it (the physical sky's aod seeded
+                // by physical-fast, `skylum::fit::physical`).
+                let f = skylum::fit::fit_model(&target, base, measure, &search);
                 match f {
                     Ok(f) => ranked.push((*n, f)),
                     Err(e) if all => failed.push((*n, e.to_string())),
