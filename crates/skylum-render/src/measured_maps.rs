@@ -404,6 +404,22 @@ pub fn measured_map(
     (c, scale)
 }
 
+/// The residual dots of a scan against a fit: `measured / fitted` at every sample, `fitted`
+/// the fit's values in the samples' directions (e.g. [`skylum::fit::fitted_values`]); samples
+/// flagged bad or of no luminance drawn as bad.
+pub fn residual_dots(scan: &MeasuredSky, fitted: &[f64]) -> Vec<Dot> {
+    scan.samples
+        .iter()
+        .zip(fitted)
+        .map(|(s, mv)| Dot {
+            zenith: s.direction.zenith(),
+            azimuth: s.direction.azimuth(),
+            value: s.luminance / mv,
+            bad: s.bad.is_some() || s.luminance <= 0.0,
+        })
+        .collect()
+}
+
 /// Residuals as dots: `value` is the ratio measured / model, on a diverging scale fitting the
 /// data.
 pub fn residual_map(

@@ -919,7 +919,7 @@ fn pictures(
     written: &mut Vec<String>,
 ) -> Result<(), CliError> {
     use skylum_render::measured_maps::{
-        ratio_map, residual_map, solar_vertical_angle, solar_vertical_cut, Dot,
+        ratio_map, residual_map, solar_vertical_angle, solar_vertical_cut,
     };
     if args.residual_map.is_none() && args.cut.is_none() {
         return Ok(());
@@ -973,17 +973,7 @@ fn pictures(
             let dirs: Vec<skylum::angles::SkyDirection> =
                 m.samples.iter().map(|s| s.direction).collect();
             let fitted = skylum::fit::fitted_values(t, &model_sky, f.measure, &dirs);
-            let dots: Vec<Dot> = m
-                .samples
-                .iter()
-                .zip(&fitted)
-                .map(|(s, mv)| Dot {
-                    zenith: s.direction.zenith(),
-                    azimuth: s.direction.azimuth(),
-                    value: s.luminance / mv,
-                    bad: s.bad.is_some() || s.luminance <= 0.0,
-                })
-                .collect();
+            let dots = skylum_render::measured_maps::residual_dots(m, &fitted);
             let (c, scale) =
                 residual_map(grid, &dots, Some((t.sun.zenith(), t.sun.azimuth())), &title);
             set.write(&file, |tmp| c.save_png(tmp).map_err(|e| e.to_string()))

@@ -6,7 +6,7 @@ use super::{
     spectral_relative_error, spectral_rmse, spectrum_directions, CaptureReport, ModelReport, Report,
 };
 use crate::error::RenderError;
-use crate::measured_maps::{residual_map_on, solar_vertical_directions, span_for, Dot};
+use crate::measured_maps::{residual_map_on, solar_vertical_directions, span_for};
 use crate::output::{csv_table, save_bytes, save_text, Stage};
 use crate::plot::{LinePlot, Series};
 use skylum::angles::SkyDirection;
@@ -124,18 +124,7 @@ fn residual_png(
     let t = &c.target;
     let dirs: Vec<SkyDirection> = c.scan.samples.iter().map(|s| s.direction).collect();
     let fitted = fitted_line(c, m, f, &dirs);
-    let dots: Vec<Dot> = c
-        .scan
-        .samples
-        .iter()
-        .zip(&fitted)
-        .map(|(s, mv)| Dot {
-            zenith: s.direction.zenith(),
-            azimuth: s.direction.azimuth(),
-            value: s.luminance / mv,
-            bad: s.bad.is_some() || s.luminance <= 0.0,
-        })
-        .collect();
+    let dots = crate::measured_maps::residual_dots(&c.scan, &fitted);
     let grid = skylum::grid::PixelGrid::sky_map(
         skylum::projection::Projection::Stereographic,
         skylum::projection::Orientation::sun_right(t.sun.azimuth()),
@@ -739,6 +728,21 @@ fn file_name(p: &Path) -> String {
         .unwrap_or_default()
 }
 
+/// The `<img>` of every picture of `kind`, its alt text `alt` and its label.
+fn images(h: &mut String, pics: &[(&'static str, String, PathBuf)], kind: &str, alt: &str) {
+    for (k, label, p) in pics {
+        if *k == kind {
+            let label = html_escape(label);
+            let _ = write!(
+                h,
+                "<img src=\"{}\" alt=\"{}{label}\" title=\"{label}\">",
+                html_escape(&file_name(p)),
+                html_escape(alt)
+            );
+        }
+    }
+}
+
 fn index_html(
     report: &Report,
     pictures: &[Vec<(&'static str, String, PathBuf)>],
@@ -860,33 +864,14 @@ fn index_html(
              of the report (10<sup>-{span}</sup>..10<sup>{span}</sup>); samples left out are \
              drawn hollow.</p><div class=\"pics\">"
         );
-        for (kind, label, p) in pics {
-            if *kind == "residual" {
-                let _ = write!(
-                    h,
-                    "<img src=\"{}\" alt=\"residuals of {}\" title=\"{}\">",
-                    html_escape(&file_name(p)),
-                    html_escape(label),
-                    html_escape(label)
-                );
-            }
-        }
+        images(&mut h, pics, "residual", "residuals of ");
         h.push_str(
             "</div>\n<h3>Cuts</h3><p class=\"note\">Each model's relative fit (k M, \
             luminance) along the solar vertical and along the almucantar of the sample ring \
             nearest the sun's elevation, with the measured samples on them (dashed, black).</p>\
             <div class=\"cuts\">",
         );
-        for (kind, label, p) in pics {
-            if *kind == "cut" {
-                let _ = write!(
-                    h,
-                    "<img src=\"{}\" alt=\"{}\">",
-                    html_escape(&file_name(p)),
-                    html_escape(label)
-                );
-            }
-        }
+        images(&mut h, pics, "cut", "");
         h.push_str("</div>\n");
         if pics.iter().any(|(k, _, _)| *k == "spectrum") {
             h.push_str(
@@ -895,16 +880,7 @@ fn index_html(
                 zenith, 90 deg from the sun, and near the horizon away from the sun.</p>\
                 <div class=\"cuts\">",
             );
-            for (kind, label, p) in pics {
-                if *kind == "spectrum" {
-                    let _ = write!(
-                        h,
-                        "<img src=\"{}\" alt=\"spectra: {}\">",
-                        html_escape(&file_name(p)),
-                        html_escape(label)
-                    );
-                }
-            }
+            images(&mut h, pics, "spectrum", "spectra: ");
             h.push_str("</div>\n");
         }
         h.push_str("</section>\n");
