@@ -1,7 +1,8 @@
 //! `physical-fast` (issue 20) beside Preetham and the physical sky, in the same run:
 //!
 //! - luminance and chromaticity of a 2048 x 512 grid through the bulk path (every core), for
-//!   physical-fast, Preetham (the analytic sky) and physical (its tables ready);
+//!   physical-fast, Preetham and Hosek-Wilkie (the analytic skies) and physical (its tables
+//!   ready);
 //! - a sky from a new spec (parse, then the sky for a sun): physical-fast high and near the
 //!   horizon (4 sun nodes there), against Preetham's;
 //! - the spectral radiance of 10^6 directions at 41 wavelengths (380..780:10, what `eval
@@ -32,6 +33,7 @@ fn benches(c: &mut Criterion) {
     for (name, spec) in [
         ("physical_fast", "physical-fast:aod=0.1"),
         ("preetham", "preetham:T=2.5"),
+        ("hosek", "hosek:T=2.5,albedo=0.1"),
         ("physical", "physical:aod=0.1"),
     ] {
         let sky = Model::parse(spec).unwrap().sky(sun).unwrap();
