@@ -5,7 +5,7 @@
 //! and whole requests through a real socket: one map, and one slider move of four skies (four
 //! bare 512 px maps and the cut, in parallel, as the page sends them).
 //!
-//! `cargo bench -p skylum-view --bench endpoints`
+//! `cargo bench -p skylum-view --features bench --bench endpoints`
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use skylum::angles::Sun;
