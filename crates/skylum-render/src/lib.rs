@@ -32,4 +32,5 @@ pub mod report;
 pub mod scale;
 pub mod sheet;
 pub mod skymap;
+pub mod stage;
 pub mod text;

@@ -234,12 +234,12 @@ pub fn render_all(
 // ---------------------------------------------------------------------------------------------
 // Writing: the staging folder and the CSV writer.
 
-/// Prefix of the figures' staging folders inside the output folder ([`crate::output::Stage`]).
+/// Prefix of the figures' staging folders inside the output folder ([`crate::stage::Stage`]).
 pub const STAGE_PREFIX: &str = ".skylum-figures-";
 
 /// The figures' staging folder in `out`.
-fn new_stage(out: &Path) -> Result<crate::output::Stage, RenderError> {
-    crate::output::Stage::new(out, STAGE_PREFIX)
+fn new_stage(out: &Path) -> Result<crate::stage::Stage, RenderError> {
+    crate::stage::Stage::new(out, STAGE_PREFIX)
 }
 
 fn sun(z: f64) -> Sun {

@@ -1,14 +1,15 @@
 //! The report's files: `index.html` with its tables and pictures, `summary.csv`, `medians.csv`,
 //! `fits.csv`, `spectral.csv`, `medians.md` and `report.json`, all written into a staging folder
-//! and moved into the output folder together, `index.html` last ([`crate::output::Stage`]).
+//! and moved into the output folder together, `index.html` last ([`crate::stage::Stage`]).
 
 use super::{
     spectral_relative_error, spectral_rmse, spectrum_directions, CaptureReport, ModelReport, Report,
 };
 use crate::error::RenderError;
 use crate::measured_maps::{residual_map_on, solar_vertical_directions, span_for};
-use crate::output::{csv_table, save_bytes, save_text, Stage};
+use crate::output::{csv_table, save_bytes, save_text};
 use crate::plot::{LinePlot, Series};
+use crate::stage::Stage;
 use skylum::angles::SkyDirection;
 use skylum::fit::{fitted_values, Fit, Measure};
 use std::fmt::Write as _;
@@ -890,7 +891,7 @@ fn index_html(
 }
 
 /// Writes the report into `out` (which must exist): all files at once, `index.html` last; a run
-/// that fails or is killed leaves the previous report whole ([`crate::output::Stage`]).
+/// that fails or is killed leaves the previous report whole ([`crate::stage::Stage`]).
 /// `progress(done, total, what)` is called per capture drawn. Returns the files written.
 pub fn write(
     out: &Path,
