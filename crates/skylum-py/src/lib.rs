@@ -575,6 +575,111 @@ fn _envmap<'py>(
     ))
 }
 
+/// `skylum report --measured MEASURED --out OUT_DIR`: every model of `models` (fittable names;
+/// `None`: all) fitted to every capture under `measured` (a Kider capture, a folder of them, or a
+/// CSV scan with its sun) by every error, ranked by `error`, spectra compared at `spectral` (nm;
+/// Bruneton's 31 wavelengths when `bruneton`, none when neither), written all at once through
+/// `skylum_render::report`. Returns the files written and the medians as a Markdown table.
+#[pyfunction]
+#[pyo3(signature = (out_dir, measured, models=None, error="relative", spectral=None, bruneton=true, map_size=260))]
+#[allow(clippy::too_many_arguments)]
+fn _report(
+    py: Python<'_>,
+    out_dir: &str,
+    measured: &str,
+    models: Option<Vec<String>>,
+    error: &str,
+    spectral: Option<Vec<f64>>,
+    bruneton: bool,
+    map_size: u32,
+) -> PyResult<(Vec<String>, String)> {
+    use skylum_render::report::{bruneton_wavelengths, ReportOptions};
+    let names = skylum::models::fittable_names();
+    let models: Vec<&'static str> = match models {
+        None => names.clone(),
+        Some(list) => list
+            .iter()
+            .map(|m| {
+                names.iter().copied().find(|n| n == m).ok_or_else(|| {
+                    value_error(format!(
+                        "models {m}: not a fittable model; expected some of {}",
+                        names.join(", ")
+                    ))
+                })
+            })
+            .collect::<PyResult<_>>()?,
+    };
+    let rank_by = match error {
+        "relative" => skylum::fit::Measure::Relative,
+        "zenith" => skylum::fit::Measure::Zenith,
+        "absolute" => skylum::fit::Measure::Absolute,
+        other => {
+            return Err(value_error(format!(
+                "error {other}: expected relative, zenith or absolute"
+            )))
+        }
+    };
+    let opts = ReportOptions {
+        models,
+        spectral: match (spectral, bruneton) {
+            (Some(nms), _) => Some(nms),
+            (None, true) => Some(bruneton_wavelengths()),
+            (None, false) => None,
+        },
+        rank_by,
+        map_px: map_size,
+    };
+    skylum_render::report::check(&opts).map_err(|e| {
+        // The checks name the command line's flags; here the arguments.
+        value_error(
+            e.replace("--spectral", "spectral")
+                .replace("--map-size", "map_size")
+                .replace("--models", "models"),
+        )
+    })?;
+    let p = Path::new(measured);
+    if !p.exists() {
+        return Err(PyOSError::new_err(format!(
+            "measured {measured}: no such file or directory"
+        )));
+    }
+    let load = skylum_render::measured_io::LoadOptions::default();
+    let scans = if p.is_dir() && !skylum_render::measured_io::is_capture(p) {
+        skylum_render::measured_io::load_all(p, &load).map_err(value_error)?
+    } else {
+        vec![skylum_render::measured_io::load(p, &load).map_err(value_error)?]
+    };
+    if scans.is_empty() {
+        return Err(value_error(format!(
+            "measured {measured}: no measured capture in it"
+        )));
+    }
+    for s in &scans {
+        skylum_render::report::target_of(s).map_err(value_error)?;
+    }
+    let out = Path::new(out_dir);
+    if out.exists() && !out.is_dir() {
+        return Err(value_error(format!(
+            "out_dir {out_dir}: exists and is not a folder"
+        )));
+    }
+    std::fs::create_dir_all(out).map_err(|e| {
+        PyOSError::new_err(format!("out_dir {out_dir}: cannot create the folder: {e}"))
+    })?;
+    let (files, medians) = py
+        .detach(|| -> Result<_, String> {
+            let report = skylum_render::report::compute(&scans, &opts, &|_, _, _| {})?;
+            let files = skylum_render::report::write(out, &report, &|_, _, _| {})
+                .map_err(|e| e.to_string())?;
+            Ok((files, skylum_render::report::medians_markdown(&report)))
+        })
+        .map_err(PyOSError::new_err)?;
+    Ok((
+        files.iter().map(|f| f.display().to_string()).collect(),
+        medians,
+    ))
+}
+
 /// Every figure of the review into `out_dir` (`skylum figures --out DIR`), with measured scans
 /// (paths of CSV files, capture directories or directories of captures) for Fig. 2 and the
 /// measured line of Fig. 3. Returns `(id, title, image, files, diagnostics)` per figure.
@@ -694,6 +799,7 @@ fn _skylum(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(_physical_cache_dir, m)?)?;
     m.add_function(wrap_pyfunction!(_physical_cache_clear, m)?)?;
     m.add_function(wrap_pyfunction!(_figures, m)?)?;
+    m.add_function(wrap_pyfunction!(_report, m)?)?;
     m.add_function(wrap_pyfunction!(_bench_bulk, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())

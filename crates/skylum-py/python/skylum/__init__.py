@@ -59,6 +59,8 @@ __all__ = [
     "read_measured",
     "envmap",
     "figures",
+    "Report",
+    "report",
     "Sunlight",
     "sunlight",
     "SkyMatrix",
@@ -1024,3 +1026,48 @@ def physical_cache_clear(cache_dir: Union[str, "_os.PathLike[str]", None] = None
     """Removes the physical sky's table files from the cache (``skylum physical cache clear``);
     returns how many."""
     return _skylum._physical_cache_clear(None if cache_dir is None else _os.fspath(cache_dir))
+
+
+@_dataclass(frozen=True)
+class Report:
+    """What ``report`` wrote: every file (``index.html`` last) and the medians per model as a
+    Markdown table (``medians.md``)."""
+
+    files: List[str]
+    medians: str
+
+
+def report(
+    out_dir: Union[str, "_os.PathLike[str]"],
+    measured: Union[str, "_os.PathLike[str]"],
+    models: Optional[Sequence[str]] = None,
+    *,
+    error: str = "relative",
+    spectral: Union[str, Sequence[float], None] = "bruneton",
+    map_size: int = 260,
+) -> Report:
+    """``skylum report --measured MEASURED --out OUT_DIR``: every model of ``models`` (the
+    fittable ones, ``fittable_models()``; ``None``: all) fitted to every capture under
+    ``measured`` (a Kider et al. 2014 capture, a folder of captures, or a CSV scan with its sun)
+    by the relative, zenith-normalised and absolute errors, ranked by ``error``, spectra compared
+    at ``spectral`` (``"bruneton"``: Bruneton's 31 wavelengths 360-712.5 nm; a sequence of nm;
+    ``None``: no spectra). The same files, byte for byte, as the command line writes (HTML, CSV,
+    JSON, residual maps, cuts, spectra), all at once."""
+    if isinstance(spectral, str):
+        if spectral != "bruneton":
+            raise ValueError(f"spectral {spectral}: expected 'bruneton', a sequence of nm or None")
+        nms, bruneton = None, True
+    elif spectral is None:
+        nms, bruneton = None, False
+    else:
+        nms, bruneton = [float(x) for x in spectral], False
+    files, medians = _skylum._report(
+        _os.fspath(out_dir),
+        _os.fspath(measured),
+        None if models is None else [str(m) for m in models],
+        error,
+        nms,
+        bruneton,
+        int(map_size),
+    )
+    return Report(files, medians)

@@ -287,6 +287,12 @@ class Figure:
 
 def figures(out_dir: _Path, measured: Sequence[_Path] = ()) -> List[Figure]: ...
 
+class Report:
+    files: List[str]
+    medians: str
+
+def report(out_dir: _Path, measured: _Path, models: Optional[Sequence[str]] = None, *, error: str = "relative", spectral: Union[str, Sequence[float], None] = "bruneton", map_size: int = 260) -> Report: ...
+
 class Sunlight:
     spec: str
     wavelengths_nm: npt.NDArray[np.float64]

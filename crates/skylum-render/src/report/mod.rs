@@ -25,7 +25,10 @@
 
 mod write;
 
-pub use write::{write, STAGE_PREFIX};
+pub use write::{
+    medians, medians_markdown, write, FITS_HEADER, MEDIANS_HEADER, SPECTRAL_HEADER, STAGE_PREFIX,
+    SUMMARY_HEADER,
+};
 
 use skylum::angles::SkyDirection;
 use skylum::fit::{fit_model, usable_measures, Fit, Measure, Search, Target};
