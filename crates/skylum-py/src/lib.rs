@@ -594,20 +594,10 @@ fn _report(
     map_size: u32,
 ) -> PyResult<(Vec<String>, String)> {
     use skylum_render::report::{bruneton_wavelengths, ReportOptions};
-    let names = skylum::models::fittable_names();
-    let models: Vec<&'static str> = match models {
-        None => names.clone(),
-        Some(list) => list
-            .iter()
-            .map(|m| {
-                names.iter().copied().find(|n| n == m).ok_or_else(|| {
-                    value_error(format!(
-                        "models {m}: not a fittable model; expected some of {}",
-                        names.join(", ")
-                    ))
-                })
-            })
-            .collect::<PyResult<_>>()?,
+    let models = match models {
+        None => skylum::models::fittable_names(),
+        Some(list) => skylum_render::report::model_names(&list)
+            .map_err(|e| value_error(format!("models {e}")))?,
     };
     let rank_by = match error {
         "relative" => skylum::fit::Measure::Relative,

@@ -428,12 +428,16 @@ pub fn residual_map(
     sun: Option<(f64, f64)>,
     title: &str,
 ) -> (Canvas, DivergingScale) {
-    let max_abs = dots
-        .iter()
+    residual_map_on(grid, dots, sun, title, span_for(max_abs_log10(dots)))
+}
+
+/// The largest `|log10 value|` of the dots not bad, with a finite positive value (0 for none):
+/// what a diverging scale fitting them must span.
+pub fn max_abs_log10(dots: &[Dot]) -> f64 {
+    dots.iter()
         .filter(|d| !d.bad && d.value > 0.0 && d.value.is_finite())
         .map(|d| d.value.log10().abs())
-        .fold(0.0, f64::max);
-    residual_map_on(grid, dots, sun, title, span_for(max_abs))
+        .fold(0.0, f64::max)
 }
 
 /// [`residual_map`] on a given diverging scale, `10^-span..10^span` (one scale for many maps).

@@ -4,7 +4,7 @@
 use crate::cli_error::CliError;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use skylum::fit::Measure;
-use skylum_render::report::{bruneton_wavelengths, ReportOptions};
+use skylum_render::report::ReportOptions;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -58,29 +58,14 @@ enum RankBy {
 }
 
 fn options(a: &Args) -> Result<ReportOptions, CliError> {
-    let names = skylum::models::fittable_names();
-    let models: Vec<&'static str> = if a.models.len() == 1 && a.models[0] == "all" {
-        names
+    let models = if a.models.len() == 1 && a.models[0] == "all" {
+        skylum::models::fittable_names()
     } else {
-        let mut v = Vec::new();
-        for m in &a.models {
-            let m = m.trim();
-            match names.iter().find(|n| **n == m) {
-                Some(n) => v.push(*n),
-                None => {
-                    return Err(CliError::input(format!(
-                        "--models {m}: not a fittable model; expected some of {}, or all",
-                        names.join(", ")
-                    )))
-                }
-            }
-        }
-        v
+        skylum_render::report::model_names(&a.models)
+            .map_err(|e| CliError::input(format!("--models {e}, or all")))?
     };
     let spectral = if a.spectral.eq_ignore_ascii_case("none") {
         None
-    } else if a.spectral == "360..712.5:11.75" {
-        Some(bruneton_wavelengths())
     } else {
         Some(crate::spectral_args::parse(&a.spectral)?)
     };

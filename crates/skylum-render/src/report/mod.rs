@@ -182,6 +182,23 @@ pub fn spectral_rmse(m: &ModelReport) -> f64 {
     m.spectral_absolute.as_ref().map_or(f64::NAN, |s| s.rmse_mw)
 }
 
+/// The catalogue's names of `list` (fittable models, [`skylum::models::fittable_names`]), in
+/// order; an error naming the first that is not one, with the names there are.
+pub fn model_names<S: AsRef<str>>(list: &[S]) -> Result<Vec<&'static str>, String> {
+    let names = skylum::models::fittable_names();
+    list.iter()
+        .map(|m| {
+            let m = m.as_ref().trim();
+            names.iter().copied().find(|n| *n == m).ok_or_else(|| {
+                format!(
+                    "{m}: not a fittable model; expected some of {}",
+                    names.join(", ")
+                )
+            })
+        })
+        .collect()
+}
+
 /// Checks the options before any work: known models, each once; wavelengths increasing and
 /// within the data of every model with spectra (an error naming the model and its range).
 pub fn check(opts: &ReportOptions) -> Result<(), String> {
@@ -283,11 +300,17 @@ fn capture_report(
     opts: &ReportOptions,
     tick: &(dyn Fn(&str) + Sync),
 ) -> CaptureReport {
-    let spectral = opts.spectral.as_ref().and_then(|nms| {
-        let has = scan.usable().all(|(s, _)| s.spectrum.is_some());
-        has.then(|| SpectralTarget::from_measured(scan, nms).ok())
-            .flatten()
-    });
+    // The spectral target, or why there is none (said in each spectral model's note).
+    let (spectral, no_spectra) = match &opts.spectral {
+        None => (None, String::new()),
+        Some(_) if !scan.usable().all(|(s, _)| s.spectrum.is_some()) => {
+            (None, "the capture has no spectra".to_string())
+        }
+        Some(nms) => match SpectralTarget::from_measured(scan, nms) {
+            Ok(t) => (Some(t), String::new()),
+            Err(e) => (None, format!("the capture's spectra: {e}")),
+        },
+    };
     let search = Search {
         allow_invalid: false,
         on_evaluation: None,
@@ -297,7 +320,8 @@ fn capture_report(
         .models
         .iter()
         .map(|&name| {
-            let r = model_report(name, &target, &usable, spectral.as_ref(), opts, &search);
+            let spectral = spectral.as_ref().ok_or(no_spectra.as_str());
+            let r = model_report(name, &target, &usable, spectral, opts, &search);
             tick(&format!("{} {name}", scan.name));
             r
         })
@@ -327,7 +351,7 @@ fn model_report(
     name: &'static str,
     target: &Target,
     usable: &[Measure],
-    spectral: Option<&SpectralTarget>,
+    spectral: Result<&SpectralTarget, &str>,
     opts: &ReportOptions,
     search: &Search<'_>,
 ) -> ModelReport {
@@ -371,8 +395,8 @@ fn model_report(
     match (opts.spectral.is_some(), has_spectra, spectral) {
         (false, _, _) => r.spectral_note = Some("spectra not compared".into()),
         (true, false, _) => r.spectral_note = Some(format!("{name} has luminance only")),
-        (true, true, None) => r.spectral_note = Some("the capture has no spectra".into()),
-        (true, true, Some(st)) => {
+        (true, true, Err(why)) => r.spectral_note = Some(why.to_string()),
+        (true, true, Ok(st)) => {
             let errors = |m: Measure, fit_by: Measure| -> Result<Option<SpectralErrors>, String> {
                 let Some(sky) = r.sky(fit_by) else {
                     return Ok(None);

@@ -6,7 +6,9 @@ use super::{
     spectral_relative_error, spectral_rmse, spectrum_directions, CaptureReport, ModelReport, Report,
 };
 use crate::error::RenderError;
-use crate::measured_maps::{residual_map_on, solar_vertical_directions, span_for};
+use crate::measured_maps::{
+    max_abs_log10, residual_dots, residual_map_on, solar_vertical_directions, span_for, Dot,
+};
 use crate::output::{csv_table, save_bytes, save_text};
 use crate::plot::{LinePlot, Series};
 use crate::stage::Stage;
@@ -90,84 +92,76 @@ fn fitted_line(c: &CaptureReport, m: &ModelReport, f: &Fit, dirs: &[SkyDirection
     }
 }
 
-/// The span of the one diverging scale of every residual map: the largest |log10| residual of
-/// any relative fit of any capture.
-fn residual_span(report: &Report) -> f64 {
-    let mut max_abs: f64 = 0.0;
-    for c in &report.captures {
-        let dirs: Vec<SkyDirection> = c.scan.samples.iter().map(|s| s.direction).collect();
-        for m in &c.models {
-            let Some(f) = m.fit(Measure::Relative) else {
-                continue;
-            };
-            let fitted = fitted_line(c, m, f, &dirs);
-            for (s, mv) in c.scan.samples.iter().zip(&fitted) {
-                let r = s.luminance / mv;
-                if s.bad.is_none() && r > 0.0 && r.is_finite() {
-                    max_abs = max_abs.max(r.log10().abs());
-                }
-            }
-        }
-    }
-    span_for(max_abs)
+/// The residuals of a model's relative fit, `measured / (k M)` at every sample of the capture
+/// (bad samples marked), when it was fitted.
+fn relative_residuals(c: &CaptureReport, m: &ModelReport) -> Option<Vec<Dot>> {
+    let f = m.fit(Measure::Relative)?;
+    let dirs: Vec<SkyDirection> = c.scan.samples.iter().map(|s| s.direction).collect();
+    Some(residual_dots(&c.scan, &fitted_line(c, m, f, &dirs)))
 }
 
+/// The residual map of one model's relative fit, on the report's one diverging scale `span`.
 fn residual_png(
     dir: &Path,
     c: &CaptureReport,
     m: &ModelReport,
+    dots: &[Dot],
     span: f64,
     px: u32,
-) -> Result<Option<PathBuf>, RenderError> {
-    let Some(f) = m.fit(Measure::Relative) else {
-        return Ok(None);
-    };
+) -> Result<PathBuf, RenderError> {
     let t = &c.target;
-    let dirs: Vec<SkyDirection> = c.scan.samples.iter().map(|s| s.direction).collect();
-    let fitted = fitted_line(c, m, f, &dirs);
-    let dots = crate::measured_maps::residual_dots(&c.scan, &fitted);
     let grid = skylum::grid::PixelGrid::sky_map(
         skylum::projection::Projection::Stereographic,
         skylum::projection::Orientation::sun_right(t.sun.azimuth()),
         px as usize,
     );
-    let title = format!("{}: {} (E {:.4})", c.scan.name, m.model, f.best.score.error);
+    let title = format!(
+        "{}: {} (E {:.4})",
+        c.scan.name,
+        m.model,
+        m.error(Measure::Relative)
+    );
     let (canvas, _) = residual_map_on(
         grid,
-        &dots,
+        dots,
         Some((t.sun.zenith(), t.sun.azimuth())),
         &title,
         span,
     );
     let path = dir.join(format!("{}-residual-{}.png", slug(&c.scan.name), m.model));
     canvas.save_png(&path)?;
-    Ok(Some(path))
+    Ok(path)
 }
 
 fn colour(i: usize) -> [u8; 3] {
     PALETTE[i % PALETTE.len()]
 }
 
+/// One line per model with a relative fit: its `k M` at each `(x, direction)` of `line`.
+fn relative_fit_series(c: &CaptureReport, line: &[(f64, SkyDirection)]) -> Vec<Series> {
+    let dirs: Vec<SkyDirection> = line.iter().map(|(_, d)| *d).collect();
+    c.models
+        .iter()
+        .enumerate()
+        .filter_map(|(i, m)| {
+            let f = m.fit(Measure::Relative)?;
+            let v = fitted_line(c, m, f, &dirs);
+            Some(Series {
+                name: m.model.into(),
+                points: line.iter().map(|(x, _)| *x).zip(v).collect(),
+                colour: colour(i),
+                dashed: false,
+            })
+        })
+        .collect()
+}
+
 /// The solar-vertical cut: each model's relative fit `k M` every 0.5 deg, and the measured
 /// samples within [`crate::measured_maps::CUT_TOLERANCE_DEG`] of the solar vertical.
 fn vertical_plot(c: &CaptureReport) -> LinePlot {
     let sun = c.target.sun;
-    let line = solar_vertical_directions(sun);
-    let dirs: Vec<SkyDirection> = line.iter().map(|(_, d)| *d).collect();
-    let mut series = Vec::new();
-    for (i, m) in c.models.iter().enumerate() {
-        if let Some(f) = m.fit(Measure::Relative) {
-            let v = fitted_line(c, m, f, &dirs);
-            series.push(Series {
-                name: m.model.into(),
-                points: line.iter().map(|(a, _)| *a).zip(v).collect(),
-                colour: colour(i),
-                dashed: false,
-            });
-        }
-    }
-    let mut pts = crate::measured_maps::measured_cut_points(&c.scan);
-    pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut series = relative_fit_series(c, &solar_vertical_directions(sun));
+    let pts = crate::measured_maps::measured_cut_points(&c.scan);
     series.push(Series {
         name: format!(
             "measured (within {} deg of the solar vertical)",
@@ -226,23 +220,16 @@ fn almucantar_plot(c: &CaptureReport) -> Option<LinePlot> {
     if z_ring < 1e-6 {
         return None; // the zenith sample alone: no almucantar
     }
-    let az: Vec<f64> = (0..=360).map(|k| -180.0 + k as f64).collect();
-    let dirs: Vec<SkyDirection> = az
-        .iter()
-        .filter_map(|a| SkyDirection::new(z_ring, sun.azimuth() + a.to_radians()).ok())
+    // Every degree of azimuth from the sun, -180..=180.
+    let line: Vec<(f64, SkyDirection)> = (0..=360)
+        .filter_map(|k| {
+            let a = -180.0 + k as f64;
+            SkyDirection::new(z_ring, sun.azimuth() + a.to_radians())
+                .ok()
+                .map(|d| (a, d))
+        })
         .collect();
-    let mut series = Vec::new();
-    for (i, m) in c.models.iter().enumerate() {
-        if let Some(f) = m.fit(Measure::Relative) {
-            let v = fitted_line(c, m, f, &dirs);
-            series.push(Series {
-                name: m.model.into(),
-                points: az.iter().copied().zip(v).collect(),
-                colour: colour(i),
-                dashed: false,
-            });
-        }
-    }
+    let mut series = relative_fit_series(c, &line);
     series.push(Series {
         name: format!(
             "measured (the ring at zenith {:.2} deg)",
@@ -331,12 +318,14 @@ fn capture_pictures(
     dir: &Path,
     report: &Report,
     c: &CaptureReport,
+    residuals: &[Option<Vec<Dot>>],
     span: f64,
 ) -> Result<Vec<(&'static str, String, PathBuf)>, RenderError> {
     let mut out = Vec::new();
     let slug = slug(&c.scan.name);
-    for m in &c.models {
-        if let Some(p) = residual_png(dir, c, m, span, report.options.map_px)? {
+    for (m, dots) in c.models.iter().zip(residuals) {
+        if let Some(dots) = dots {
+            let p = residual_png(dir, c, m, dots, span, report.options.map_px)?;
             out.push(("residual", m.model.to_string(), p));
         }
     }
@@ -900,15 +889,29 @@ pub fn write(
 ) -> Result<Vec<PathBuf>, RenderError> {
     let stage = Stage::new(out, STAGE_PREFIX)?;
     let dir = stage.dir.clone();
-    let span = residual_span(report);
+    // Every relative fit's residuals, once: the one scale of all the maps spans them all.
+    let residuals: Vec<Vec<Option<Vec<Dot>>>> = report
+        .captures
+        .iter()
+        .map(|c| c.models.iter().map(|m| relative_residuals(c, m)).collect())
+        .collect();
+    let span = span_for(
+        residuals
+            .iter()
+            .flatten()
+            .flatten()
+            .map(|d| max_abs_log10(d))
+            .fold(0.0, f64::max),
+    );
     let total = report.captures.len();
     let done = std::sync::atomic::AtomicUsize::new(0);
     use rayon::prelude::*;
     let pictures: Vec<Vec<(&'static str, String, PathBuf)>> = report
         .captures
         .par_iter()
-        .map(|c| {
-            let p = capture_pictures(&dir, report, c, span);
+        .zip(&residuals)
+        .map(|(c, r)| {
+            let p = capture_pictures(&dir, report, c, r, span);
             let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
             progress(d, total, &c.scan.name);
             p
